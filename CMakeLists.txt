@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.22)
+project(ptisim VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the renderer and SLAM are useless slow.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PTISIM_WERROR "Treat compiler warnings as errors" OFF)
+option(PTISIM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(PTISIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PTISIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Never -march=native: Debian's PCL is built for generic x86-64 and Eigen's
+# alignment must match it.
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(PtisimHelpers)
+include(PtisimDependencies)
+
+if(PTISIM_BUILD_TESTS)
+  enable_testing()
+endif()
+
+add_subdirectory(slam)
+add_subdirectory(sim)
+add_subdirectory(tools)
+if(PTISIM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

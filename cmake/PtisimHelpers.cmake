@@ -1,0 +1,57 @@
+# Project helpers: every module's CMakeLists.txt is one call to these.
+
+set(PTISIM_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+
+function(ptisim_apply_flags target)
+  target_compile_options(${target} PRIVATE ${PTISIM_WARNINGS})
+  if(PTISIM_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(PTISIM_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# ptisim_add_library(NAME SRCS a.cc b.cc PUBLIC_LINK x y PRIVATE_LINK z)
+# Defines library target NAME (e.g. slam_core) with includes rooted at the repo.
+function(ptisim_add_library name)
+  cmake_parse_arguments(ARG "" "" "SRCS;PUBLIC_LINK;PRIVATE_LINK" ${ARGN})
+  add_library(${name} STATIC ${ARG_SRCS})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_LINK} PRIVATE ${ARG_PRIVATE_LINK})
+  ptisim_apply_flags(${name})
+endfunction()
+
+# ptisim_add_executable(NAME SRCS ... LINK ...)
+function(ptisim_add_executable name)
+  cmake_parse_arguments(ARG "" "" "SRCS;LINK" ${ARGN})
+  add_executable(${name} ${ARG_SRCS})
+  target_link_libraries(${name} PRIVATE ${ARG_LINK})
+  ptisim_apply_flags(${name})
+endfunction()
+
+# ptisim_add_test(NAME SRCS a_test.cc LINK libs... [LABELS l])
+# One ctest name per test file, run from the repository root so tests can
+# read scenes/ and assets/.
+function(ptisim_add_test name)
+  cmake_parse_arguments(ARG "" "" "SRCS;LINK;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SRCS})
+  target_link_libraries(${name} PRIVATE ${ARG_LINK} GTest::gtest GTest::gtest_main)
+  ptisim_apply_flags(${name})
+  add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  if(ARG_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
+  endif()
+endfunction()
+
+# ptisim_add_benchmark(NAME SRCS ... LINK ...)
+function(ptisim_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SRCS;LINK" ${ARGN})
+  if(NOT PTISIM_BUILD_BENCHMARKS)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SRCS})
+  target_link_libraries(${name} PRIVATE ${ARG_LINK} benchmark::benchmark)
+  ptisim_apply_flags(${name})
+endfunction()

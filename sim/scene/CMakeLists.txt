@@ -1,0 +1,4 @@
+ptisim_add_library(sim_scene
+  SRCS scene.cc
+  PUBLIC_LINK slam_core Eigen3::Eigen
+  PRIVATE_LINK yaml-cpp)

@@ -1,0 +1,16 @@
+#pragma once
+// Timestamps are int64 nanoseconds everywhere; seconds only at the edges.
+
+#include <cmath>
+#include <cstdint>
+
+namespace ptisim::slam {
+
+using TimestampNs = int64_t;
+
+constexpr TimestampNs kNsPerSecond = 1'000'000'000;
+
+inline double NsToSeconds(TimestampNs t_ns) { return static_cast<double>(t_ns) * 1e-9; }
+inline TimestampNs SecondsToNs(double t_s) { return static_cast<TimestampNs>(std::llround(t_s * 1e9)); }
+
+}  // namespace ptisim::slam
