@@ -1,3 +1,4 @@
 ptisim_add_library(slam_core
-  SRCS camera.cc error.cc random.cc transform.cc
-  PUBLIC_LINK Eigen3::Eigen)
+  SRCS camera.cc error.cc image_io.cc random.cc transform.cc
+  PUBLIC_LINK Eigen3::Eigen ptisim::opencv
+  PRIVATE_LINK OpenImageIO::OpenImageIO)
