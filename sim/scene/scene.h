@@ -86,7 +86,7 @@ struct GeodeticAnchor {
   double latitude_deg = 30.5284;   // degrees north
   double longitude_deg = 114.3566; // degrees east
   double altitude_m = 40.0;        // ellipsoidal height, metres
-  double heading_deg = 0.0;        // tower's crossarm direction, clockwise from north
+  double heading_deg = 90.0;       // crossarm direction, clockwise from north (90: east)
 };
 
 struct Scene {

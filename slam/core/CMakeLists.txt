@@ -1,4 +1,5 @@
 ptisim_add_library(slam_core
-  SRCS camera.cc error.cc image_io.cc random.cc transform.cc
-  PUBLIC_LINK Eigen3::Eigen ptisim::opencv
-  PRIVATE_LINK OpenImageIO::OpenImageIO)
+  SRCS camera.cc error.cc geodetic.cc image_io.cc output_dir.cc random.cc transform.cc
+       yaml_reader.cc
+  PUBLIC_LINK Eigen3::Eigen ptisim::opencv yaml-cpp
+  PRIVATE_LINK OpenImageIO::OpenImageIO GeographicLib::GeographicLib)

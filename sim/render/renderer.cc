@@ -1,0 +1,444 @@
+#include "sim/render/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <tbb/blocked_range2d.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "sim/render/embree_scene.h"
+#include "sim/render/shading.h"
+#include "sim/scene/mesh_builder.h"
+#include "slam/core/check.h"
+#include "slam/core/error.h"
+#include "slam/core/random.h"
+
+namespace ptisim::sim {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr unsigned kNoHit = RTC_INVALID_GEOMETRY_ID;
+
+using Eigen::Vector3f;
+
+// What a camera ray found, before lighting.
+struct SurfaceHit {
+  bool valid = false;
+  Vector3f position, normal, geometric_normal, view;  // unit vectors face the viewer
+  SurfaceSample surface;
+  unsigned geom = kNoHit;
+  float distance = kInf;
+};
+
+// Per-frame constants shared by all tiles.
+struct FrameContext {
+  const RenderRequest* request;
+  SkyModel sky;
+  std::vector<Eigen::Matrix3f> world_from_cam_rotation;  // per sample
+  std::vector<Vector3f> camera_centre;                    // per sample
+  std::vector<Eigen::Vector2f> pixel_offset;              // per sample, pixels
+  std::vector<Vector3f> ray_grid;  // normalised-plane (x, y, 1) per pixel centre
+  float pixel_angle;               // radians per pixel at the centre
+  Vector3f veil;                   // uniform lens veil radiance
+};
+
+void InitRay(RTCRayHit* rh, const Vector3f& org, const Vector3f& dir, float tnear, float tfar) {
+  RTCRay& r = rh->ray;
+  r.org_x = org.x();
+  r.org_y = org.y();
+  r.org_z = org.z();
+  r.dir_x = dir.x();
+  r.dir_y = dir.y();
+  r.dir_z = dir.z();
+  r.tnear = tnear;
+  r.tfar = tfar;
+  r.time = 0.0f;
+  r.mask = 0xFFFFFFFFu;
+  r.id = 0;
+  r.flags = 0;
+  rh->hit.geomID = kNoHit;
+  rh->hit.primID = kNoHit;
+  rh->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  explicit Impl(const Scene& scene) : bvh(scene) {}
+  EmbreeScene bvh;
+
+  SurfaceHit Resolve(const Scene& scene, const RTCRayHit& rh, float pixel_angle,
+                     float lod_bias) const;
+  Rgb Light(const SkyModel& sky, const SurfaceHit& hit, float sun_visibility,
+            const Rgb& reflection, bool traced_reflection, Rgb* specular_out) const;
+  void RenderTile(const Scene& scene, const Options& options, const FrameContext& frame,
+                  int x0, int y0, int x1, int y1, RenderedFrame* out, cv::Mat* specular) const;
+  void Occluded(std::vector<RTCRay>* rays) const {
+    if (rays->empty()) return;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    rtcOccluded1M(bvh.handle(), &context, rays->data(), static_cast<unsigned>(rays->size()),
+                  sizeof(RTCRay));
+  }
+  void Intersect(std::vector<RTCRayHit>* rays, bool coherent) const {
+    if (rays->empty()) return;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT
+                             : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    rtcIntersect1M(bvh.handle(), &context, rays->data(), static_cast<unsigned>(rays->size()),
+                   sizeof(RTCRayHit));
+  }
+};
+
+bool Renderer::Options::Check() const {
+  return samples_per_pixel >= 1 && samples_per_pixel <= 256 && specular_bounces >= 0 &&
+         specular_bounces <= 1 && mirror_roughness >= 0.0f && mirror_roughness <= 1.0f &&
+         std::isfinite(texture_lod_bias) && glint_threshold > 0.0f && tile_size >= 4 &&
+         tile_size <= 256 && num_threads >= 0;
+}
+
+Renderer::Renderer(const Scene& scene, const Options& options)
+    : scene_(scene), options_(options), sensor_(options.sensor) {
+  if (!options.Check()) throw slam::InputError("renderer options out of range");
+  for (const Mesh& m : scene.meshes) {
+    PTISIM_CHECK(m.material >= 0 && m.material < static_cast<int>(scene.materials.size()))
+        << "mesh " << m.name << " has no material";
+  }
+  impl_ = std::make_unique<Impl>(scene);
+}
+
+Renderer::~Renderer() = default;
+
+SurfaceHit Renderer::Impl::Resolve(const Scene& scene, const RTCRayHit& rh, float pixel_angle,
+                                   float lod_bias) const {
+  SurfaceHit hit;
+  if (rh.hit.geomID == kNoHit) return hit;
+  hit.valid = true;
+  hit.geom = rh.hit.geomID;
+  hit.distance = rh.ray.tfar;
+  const Mesh& mesh = scene.meshes[rh.hit.geomID];
+  const Eigen::Vector3i& tri = mesh.triangles[rh.hit.primID];
+  const float u = rh.hit.u, v = rh.hit.v, w = 1.0f - u - v;
+  const Vector3f dir(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
+  hit.view = -dir.normalized();
+  hit.position = Vector3f(rh.ray.org_x, rh.ray.org_y, rh.ray.org_z) + rh.ray.tfar * dir;
+  hit.geometric_normal = Vector3f(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z).normalized();
+  hit.normal = mesh.normals.empty()
+                   ? hit.geometric_normal
+                   : (w * mesh.normals[tri[0]] + u * mesh.normals[tri[1]] + v * mesh.normals[tri[2]])
+                         .normalized();
+  // Two-sided surfaces: both normals face the viewer.
+  if (hit.geometric_normal.dot(hit.view) < 0) hit.geometric_normal = -hit.geometric_normal;
+  if (hit.normal.dot(hit.geometric_normal) < 0) hit.normal = -hit.normal;
+  const Material& material = scene.materials[mesh.material];
+  const Texture* texture = material.base_color_texture >= 0 && !mesh.uvs.empty()
+                               ? &scene.textures[material.base_color_texture]
+                               : nullptr;
+  Eigen::Vector2f uv = Eigen::Vector2f::Zero();
+  float lod = 0.0f;
+  if (texture != nullptr) {
+    uv = w * mesh.uvs[tri[0]] + u * mesh.uvs[tri[1]] + v * mesh.uvs[tri[2]];
+    // Pixel footprint on the surface: the geometric mean of its two axes
+    // (distance * pixel angle, stretched by 1/cos at grazing angles).
+    const float cos_view = std::max(hit.geometric_normal.dot(hit.view), 0.05f);
+    const float footprint_m = hit.distance * pixel_angle / std::sqrt(cos_view);
+    const float texels = footprint_m * bvh.UvPerMetre(hit.geom, rh.hit.primID) * texture->width;
+    lod = std::log2(std::max(texels, 1e-6f)) + lod_bias;
+  }
+  hit.surface = EvaluateMaterial(material, texture, uv, lod);
+  return hit;
+}
+
+Rgb Renderer::Impl::Light(const SkyModel& sky, const SurfaceHit& hit, float sun_visibility,
+                          const Rgb& reflection, bool traced_reflection, Rgb* specular_out) const {
+  const SurfaceSample& s = hit.surface;
+  const float n_dot_v = std::max(hit.normal.dot(hit.view), 1e-4f);
+  const Rgb fresnel_view = FresnelSchlick(s.f0, n_dot_v);
+  const Rgb diffuse_weight = s.diffuse_albedo.cwiseProduct(Rgb::Ones() - fresnel_view);
+  Rgb diffuse = diffuse_weight.cwiseProduct(sky.AmbientOverPi(hit.normal));
+  Rgb specular = Rgb::Zero();
+  const float n_dot_l = hit.normal.dot(sky.sun_dir);
+  if (sun_visibility > 0.0f && n_dot_l > 0.0f) {
+    diffuse += diffuse_weight.cwiseProduct(sky.sun_irradiance) * (n_dot_l / 3.14159265f * sun_visibility);
+    // The solar disc widens the highlight of very smooth surfaces.
+    SurfaceSample widened = s;
+    widened.alpha = std::sqrt(s.alpha * s.alpha + sky.sun_radius_rad * sky.sun_radius_rad);
+    specular += SpecularTimesCos(widened, hit.normal, hit.view, sky.sun_dir)
+                    .cwiseProduct(sky.sun_irradiance) * sun_visibility;
+  }
+  // Environment reflection: the traced mirror ray, or the sky blurred by
+  // roughness for rough surfaces.
+  Rgb environment = reflection;
+  if (!traced_reflection) {
+    const Vector3f r = (2.0f * n_dot_v * hit.normal - hit.view).normalized();
+    const float rough = std::min(std::sqrt(s.alpha), 1.0f);
+    environment = (1.0f - rough) * sky.Radiance(r, false) + rough * sky.AmbientOverPi(hit.normal);
+  }
+  specular += fresnel_view.cwiseProduct(environment);
+  if (specular_out != nullptr) *specular_out = specular;
+  return diffuse + specular;
+}
+
+void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
+                                const FrameContext& frame, int x0, int y0, int x1, int y1,
+                                RenderedFrame* out, cv::Mat* specular_image) const {
+  const RenderRequest& req = *frame.request;
+  const int w = x1 - x0, n = w * (y1 - y0);
+  const int spp = options.samples_per_pixel;
+  const uint64_t seed = options.seed;
+  std::vector<RTCRayHit> primary(n), mirror;
+  std::vector<RTCRay> shadow;
+  std::vector<SurfaceHit> hits(n), mirror_hits;
+  std::vector<int> shadow_owner, mirror_owner, mirror_shadow_owner;
+  std::vector<Rgb> accum(n, Rgb::Zero()), spec_accum(n, Rgb::Zero());
+  const float sun_cone = frame.sky.sun_radius_rad;
+
+  // A jittered direction towards the solar disc (soft shadows), per pixel.
+  const auto sun_sample = [&](int pixel_index, int sample, int bounce) {
+    const double u1 = slam::HashUniform(seed, req.frame_index * 7919 + bounce, pixel_index, sample);
+    const double u2 = slam::HashUniform(seed ^ 0x5bd1e995, req.frame_index, pixel_index, sample);
+    const float r = sun_cone * static_cast<float>(std::sqrt(u1));
+    const float phi = static_cast<float>(2.0 * M_PI * u2);
+    const Vector3f t1 = AnyPerpendicular(frame.sky.sun_dir);
+    const Vector3f t2 = frame.sky.sun_dir.cross(t1);
+    return (frame.sky.sun_dir + r * (std::cos(phi) * t1 + std::sin(phi) * t2)).normalized();
+  };
+
+  for (int s = 0; s < spp; ++s) {
+    const Eigen::Matrix3f& rot = frame.world_from_cam_rotation[s];
+    const Vector3f& centre = frame.camera_centre[s];
+    // Primary rays through the shared camera model.
+    for (int i = 0; i < n; ++i) {
+      const int x = x0 + i % w, y = y0 + i / w;
+      Vector3f d_cam;
+      if (spp == 1) {
+        d_cam = frame.ray_grid[static_cast<size_t>(y) * req.camera.width + x];
+      } else {
+        const double jx = slam::HashUniform(seed, req.frame_index, y * req.camera.width + x, 2 * s);
+        const double jy = slam::HashUniform(seed, req.frame_index, y * req.camera.width + x, 2 * s + 1);
+        const Eigen::Vector2d pixel(x + frame.pixel_offset[s].x() + (jx - 0.5) / spp,
+                                    y + frame.pixel_offset[s].y() + (jy - 0.5) / spp);
+        d_cam = req.camera.CamFromImg(pixel).cast<float>();
+      }
+      InitRay(&primary[i], centre, (rot * d_cam).normalized(), 0.0f, kInf);
+    }
+    Intersect(&primary, true);
+
+    // Resolve hits; queue shadow rays and mirror rays.
+    shadow.clear();
+    shadow_owner.clear();
+    mirror.clear();
+    mirror_owner.clear();
+    for (int i = 0; i < n; ++i) {
+      hits[i] = Resolve(scene, primary[i], frame.pixel_angle, options.texture_lod_bias);
+      const SurfaceHit& h = hits[i];
+      if (!h.valid) continue;
+      const float eps = 1e-4f * std::max(1.0f, h.distance);
+      const Vector3f origin = h.position + eps * h.geometric_normal;
+      if (options.shadows && h.normal.dot(frame.sky.sun_dir) > 0.0f) {
+        RTCRayHit tmp;
+        InitRay(&tmp, origin, sun_sample(i + x0 * 131 + y0 * 7331, s, 0), 0.0f, kInf);
+        shadow.push_back(tmp.ray);
+        shadow_owner.push_back(i);
+      }
+      if (options.specular_bounces > 0 &&
+          std::sqrt(h.surface.alpha) < options.mirror_roughness) {
+        const Vector3f r = (2.0f * h.normal.dot(h.view) * h.normal - h.view).normalized();
+        RTCRayHit tmp;
+        InitRay(&tmp, origin, r, 0.0f, kInf);
+        mirror.push_back(tmp);
+        mirror_owner.push_back(i);
+      }
+    }
+    Occluded(&shadow);
+    std::vector<float> visibility(n, options.shadows ? 0.0f : 1.0f);
+    for (size_t k = 0; k < shadow.size(); ++k) {
+      visibility[shadow_owner[k]] = shadow[k].tfar < 0.0f ? 0.0f : 1.0f;  // -inf marks occluded
+    }
+
+    // One specular bounce: shade what the mirror rays see (with its own
+    // shadow rays), then use it as the reflected radiance.
+    std::vector<Rgb> reflected(n, Rgb::Zero());
+    std::vector<bool> traced(n, false);
+    if (!mirror.empty()) {
+      Intersect(&mirror, false);
+      mirror_hits.resize(mirror.size());
+      std::vector<RTCRay> mirror_shadow;
+      mirror_shadow_owner.clear();
+      for (size_t k = 0; k < mirror.size(); ++k) {
+        const SurfaceHit& owner = hits[mirror_owner[k]];
+        // Footprint grows with total path length; approximate with the sum.
+        mirror_hits[k] = Resolve(scene, mirror[k], frame.pixel_angle * (1.0f + owner.distance / std::max(mirror[k].ray.tfar, 1e-3f)), options.texture_lod_bias);
+        const SurfaceHit& h = mirror_hits[k];
+        if (h.valid && options.shadows && h.normal.dot(frame.sky.sun_dir) > 0.0f) {
+          RTCRayHit tmp;
+          InitRay(&tmp, h.position + 1e-4f * std::max(1.0f, h.distance) * h.geometric_normal,
+                  frame.sky.sun_dir, 0.0f, kInf);
+          mirror_shadow.push_back(tmp.ray);
+          mirror_shadow_owner.push_back(static_cast<int>(k));
+        }
+      }
+      Occluded(&mirror_shadow);
+      std::vector<float> mirror_vis(mirror.size(), options.shadows ? 0.0f : 1.0f);
+      for (size_t k = 0; k < mirror_shadow.size(); ++k) {
+        mirror_vis[mirror_shadow_owner[k]] = mirror_shadow[k].tfar < 0.0f ? 0.0f : 1.0f;
+      }
+      for (size_t k = 0; k < mirror.size(); ++k) {
+        const int owner = mirror_owner[k];
+        const SurfaceHit& h = mirror_hits[k];
+        const Vector3f dir(mirror[k].ray.dir_x, mirror[k].ray.dir_y, mirror[k].ray.dir_z);
+        reflected[owner] = h.valid ? Light(frame.sky, h, mirror_vis[k], Rgb::Zero(), false, nullptr)
+                                   : frame.sky.Radiance(dir.normalized(), false);
+        traced[owner] = true;
+      }
+    }
+
+    for (int i = 0; i < n; ++i) {
+      const SurfaceHit& h = hits[i];
+      if (!h.valid) {
+        const Vector3f dir(primary[i].ray.dir_x, primary[i].ray.dir_y, primary[i].ray.dir_z);
+        accum[i] += frame.sky.Radiance(dir, true);
+        continue;
+      }
+      Rgb spec;
+      accum[i] += Light(frame.sky, h, visibility[i], reflected[i], traced[i], &spec);
+      spec_accum[i] += spec;
+    }
+
+    // Ground truth from the first (centre, mid-exposure) sample.
+    if (s != 0) continue;
+    for (int i = 0; i < n; ++i) {
+      const int x = x0 + i % w, y = y0 + i / w;
+      const SurfaceHit& h = hits[i];
+      if (!h.valid) continue;
+      const Mesh& mesh = scene.meshes[h.geom];
+      const Vector3f dir(primary[i].ray.dir_x, primary[i].ray.dir_y, primary[i].ray.dir_z);
+      const Vector3f optical_axis = rot.col(2);
+      out->depth.at<float>(y, x) = h.distance * dir.dot(optical_axis);
+      out->instance.at<uint16_t>(y, x) = static_cast<uint16_t>(std::min<uint32_t>(mesh.instance_id, 65535));
+      out->object_class.at<uint8_t>(y, x) = static_cast<uint8_t>(mesh.object_class);
+      out->normal.at<cv::Vec3f>(y, x) = cv::Vec3f(h.normal.x(), h.normal.y(), h.normal.z());
+    }
+  }
+  const float inv = 1.0f / spp;
+  for (int i = 0; i < n; ++i) {
+    const int x = x0 + i % w, y = y0 + i / w;
+    const Rgb c = accum[i] * inv + frame.veil;
+    out->radiance.at<cv::Vec3f>(y, x) = cv::Vec3f(c.x(), c.y(), c.z());
+    const Rgb sp = spec_accum[i] * inv;
+    specular_image->at<float>(y, x) = (sp.x() + sp.y() + sp.z()) / 3.0f;
+  }
+}
+
+RenderedFrame Renderer::Render(const RenderRequest& req) const {
+  const slam::Camera& cam = req.camera;
+  PTISIM_CHECK(cam.Check()) << "invalid camera";
+  const int spp = options_.samples_per_pixel;
+  FrameContext frame{&req, SkyModel(req.sun_sky), {}, {}, {}, {}, 0.0f, Vector3f::Zero()};
+  frame.pixel_angle = static_cast<float>(1.0 / std::max(cam.fx, cam.fy));
+
+  // Sample times spread over the exposure; stratified pixel offsets (AA).
+  for (int s = 0; s < spp; ++s) {
+    slam::Rigid3d pose = req.world_from_cam;
+    if (req.world_from_cam_shutter_close && spp > 1) {
+      const slam::Rigid3d open = slam::Interpolate(*req.world_from_cam_shutter_close, req.world_from_cam, 2.0);
+      pose = slam::Interpolate(open, *req.world_from_cam_shutter_close, (s + 0.5) / spp);
+    }
+    frame.world_from_cam_rotation.push_back(pose.RotationMatrix().cast<float>());
+    frame.camera_centre.push_back(pose.translation.cast<float>());
+    const int side = static_cast<int>(std::ceil(std::sqrt(spp)));
+    frame.pixel_offset.emplace_back(spp == 1 ? 0.0f : ((s % side) + 0.5f) / side - 0.5f,
+                                    spp == 1 ? 0.0f : ((s / side) + 0.5f) / side - 0.5f);
+  }
+  if (spp == 1) {
+    frame.ray_grid.resize(static_cast<size_t>(cam.width) * cam.height);
+    for (int y = 0; y < cam.height; ++y) {
+      for (int x = 0; x < cam.width; ++x) {
+        frame.ray_grid[static_cast<size_t>(y) * cam.width + x] =
+            cam.CamFromImg(Eigen::Vector2d(x, y)).cast<float>();
+      }
+    }
+  }
+  // Veiling glare: light scattered inside the lens when the sun is near the view.
+  {
+    const Vector3f axis = frame.world_from_cam_rotation[0].col(2);
+    const float cos_angle = axis.dot(frame.sky.sun_dir);
+    const float half_fov = std::atan(0.5f * cam.width / static_cast<float>(cam.fx));
+    const float start = std::cos(std::min(half_fov + 0.45f, 3.0f));
+    const float t = std::clamp((cos_angle - start) / (1.0f - start), 0.0f, 1.0f);
+    frame.veil = frame.sky.sun_irradiance * (req.sun_sky.veiling_glare * t * t);
+  }
+
+  RenderedFrame out;
+  out.t_ns = req.t_ns;
+  out.world_from_cam = req.world_from_cam;
+  out.radiance.create(cam.height, cam.width, CV_32FC3);
+  out.depth.create(cam.height, cam.width, CV_32FC1);
+  out.depth.setTo(kInf);
+  out.instance = cv::Mat::zeros(cam.height, cam.width, CV_16UC1);
+  out.object_class = cv::Mat::zeros(cam.height, cam.width, CV_8UC1);
+  out.normal = cv::Mat::zeros(cam.height, cam.width, CV_32FC3);
+  cv::Mat specular(cam.height, cam.width, CV_32FC1);
+
+  const int ts = options_.tile_size;
+  const int tiles_x = (cam.width + ts - 1) / ts, tiles_y = (cam.height + ts - 1) / ts;
+  const auto run_tile = [&](int tx, int ty) {
+    impl_->RenderTile(scene_, options_, frame, tx * ts, ty * ts, std::min(cam.width, (tx + 1) * ts),
+                      std::min(cam.height, (ty + 1) * ts), &out, &specular);
+  };
+  if (options_.num_threads == 1) {
+    for (int ty = 0; ty < tiles_y; ++ty) {
+      for (int tx = 0; tx < tiles_x; ++tx) run_tile(tx, ty);
+    }
+  } else {
+    const auto body = [&] {
+      tbb::parallel_for(tbb::blocked_range2d<int>(0, tiles_y, 1, 0, tiles_x, 1),
+                        [&](const tbb::blocked_range2d<int>& r) {
+                          for (int ty = r.rows().begin(); ty < r.rows().end(); ++ty) {
+                            for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx) run_tile(tx, ty);
+                          }
+                        });
+    };
+    if (options_.num_threads > 0) {
+      tbb::task_arena arena(options_.num_threads);
+      arena.execute(body);
+    } else {
+      body();
+    }
+  }
+
+  const double gain = req.exposure_gain > 0.0 ? req.exposure_gain : sensor_.MeteredGain(out.radiance);
+  sensor_.Apply(out.radiance, gain, options_.seed, req.frame_index, &out);
+  // Glints: a specular highlight brighter than the threshold that dominates.
+  out.glint = cv::Mat::zeros(cam.height, cam.width, CV_8UC1);
+  for (int y = 0; y < cam.height; ++y) {
+    const float* sp = specular.ptr<float>(y);
+    const cv::Vec3f* rad = out.radiance.ptr<cv::Vec3f>(y);
+    uint8_t* g = out.glint.ptr<uint8_t>(y);
+    for (int x = 0; x < cam.width; ++x) {
+      const float total = (rad[x][0] + rad[x][1] + rad[x][2]) / 3.0f;
+      if (sp[x] * gain > options_.glint_threshold && sp[x] > 0.5f * total) g[x] = 255;
+    }
+  }
+  return out;
+}
+
+std::optional<double> Renderer::CastRay(const Eigen::Vector3d& origin,
+                                        const Eigen::Vector3d& direction) const {
+  std::vector<RTCRayHit> ray(1);
+  InitRay(&ray[0], origin.cast<float>(), direction.normalized().cast<float>(), 0.0f, kInf);
+  impl_->Intersect(&ray, false);
+  if (ray[0].hit.geomID == kNoHit) return std::nullopt;
+  return static_cast<double>(ray[0].ray.tfar);
+}
+
+double Renderer::DistanceToGeometry(const Eigen::Vector3d& point, double max_distance_m) const {
+  return impl_->bvh.DistanceToGeometry(point.cast<float>(), static_cast<float>(max_distance_m));
+}
+
+}  // namespace ptisim::sim

@@ -1,0 +1,240 @@
+#include "slam/core/yaml_reader.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace ptisim::slam {
+namespace {
+
+std::string Join(const std::vector<std::string>& items) {
+  std::string s;
+  for (size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + items[i];
+  return s;
+}
+
+std::string FormatNumber(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// Sets document[key] = value, creating maps along a dotted path.
+void ApplyOverride(YAML::Node root, const YamlOverride& o, const std::string& source) {
+  std::vector<std::string> parts;
+  std::stringstream ss(o.key);
+  for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::Exception& e) {
+    throw InputError(InputLocation{"--set", 0, 0, o.key},
+                     "cannot parse value '" + o.value + "': " + e.msg);
+  }
+  // yaml-cpp nodes are handles: walk with fresh handles, never reassign one.
+  std::vector<YAML::Node> chain{root};
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node next = chain.back()[parts[i]];
+    if (next.IsDefined() && !next.IsMap()) {
+      throw InputError(InputLocation{"--set", 0, 0, o.key},
+                       "'" + parts[i] + "' in " + source + " is not a mapping");
+    }
+    chain.push_back(next);
+  }
+  chain.back()[parts.back()] = value;
+}
+
+}  // namespace
+
+YamlOverride ParseOverride(const std::string& text) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
+    throw InputError(InputLocation{"--set", 0, 0, text},
+                     "expected key=value, e.g. --set plan.radius_m=3.5");
+  }
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+YamlMap::YamlMap(YAML::Node node, std::shared_ptr<const std::string> file, std::string path)
+    : node_(std::move(node)),
+      file_(std::move(file)),
+      path_(std::move(path)),
+      read_keys_(std::make_shared<std::set<std::string>>()) {}
+
+YamlMap YamlMap::Load(const std::string& path, const std::vector<YamlOverride>& overrides,
+                      const std::string& override_prefix) {
+  std::ifstream in(path);
+  if (!in) throw InputError(InputLocation{path, 0, 0, ""}, "cannot open file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return Parse(text.str(), path, overrides, override_prefix);
+}
+
+YamlMap YamlMap::Parse(const std::string& text, const std::string& name,
+                       const std::vector<YamlOverride>& overrides,
+                       const std::string& override_prefix) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(InputLocation{name, e.mark.line + 1, e.mark.column + 1, ""},
+                     "YAML syntax error: " + e.msg);
+  }
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) {
+    throw InputError(InputLocation{name, root.Mark().line + 1, 0, ""},
+                     "expected a mapping of fields at the top level");
+  }
+  for (const YamlOverride& o : overrides) {
+    if (o.key.rfind(override_prefix, 0) != 0) continue;
+    ApplyOverride(root, {o.key.substr(override_prefix.size()), o.value}, name);
+  }
+  return YamlMap(root, std::make_shared<const std::string>(name), "");
+}
+
+std::string YamlMap::FieldPath(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+InputLocation YamlMap::Where(const std::string& key) const {
+  YAML::Node at = node_;
+  if (!key.empty() && node_.IsMap() && node_[key].IsDefined()) at = node_[key];
+  const YAML::Mark mark = at.Mark();
+  const int line = mark.line >= 0 ? mark.line + 1 : 0;  // overrides have no mark
+  return InputLocation{*file_, line, 0, key.empty() ? path_ : FieldPath(key)};
+}
+
+void YamlMap::Fail(const std::string& key, const std::string& message) const {
+  throw InputError(Where(key), message);
+}
+
+bool YamlMap::Has(const std::string& key) const {
+  return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
+}
+
+YAML::Node YamlMap::Get(const std::string& key) const {
+  read_keys_->insert(key);
+  if (!Has(key)) Fail(key, "required field is missing");
+  return node_[key];
+}
+
+double YamlMap::Number(const std::string& key, double min, double max) const {
+  const YAML::Node n = Get(key);
+  double v = 0;
+  if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v)) {
+    Fail(key, "expected a number");
+  }
+  if (v < min || v > max) {
+    Fail(key, "value " + FormatNumber(v) + " is outside [" + FormatNumber(min) + ", " +
+                  FormatNumber(max) + "]");
+  }
+  return v;
+}
+
+double YamlMap::Number(const std::string& key, double fallback, double min, double max) const {
+  read_keys_->insert(key);
+  return Has(key) ? Number(key, min, max) : fallback;
+}
+
+int YamlMap::Int(const std::string& key, int fallback, int min, int max) const {
+  read_keys_->insert(key);
+  if (!Has(key)) return fallback;
+  const double v = Number(key, min, max);
+  if (v != std::floor(v)) Fail(key, "expected a whole number");
+  return static_cast<int>(v);
+}
+
+bool YamlMap::Bool(const std::string& key, bool fallback) const {
+  read_keys_->insert(key);
+  if (!Has(key)) return fallback;
+  bool v = false;
+  if (!YAML::convert<bool>::decode(Get(key), v)) Fail(key, "expected true or false");
+  return v;
+}
+
+std::string YamlMap::String(const std::string& key) const {
+  const YAML::Node n = Get(key);
+  if (!n.IsScalar()) Fail(key, "expected a text value");
+  return n.as<std::string>();
+}
+
+std::string YamlMap::String(const std::string& key, const std::string& fallback) const {
+  read_keys_->insert(key);
+  return Has(key) ? String(key) : fallback;
+}
+
+std::string YamlMap::Choice(const std::string& key, const std::string& fallback,
+                            const std::vector<std::string>& choices) const {
+  const std::string v = String(key, fallback);
+  for (const std::string& c : choices) {
+    if (v == c) return v;
+  }
+  Fail(key, "'" + v + "' is not one of: " + Join(choices));
+}
+
+std::vector<double> YamlMap::Numbers(const std::string& key) const {
+  const YAML::Node n = Get(key);
+  if (!n.IsSequence()) Fail(key, "expected a list of numbers, e.g. [1, 2, 3]");
+  std::vector<double> out;
+  for (const YAML::Node& item : n) {
+    double v = 0;
+    if (!item.IsScalar() || !YAML::convert<double>::decode(item, v) || !std::isfinite(v)) {
+      Fail(key, "expected a list of numbers, e.g. [1, 2, 3]");
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+Eigen::Vector3d YamlMap::Vector3(const std::string& key) const {
+  const std::vector<double> v = Numbers(key);
+  if (v.size() != 3) Fail(key, "expected three numbers [x, y, z]");
+  return {v[0], v[1], v[2]};
+}
+
+Eigen::Vector3d YamlMap::Vector3(const std::string& key, const Eigen::Vector3d& fallback) const {
+  read_keys_->insert(key);
+  return Has(key) ? Vector3(key) : fallback;
+}
+
+YamlMap YamlMap::Map(const std::string& key) const {
+  const YAML::Node n = Get(key);
+  if (!n.IsMap()) Fail(key, "expected a mapping of fields");
+  return YamlMap(n, file_, FieldPath(key));
+}
+
+YamlMap YamlMap::MapOrEmpty(const std::string& key) const {
+  read_keys_->insert(key);
+  if (Has(key)) return Map(key);
+  return YamlMap(YAML::Node(YAML::NodeType::Map), file_, FieldPath(key));
+}
+
+std::vector<YamlMap> YamlMap::MapList(const std::string& key) const {
+  read_keys_->insert(key);
+  std::vector<YamlMap> out;
+  if (!Has(key)) return out;
+  const YAML::Node n = Get(key);
+  if (!n.IsSequence()) Fail(key, "expected a list of mappings");
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string path = FieldPath(key) + "[" + std::to_string(i) + "]";
+    if (!n[i].IsMap()) {
+      throw InputError(InputLocation{*file_, n[i].Mark().line + 1, 0, path},
+                       "expected a mapping of fields");
+    }
+    out.push_back(YamlMap(n[i], file_, path));
+  }
+  return out;
+}
+
+void YamlMap::Finish() const {
+  if (!node_.IsMap()) return;
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.as<std::string>();
+    if (read_keys_->count(key) == 0) {
+      std::vector<std::string> known(read_keys_->begin(), read_keys_->end());
+      Fail(key, "unknown field (known here: " + Join(known) + ")");
+    }
+  }
+}
+
+}  // namespace ptisim::slam

@@ -1,0 +1,82 @@
+#pragma once
+// Strict, located reading of YAML configuration (scenes, plans, lighting,
+// SLAM settings). Every value is read through a YamlMap that knows its file
+// and dotted path, so a bad value throws InputError naming file, line and
+// field; Finish() rejects fields nobody read (typos).
+
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <yaml-cpp/yaml.h>
+
+#include "slam/core/error.h"
+
+namespace ptisim::slam {
+
+// A `--set key=value` override: dotted path into the document and a YAML
+// scalar or flow value ("3.5", "[1, 2, 3]", "true").
+struct YamlOverride {
+  std::string key;
+  std::string value;
+};
+
+// Parses "a.b.c=value"; throws InputError naming the option when malformed.
+YamlOverride ParseOverride(const std::string& text);
+
+class YamlMap {
+ public:
+  // Loads `path`, applies overrides whose key starts with `override_prefix`
+  // (the prefix is stripped: "plan." for a flight plan), and returns the root
+  // mapping. Throws InputError on a missing file or a syntax error.
+  static YamlMap Load(const std::string& path, const std::vector<YamlOverride>& overrides = {},
+                      const std::string& override_prefix = "");
+  // Parses text (for tests and built-in defaults); `name` stands for the file.
+  static YamlMap Parse(const std::string& text, const std::string& name,
+                       const std::vector<YamlOverride>& overrides = {},
+                       const std::string& override_prefix = "");
+
+  bool Has(const std::string& key) const;
+  // Typed fields: the one-argument forms are required, the others optional.
+  // Numbers outside [min, max] are rejected with the allowed range named.
+  double Number(const std::string& key, double min = -1e300, double max = 1e300) const;
+  double Number(const std::string& key, double fallback, double min, double max) const;
+  int Int(const std::string& key, int fallback, int min, int max) const;
+  bool Bool(const std::string& key, bool fallback) const;
+  std::string String(const std::string& key) const;
+  std::string String(const std::string& key, const std::string& fallback) const;
+  // One of `choices`; the error lists them.
+  std::string Choice(const std::string& key, const std::string& fallback,
+                     const std::vector<std::string>& choices) const;
+  Eigen::Vector3d Vector3(const std::string& key) const;
+  Eigen::Vector3d Vector3(const std::string& key, const Eigen::Vector3d& fallback) const;
+  std::vector<double> Numbers(const std::string& key) const;
+  // A nested mapping (required / empty when absent).
+  YamlMap Map(const std::string& key) const;
+  YamlMap MapOrEmpty(const std::string& key) const;
+  // A sequence of mappings (empty when absent).
+  std::vector<YamlMap> MapList(const std::string& key) const;
+
+  // Throws InputError for the first field that was never read.
+  void Finish() const;
+  // Error at this map's location or at `key`'s.
+  [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
+
+  const std::string& file() const { return *file_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  YamlMap(YAML::Node node, std::shared_ptr<const std::string> file, std::string path);
+  YAML::Node Get(const std::string& key) const;  // marks the key as read
+  InputLocation Where(const std::string& key) const;
+  std::string FieldPath(const std::string& key) const;
+
+  YAML::Node node_;
+  std::shared_ptr<const std::string> file_;
+  std::string path_;  // dotted path of this map, "" for the root
+  std::shared_ptr<std::set<std::string>> read_keys_;
+};
+
+}  // namespace ptisim::slam

@@ -1,0 +1,97 @@
+// ptisim views: the default views of a scene (side light, backlight with
+// glare, a specular flash on the insulators) with all layers, plus a contact
+// sheet. The demo's main job until flight plans exist.
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include <opencv2/imgproc.hpp>
+
+#include "sim/render/renderer.h"
+#include "slam/core/image_io.h"
+#include "slam/core/output_dir.h"
+#include "slam/core/transform.h"
+#include "tools/ptisim/common.h"
+
+namespace ptisim::tools {
+namespace {
+
+// A camera on an orbit about the tower and a sun placed relative to where
+// the camera looks.
+struct ViewSpec {
+  const char* name;
+  double orbit_deg;           // camera position angle about the tower, from east, CCW
+  double sun_offset_deg;      // sun azimuth minus the camera's compass heading
+  double sun_elevation_deg;
+};
+
+constexpr ViewSpec kViews[] = {
+    {"side_light", 250.0, 80.0, 40.0},
+    {"backlight", 20.0, 8.0, 16.0},
+    {"flash", 135.0, 185.0, 22.0},
+};
+
+struct ViewsOptions {
+  SceneOptions scene;
+  RenderCliOptions render;
+  double radius_m = 3.0, height_m = 1.7, target_height_m = 1.35;
+  std::string out;
+  bool force = false;
+};
+
+void Run(const ViewsOptions& o) {
+  const slam::Camera camera = o.render.MakeCamera();
+  slam::StagedOutputDir out(o.out, o.force);
+  const sim::Scene scene = LoadScene(o.scene);
+  const sim::Renderer renderer(scene, MakeRendererOptions(o.render, o.scene.seed));
+  std::vector<cv::Mat> thumbs;
+  uint64_t index = 0;
+  for (const ViewSpec& v : kViews) {
+    const double a = v.orbit_deg * M_PI / 180.0;
+    const Eigen::Vector3d eye(o.radius_m * std::cos(a), o.radius_m * std::sin(a), o.height_m);
+    const Eigen::Vector3d target(0.0, 0.0, o.target_height_m);
+    const Eigen::Vector3d look = target - eye;
+    const double heading_deg = std::atan2(look.x(), look.y()) * 180.0 / M_PI;
+    sim::RenderRequest request;
+    request.camera = camera;
+    request.world_from_cam = slam::LookAt(eye, target);
+    request.sun_sky.sun_direction =
+        sim::SunDirectionFromAzEl(heading_deg + v.sun_offset_deg, v.sun_elevation_deg);
+    request.frame_index = index++;
+    const sim::RenderedFrame frame = renderer.Render(request);
+    WriteFrameLayers(frame, out.staging(), std::string(v.name) + "_");
+    const double n = static_cast<double>(camera.width) * camera.height;
+    std::printf("%-11s saturated %5.2f %%  glint %5.2f %%  gain %.3f\n", v.name,
+                100.0 * cv::countNonZero(frame.saturated) / n, 100.0 * cv::countNonZero(frame.glint) / n,
+                frame.exposure_gain);
+    cv::Mat thumb;
+    cv::resize(frame.rgb, thumb, cv::Size(320, 320 * camera.height / camera.width), 0, 0, cv::INTER_AREA);
+    thumbs.push_back(thumb);
+  }
+  cv::Mat sheet;
+  cv::hconcat(thumbs, sheet);
+  slam::WriteImage(out.Path("contact_sheet.png"), sheet);
+  WriteCameraYaml(camera, 20.0, out.Path("camera.yaml"));
+  out.Commit();
+  std::printf("wrote %s\n", o.out.c_str());
+}
+
+}  // namespace
+
+void AddViewsCommand(CLI::App* app) {
+  auto options = std::make_shared<ViewsOptions>();
+  CLI::App* cmd = app->add_subcommand(
+      "views", "Render the default views (side light, backlight, specular flash) of a scene");
+  options->scene.AddTo(cmd);
+  options->render.AddTo(cmd);
+  cmd->add_option("--radius", options->radius_m, "orbit radius, metres")->capture_default_str();
+  cmd->add_option("--height", options->height_m, "camera height, metres")->capture_default_str();
+  cmd->add_option("--target-height", options->target_height_m, "look-at height, metres")
+      ->capture_default_str();
+  cmd->add_option("--out", options->out, "output folder")->required();
+  cmd->add_flag("--force", options->force, "replace an existing output folder");
+  cmd->callback([options] { Run(*options); });
+}
+
+}  // namespace ptisim::tools

@@ -1,0 +1,172 @@
+#include "tools/ptisim/common.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "sim/scene/scene_builder.h"
+#include "sim/scene/scene_spec.h"
+#include "slam/core/error.h"
+#include "slam/core/image_io.h"
+
+#ifndef PTISIM_SOURCE_DIR
+#define PTISIM_SOURCE_DIR "."
+#endif
+
+namespace fs = std::filesystem;
+
+namespace ptisim::tools {
+
+std::string ResolveDataPath(const std::string& path) {
+  if (fs::exists(path) || fs::path(path).is_absolute()) return path;
+  const fs::path built_in = fs::path(PTISIM_SOURCE_DIR) / path;
+  return fs::exists(built_in) ? built_in.string() : path;
+}
+
+std::string DefaultScenePath() { return ResolveDataPath("scenes/miniature_t_tower.yaml"); }
+
+void ParseSize(const std::string& text, const std::string& option, int* width, int* height) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
+      w < 16 || h < 16 || w > 16384 || h > 16384) {
+    throw slam::InputError(slam::InputLocation{option, 0, 0, ""},
+                           "expected WIDTHxHEIGHT between 16 and 16384, e.g. 640x480, got '" + text + "'");
+  }
+  *width = w;
+  *height = h;
+}
+
+std::vector<double> ParseNumbers(const std::string& text, const std::string& option, size_t n) {
+  std::string s = text;
+  for (char& c : s) {
+    if (c == ',') c = ' ';
+  }
+  std::istringstream in(s);
+  std::vector<double> values;
+  double v = 0;
+  while (in >> v) values.push_back(v);
+  if (!in.eof() || values.size() != n) {
+    throw slam::InputError(slam::InputLocation{option, 0, 0, ""},
+                           "expected " + std::to_string(n) + " numbers, got '" + text + "'");
+  }
+  return values;
+}
+
+std::vector<slam::YamlOverride> ParseOverrides(const std::vector<std::string>& sets) {
+  std::vector<slam::YamlOverride> out;
+  for (const std::string& s : sets) out.push_back(slam::ParseOverride(s));
+  return out;
+}
+
+void SceneOptions::AddTo(CLI::App* app) {
+  scene = DefaultScenePath();
+  app->add_option("--scene", scene, "scene YAML file (built-in: scenes/*.yaml)")
+      ->capture_default_str();
+  app->add_option("--seed", seed, "the run's seed: textures, clutter, noise")->capture_default_str();
+  app->add_option("--set", sets,
+                  "override a YAML field, e.g. --set scene.tower.body_height_m=2.5 (repeatable)");
+}
+
+sim::Scene LoadScene(const SceneOptions& options) {
+  const sim::SceneSpec spec =
+      sim::LoadSceneSpec(ResolveDataPath(options.scene), ParseOverrides(options.sets));
+  sim::Scene scene = sim::BuildScene(spec, options.seed);
+  std::fprintf(stderr, "scene %s: %zu meshes, %zu triangles, %zu components, %zu textures\n",
+               scene.name.c_str(), scene.meshes.size(), scene.TriangleCount(),
+               scene.components.size(), scene.textures.size());
+  return scene;
+}
+
+void RenderCliOptions::AddTo(CLI::App* app) {
+  app->add_option("--size", size, "image size WxH")->capture_default_str();
+  app->add_option("--hfov", hfov_deg, "horizontal field of view, degrees")
+      ->check(CLI::Range(5.0, 170.0))
+      ->capture_default_str();
+  app->add_option("--spp", samples_per_pixel, "samples per pixel (anti-aliasing)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  app->add_flag("--no-shadows", no_shadows, "skip sun shadow rays");
+  app->add_option("--bounces", specular_bounces, "specular bounces (0 or 1)")
+      ->check(CLI::Range(0, 1))
+      ->capture_default_str();
+  app->add_option("--sun", sun, "sun azimuth and elevation, degrees: \"AZ EL\"")->capture_default_str();
+}
+
+slam::Camera RenderCliOptions::MakeCamera() const {
+  int w = 0, h = 0;
+  ParseSize(size, "--size", &w, &h);
+  return slam::Camera::FromFov(w, h, hfov_deg);
+}
+
+sim::Renderer::Options MakeRendererOptions(const RenderCliOptions& cli, uint64_t seed) {
+  sim::Renderer::Options o;
+  o.samples_per_pixel = cli.samples_per_pixel;
+  o.shadows = !cli.no_shadows;
+  o.specular_bounces = cli.specular_bounces;
+  o.seed = seed;
+  return o;
+}
+
+sim::SunSky MakeSunSky(const RenderCliOptions& cli) {
+  const std::vector<double> az_el = ParseNumbers(cli.sun, "--sun", 2);
+  if (az_el[1] < -10.0 || az_el[1] > 90.0) {
+    throw slam::InputError(slam::InputLocation{"--sun", 0, 0, ""}, "elevation must be in [-10, 90] degrees");
+  }
+  sim::SunSky sky;
+  sky.sun_direction = sim::SunDirectionFromAzEl(az_el[0], az_el[1]);
+  return sky;
+}
+
+namespace {
+
+// A fixed colour per class for the overlay (RGB).
+cv::Vec3b ClassColour(uint8_t c) {
+  static const cv::Vec3b kColours[] = {{70, 130, 220}, {255, 60, 40},  {230, 200, 40},
+                                       {160, 60, 220}, {40, 220, 120}, {120, 120, 120},
+                                       {90, 70, 50}};
+  return c < 7 ? kColours[c] : cv::Vec3b(255, 255, 255);
+}
+
+}  // namespace
+
+void WriteFrameLayers(const sim::RenderedFrame& f, const std::string& dir, const std::string& stem) {
+  const auto p = [&](const std::string& name) { return (fs::path(dir) / (stem + name)).string(); };
+  slam::WriteImage(p("rgb.png"), f.rgb);
+  slam::WriteImage(p("gray.png"), f.gray);
+  slam::WriteImage(p("depth.exr"), f.depth);
+  slam::WriteDepthPng16(p("depth.png"), f.depth);
+  slam::WriteImage(p("instance.png"), f.instance);
+  slam::WriteImage(p("class.png"), f.object_class);
+  slam::WriteImage(p("saturated.png"), f.saturated);
+  slam::WriteImage(p("glint.png"), f.glint);
+  cv::Mat overlay = f.rgb.clone();
+  for (int y = 0; y < overlay.rows; ++y) {
+    for (int x = 0; x < overlay.cols; ++x) {
+      const uint8_t c = f.object_class.at<uint8_t>(y, x);
+      if (c == 0 || c == 5 || c == 6) continue;  // sky, ground, background stay as imaged
+      overlay.at<cv::Vec3b>(y, x) = 0.4 * overlay.at<cv::Vec3b>(y, x) + 0.6 * ClassColour(c);
+    }
+  }
+  slam::WriteImage(p("class_overlay.png"), overlay);
+}
+
+void WriteCameraYaml(const slam::Camera& c, double fps, const std::string& path) {
+  std::ofstream out(path);
+  out << std::setprecision(12);
+  out << "%YAML:1.0\n"
+      << "# Written by ptisim: pinhole + OpenCV radial-tangential distortion.\n"
+      << "Camera.type: \"PinHole\"\n"
+      << "Camera.fx: " << c.fx << "\nCamera.fy: " << c.fy << "\nCamera.cx: " << c.cx
+      << "\nCamera.cy: " << c.cy << "\nCamera.k1: " << c.k1 << "\nCamera.k2: " << c.k2
+      << "\nCamera.p1: " << c.p1 << "\nCamera.p2: " << c.p2 << "\nCamera.k3: " << c.k3
+      << "\nCamera.width: " << c.width << "\nCamera.height: " << c.height << "\nCamera.fps: " << fps
+      << "\nCamera.RGB: 1\n";
+  if (!out) throw slam::InputError(slam::InputLocation{path, 0, 0, ""}, "cannot write file");
+}
+
+}  // namespace ptisim::tools
