@@ -1,2 +1,5 @@
+ptisim_add_library(ptisim_testing
+  SRCS testing/synthetic_scenes.cc
+  PUBLIC_LINK sim_scene)
 add_subdirectory(slam)
 add_subdirectory(sim)

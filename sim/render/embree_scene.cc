@@ -25,8 +25,8 @@ bool PointQueryCallback(RTCPointQueryFunctionArguments* args) {
   const Mesh& mesh = data->scene->meshes[args->geomID];
   const Eigen::Vector3i& tri = mesh.triangles[args->primID];
   const Eigen::Vector3f p(args->query->x, args->query->y, args->query->z);
-  const Eigen::Vector3f q =
-      ClosestPointOnTriangle(p, mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]]);
+  const Eigen::Vector3f q = ClosestPointOnTriangle(
+      p, mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]]);
   const float d = (q - p).norm();
   if (d < data->best) {
     data->best = d;
@@ -39,7 +39,8 @@ bool PointQueryCallback(RTCPointQueryFunctionArguments* args) {
 }  // namespace
 
 Eigen::Vector3f ClosestPointOnTriangle(const Eigen::Vector3f& p, const Eigen::Vector3f& a,
-                                       const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
+                                       const Eigen::Vector3f& b,
+                                       const Eigen::Vector3f& c) {
   // Voronoi regions of the vertices, edges and face, in barycentric terms.
   const Eigen::Vector3f ab = b - a, ac = c - a, ap = p - a;
   const float d1 = ab.dot(ap), d2 = ac.dot(ap);
@@ -74,23 +75,26 @@ EmbreeScene::EmbreeScene(const Scene& scene) : source_(scene) {
     RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
     // Embree reads 16 bytes per float3 vertex: the shared buffer it allocates
     // is padded for that.
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
+    auto* vertices = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                3 * sizeof(float), mesh.positions.size()));
     for (size_t i = 0; i < mesh.positions.size(); ++i) {
       vertices[3 * i + 0] = mesh.positions[i].x();
       vertices[3 * i + 1] = mesh.positions[i].y();
       vertices[3 * i + 2] = mesh.positions[i].z();
     }
-    auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
+    auto* indices = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                3 * sizeof(unsigned), mesh.triangles.size()));
     std::vector<float>& uv_scale = uv_per_m_[id];
     uv_scale.resize(mesh.triangles.size(), 0.0f);
     for (size_t t = 0; t < mesh.triangles.size(); ++t) {
       const Eigen::Vector3i& tri = mesh.triangles[t];
       for (int k = 0; k < 3; ++k) indices[3 * t + k] = static_cast<unsigned>(tri[k]);
-      const float area = 0.5f * (mesh.positions[tri[1]] - mesh.positions[tri[0]])
-                                    .cross(mesh.positions[tri[2]] - mesh.positions[tri[0]])
-                                    .norm();
+      const float area =
+          0.5f * (mesh.positions[tri[1]] - mesh.positions[tri[0]])
+                     .cross(mesh.positions[tri[2]] - mesh.positions[tri[0]])
+                     .norm();
       if (!mesh.uvs.empty() && area > 0) {
         const Eigen::Vector2f e1 = mesh.uvs[tri[1]] - mesh.uvs[tri[0]];
         const Eigen::Vector2f e2 = mesh.uvs[tri[2]] - mesh.uvs[tri[0]];
@@ -110,7 +114,8 @@ EmbreeScene::~EmbreeScene() {
   if (device_) rtcReleaseDevice(device_);
 }
 
-float EmbreeScene::DistanceToGeometry(const Eigen::Vector3f& p, float max_distance) const {
+float EmbreeScene::DistanceToGeometry(const Eigen::Vector3f& p,
+                                      float max_distance) const {
   RTCPointQuery query;
   query.x = p.x();
   query.y = p.y();

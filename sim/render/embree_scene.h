@@ -33,6 +33,7 @@ class EmbreeScene {
 
 // Closest point to p on triangle (a, b, c).
 Eigen::Vector3f ClosestPointOnTriangle(const Eigen::Vector3f& p, const Eigen::Vector3f& a,
-                                       const Eigen::Vector3f& b, const Eigen::Vector3f& c);
+                                       const Eigen::Vector3f& b,
+                                       const Eigen::Vector3f& c);
 
 }  // namespace ptisim::sim

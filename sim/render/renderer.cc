@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include <tbb/blocked_range2d.h>
@@ -38,14 +40,34 @@ struct FrameContext {
   const RenderRequest* request;
   SkyModel sky;
   std::vector<Eigen::Matrix3f> world_from_cam_rotation;  // per sample
-  std::vector<Vector3f> camera_centre;                    // per sample
-  std::vector<Eigen::Vector2f> pixel_offset;              // per sample, pixels
-  std::vector<Vector3f> ray_grid;  // normalised-plane (x, y, 1) per pixel centre
-  float pixel_angle;               // radians per pixel at the centre
-  Vector3f veil;                   // uniform lens veil radiance
+  std::vector<Vector3f> camera_centre;                   // per sample
+  std::vector<Eigen::Vector2f> pixel_offset;             // per sample, pixels
+  std::shared_ptr<const std::vector<Vector3f>>
+      ray_grid;             // normalised-plane (x, y, 1) per pixel centre
+  float pixel_angle;        // radians per pixel at the centre
+  Vector3f sun_t1, sun_t2;  // tangents of the solar disc
+  Vector3f veil;            // uniform lens veil radiance
 };
 
-void InitRay(RTCRayHit* rh, const Vector3f& org, const Vector3f& dir, float tnear, float tfar) {
+// Fixed, evenly spread points in the unit disc (a sunflower spiral), for
+// soft-shadow directions without per-ray trigonometry.
+constexpr int kDiscSamples = 64;
+const std::vector<Eigen::Vector2f>& DiscSamples() {
+  static const std::vector<Eigen::Vector2f> samples = [] {
+    std::vector<Eigen::Vector2f> s;
+    const double golden = M_PI * (3.0 - std::sqrt(5.0));
+    for (int i = 0; i < kDiscSamples; ++i) {
+      const double r = std::sqrt((i + 0.5) / kDiscSamples), phi = i * golden;
+      s.emplace_back(static_cast<float>(r * std::cos(phi)),
+                     static_cast<float>(r * std::sin(phi)));
+    }
+    return s;
+  }();
+  return samples;
+}
+
+void InitRay(RTCRayHit* rh, const Vector3f& org, const Vector3f& dir, float tnear,
+             float tfar) {
   RTCRay& r = rh->ray;
   r.org_x = org.x();
   r.org_y = org.y();
@@ -64,25 +86,48 @@ void InitRay(RTCRayHit* rh, const Vector3f& org, const Vector3f& dir, float tnea
   rh->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
 }
 
+// Buffers one thread reuses for every tile it traces.
+struct TileScratch {
+  std::vector<RTCRayHit> primary, mirror;
+  std::vector<RTCRay> shadow, mirror_shadow;
+  std::vector<SurfaceHit> hits, mirror_hits;
+  std::vector<int> shadow_owner, mirror_owner, mirror_shadow_owner;
+  std::vector<Rgb> accum, spec_accum, reflected;
+  std::vector<float> visibility, mirror_vis;
+  std::vector<uint8_t> traced;
+  void Reset(int n) {
+    primary.resize(n);
+    hits.resize(n);
+    accum.assign(n, Rgb::Zero());
+    spec_accum.assign(n, Rgb::Zero());
+  }
+};
+
 }  // namespace
 
 struct Renderer::Impl {
   explicit Impl(const Scene& scene) : bvh(scene) {}
   EmbreeScene bvh;
+  // Camera-frame ray of every pixel centre for the last camera seen.
+  std::shared_ptr<const std::vector<Vector3f>> RayGrid(const slam::Camera& camera);
+  std::mutex ray_grid_mutex;
+  std::optional<slam::Camera> ray_grid_camera;
+  std::shared_ptr<const std::vector<Vector3f>> ray_grid;
 
   SurfaceHit Resolve(const Scene& scene, const RTCRayHit& rh, float pixel_angle,
                      float lod_bias) const;
   Rgb Light(const SkyModel& sky, const SurfaceHit& hit, float sun_visibility,
             const Rgb& reflection, bool traced_reflection, Rgb* specular_out) const;
   void RenderTile(const Scene& scene, const Options& options, const FrameContext& frame,
-                  int x0, int y0, int x1, int y1, RenderedFrame* out, cv::Mat* specular) const;
+                  int x0, int y0, int x1, int y1, RenderedFrame* out,
+                  cv::Mat* specular) const;
   void Occluded(std::vector<RTCRay>* rays) const {
     if (rays->empty()) return;
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-    rtcOccluded1M(bvh.handle(), &context, rays->data(), static_cast<unsigned>(rays->size()),
-                  sizeof(RTCRay));
+    rtcOccluded1M(bvh.handle(), &context, rays->data(),
+                  static_cast<unsigned>(rays->size()), sizeof(RTCRay));
   }
   void Intersect(std::vector<RTCRayHit>* rays, bool coherent) const {
     if (rays->empty()) return;
@@ -90,8 +135,8 @@ struct Renderer::Impl {
     rtcInitIntersectContext(&context);
     context.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT
                              : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-    rtcIntersect1M(bvh.handle(), &context, rays->data(), static_cast<unsigned>(rays->size()),
-                   sizeof(RTCRayHit));
+    rtcIntersect1M(bvh.handle(), &context, rays->data(),
+                   static_cast<unsigned>(rays->size()), sizeof(RTCRayHit));
   }
 };
 
@@ -114,8 +159,8 @@ Renderer::Renderer(const Scene& scene, const Options& options)
 
 Renderer::~Renderer() = default;
 
-SurfaceHit Renderer::Impl::Resolve(const Scene& scene, const RTCRayHit& rh, float pixel_angle,
-                                   float lod_bias) const {
+SurfaceHit Renderer::Impl::Resolve(const Scene& scene, const RTCRayHit& rh,
+                                   float pixel_angle, float lod_bias) const {
   SurfaceHit hit;
   if (rh.hit.geomID == kNoHit) return hit;
   hit.valid = true;
@@ -130,10 +175,12 @@ SurfaceHit Renderer::Impl::Resolve(const Scene& scene, const RTCRayHit& rh, floa
   hit.geometric_normal = Vector3f(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z).normalized();
   hit.normal = mesh.normals.empty()
                    ? hit.geometric_normal
-                   : (w * mesh.normals[tri[0]] + u * mesh.normals[tri[1]] + v * mesh.normals[tri[2]])
+                   : (w * mesh.normals[tri[0]] + u * mesh.normals[tri[1]] +
+                      v * mesh.normals[tri[2]])
                          .normalized();
   // Two-sided surfaces: both normals face the viewer.
-  if (hit.geometric_normal.dot(hit.view) < 0) hit.geometric_normal = -hit.geometric_normal;
+  if (hit.geometric_normal.dot(hit.view) < 0)
+    hit.geometric_normal = -hit.geometric_normal;
   if (hit.normal.dot(hit.geometric_normal) < 0) hit.normal = -hit.normal;
   const Material& material = scene.materials[mesh.material];
   const Texture* texture = material.base_color_texture >= 0 && !mesh.uvs.empty()
@@ -147,15 +194,32 @@ SurfaceHit Renderer::Impl::Resolve(const Scene& scene, const RTCRayHit& rh, floa
     // (distance * pixel angle, stretched by 1/cos at grazing angles).
     const float cos_view = std::max(hit.geometric_normal.dot(hit.view), 0.05f);
     const float footprint_m = hit.distance * pixel_angle / std::sqrt(cos_view);
-    const float texels = footprint_m * bvh.UvPerMetre(hit.geom, rh.hit.primID) * texture->width;
+    const float texels =
+        footprint_m * bvh.UvPerMetre(hit.geom, rh.hit.primID) * texture->width;
     lod = std::log2(std::max(texels, 1e-6f)) + lod_bias;
   }
   hit.surface = EvaluateMaterial(material, texture, uv, lod);
+  if (hit.surface.alpha < 0.1f && !mesh.normals.empty()) {
+    // Specular anti-aliasing: a smooth curved surface turns its normal across
+    // one pixel; widening the lobe by that spread keeps a sub-pixel sun glint
+    // from vanishing between pixel centres (its energy spreads over the pixel).
+    float curvature = 0.0f;  // normal change per metre over the triangle's edges
+    for (int k = 0; k < 3; ++k) {
+      const int a = tri[k], b = tri[(k + 1) % 3];
+      const float len = (mesh.positions[a] - mesh.positions[b]).norm();
+      if (len > 1e-7f)
+        curvature = std::max(curvature, (mesh.normals[a] - mesh.normals[b]).norm() / len);
+    }
+    const float spread = curvature * hit.distance * pixel_angle;
+    hit.surface.alpha = std::min(
+        std::sqrt(hit.surface.alpha * hit.surface.alpha + 0.5f * spread * spread), 0.3f);
+  }
   return hit;
 }
 
-Rgb Renderer::Impl::Light(const SkyModel& sky, const SurfaceHit& hit, float sun_visibility,
-                          const Rgb& reflection, bool traced_reflection, Rgb* specular_out) const {
+Rgb Renderer::Impl::Light(const SkyModel& sky, const SurfaceHit& hit,
+                          float sun_visibility, const Rgb& reflection,
+                          bool traced_reflection, Rgb* specular_out) const {
   const SurfaceSample& s = hit.surface;
   const float n_dot_v = std::max(hit.normal.dot(hit.view), 1e-4f);
   const Rgb fresnel_view = FresnelSchlick(s.f0, n_dot_v);
@@ -164,12 +228,15 @@ Rgb Renderer::Impl::Light(const SkyModel& sky, const SurfaceHit& hit, float sun_
   Rgb specular = Rgb::Zero();
   const float n_dot_l = hit.normal.dot(sky.sun_dir);
   if (sun_visibility > 0.0f && n_dot_l > 0.0f) {
-    diffuse += diffuse_weight.cwiseProduct(sky.sun_irradiance) * (n_dot_l / 3.14159265f * sun_visibility);
+    diffuse += diffuse_weight.cwiseProduct(sky.sun_irradiance) *
+               (n_dot_l / 3.14159265f * sun_visibility);
     // The solar disc widens the highlight of very smooth surfaces.
     SurfaceSample widened = s;
-    widened.alpha = std::sqrt(s.alpha * s.alpha + sky.sun_radius_rad * sky.sun_radius_rad);
+    widened.alpha =
+        std::sqrt(s.alpha * s.alpha + sky.sun_radius_rad * sky.sun_radius_rad);
     specular += SpecularTimesCos(widened, hit.normal, hit.view, sky.sun_dir)
-                    .cwiseProduct(sky.sun_irradiance) * sun_visibility;
+                    .cwiseProduct(sky.sun_irradiance) *
+                sun_visibility;
   }
   // Environment reflection: the traced mirror ray, or the sky blurred by
   // roughness for rough surfaces.
@@ -177,7 +244,8 @@ Rgb Renderer::Impl::Light(const SkyModel& sky, const SurfaceHit& hit, float sun_
   if (!traced_reflection) {
     const Vector3f r = (2.0f * n_dot_v * hit.normal - hit.view).normalized();
     const float rough = std::min(std::sqrt(s.alpha), 1.0f);
-    environment = (1.0f - rough) * sky.Radiance(r, false) + rough * sky.AmbientOverPi(hit.normal);
+    environment =
+        (1.0f - rough) * sky.Radiance(r, false) + rough * sky.AmbientOverPi(hit.normal);
   }
   specular += fresnel_view.cwiseProduct(environment);
   if (specular_out != nullptr) *specular_out = specular;
@@ -191,22 +259,46 @@ void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
   const int w = x1 - x0, n = w * (y1 - y0);
   const int spp = options.samples_per_pixel;
   const uint64_t seed = options.seed;
-  std::vector<RTCRayHit> primary(n), mirror;
-  std::vector<RTCRay> shadow;
-  std::vector<SurfaceHit> hits(n), mirror_hits;
-  std::vector<int> shadow_owner, mirror_owner, mirror_shadow_owner;
-  std::vector<Rgb> accum(n, Rgb::Zero()), spec_accum(n, Rgb::Zero());
+  // Per-thread scratch, reused across tiles and frames (no allocation in the
+  // steady state).
+  thread_local TileScratch scratch;
+  scratch.Reset(n);
+  std::vector<RTCRayHit>& primary = scratch.primary;
+  std::vector<RTCRayHit>& mirror = scratch.mirror;
+  std::vector<RTCRay>& shadow = scratch.shadow;
+  std::vector<RTCRay>& mirror_shadow = scratch.mirror_shadow;
+  std::vector<SurfaceHit>& hits = scratch.hits;
+  std::vector<SurfaceHit>& mirror_hits = scratch.mirror_hits;
+  std::vector<int>& shadow_owner = scratch.shadow_owner;
+  std::vector<int>& mirror_owner = scratch.mirror_owner;
+  std::vector<int>& mirror_shadow_owner = scratch.mirror_shadow_owner;
+  std::vector<Rgb>& accum = scratch.accum;
+  std::vector<Rgb>& spec_accum = scratch.spec_accum;
+  std::vector<float>& visibility = scratch.visibility;
+  std::vector<float>& mirror_vis = scratch.mirror_vis;
+  std::vector<Rgb>& reflected = scratch.reflected;
+  std::vector<uint8_t>& traced = scratch.traced;
   const float sun_cone = frame.sky.sun_radius_rad;
 
-  // A jittered direction towards the solar disc (soft shadows), per pixel.
-  const auto sun_sample = [&](int pixel_index, int sample, int bounce) {
-    const double u1 = slam::HashUniform(seed, req.frame_index * 7919 + bounce, pixel_index, sample);
-    const double u2 = slam::HashUniform(seed ^ 0x5bd1e995, req.frame_index, pixel_index, sample);
-    const float r = sun_cone * static_cast<float>(std::sqrt(u1));
-    const float phi = static_cast<float>(2.0 * M_PI * u2);
-    const Vector3f t1 = AnyPerpendicular(frame.sky.sun_dir);
-    const Vector3f t2 = frame.sky.sun_dir.cross(t1);
-    return (frame.sky.sun_dir + r * (std::cos(phi) * t1 + std::sin(phi) * t2)).normalized();
+  // A jittered direction towards the solar disc (soft shadows). The jitter
+  // is anchored to the surface point, on a grid as fine as the pixel
+  // footprint, so penumbrae dither the same way frame after frame instead of
+  // flickering (which would breed unstable features for SLAM).
+  const auto sun_sample = [&](const SurfaceHit& h, int sample) {
+    const float footprint = std::max(h.distance * frame.pixel_angle, 1e-4f);
+    const int level = static_cast<int>(std::floor(std::log2(footprint)));
+    const float cell = std::ldexp(1.0f, level);
+    uint64_t key =
+        slam::HashCombine(seed, static_cast<uint64_t>(level + 64) * 131 + sample);
+    for (int k = 0; k < 3; ++k) {
+      key = slam::HashCombine(
+          key,
+          static_cast<uint64_t>(static_cast<int64_t>(std::floor(h.position[k] / cell))));
+    }
+    const Eigen::Vector2f& disc = DiscSamples()[key & (kDiscSamples - 1)];
+    return (frame.sky.sun_dir +
+            sun_cone * (disc.x() * frame.sun_t1 + disc.y() * frame.sun_t2))
+        .normalized();
   };
 
   for (int s = 0; s < spp; ++s) {
@@ -217,10 +309,12 @@ void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
       const int x = x0 + i % w, y = y0 + i / w;
       Vector3f d_cam;
       if (spp == 1) {
-        d_cam = frame.ray_grid[static_cast<size_t>(y) * req.camera.width + x];
+        d_cam = (*frame.ray_grid)[static_cast<size_t>(y) * req.camera.width + x];
       } else {
-        const double jx = slam::HashUniform(seed, req.frame_index, y * req.camera.width + x, 2 * s);
-        const double jy = slam::HashUniform(seed, req.frame_index, y * req.camera.width + x, 2 * s + 1);
+        const double jx =
+            slam::HashUniform(seed, req.frame_index, y * req.camera.width + x, 2 * s);
+        const double jy =
+            slam::HashUniform(seed, req.frame_index, y * req.camera.width + x, 2 * s + 1);
         const Eigen::Vector2d pixel(x + frame.pixel_offset[s].x() + (jx - 0.5) / spp,
                                     y + frame.pixel_offset[s].y() + (jy - 0.5) / spp);
         d_cam = req.camera.CamFromImg(pixel).cast<float>();
@@ -242,7 +336,7 @@ void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
       const Vector3f origin = h.position + eps * h.geometric_normal;
       if (options.shadows && h.normal.dot(frame.sky.sun_dir) > 0.0f) {
         RTCRayHit tmp;
-        InitRay(&tmp, origin, sun_sample(i + x0 * 131 + y0 * 7331, s, 0), 0.0f, kInf);
+        InitRay(&tmp, origin, sun_sample(h, s), 0.0f, kInf);
         shadow.push_back(tmp.ray);
         shadow_owner.push_back(i);
       }
@@ -256,35 +350,41 @@ void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
       }
     }
     Occluded(&shadow);
-    std::vector<float> visibility(n, options.shadows ? 0.0f : 1.0f);
+    visibility.assign(n, options.shadows ? 0.0f : 1.0f);
     for (size_t k = 0; k < shadow.size(); ++k) {
-      visibility[shadow_owner[k]] = shadow[k].tfar < 0.0f ? 0.0f : 1.0f;  // -inf marks occluded
+      visibility[shadow_owner[k]] =
+          shadow[k].tfar < 0.0f ? 0.0f : 1.0f;  // -inf marks occluded
     }
 
     // One specular bounce: shade what the mirror rays see (with its own
     // shadow rays), then use it as the reflected radiance.
-    std::vector<Rgb> reflected(n, Rgb::Zero());
-    std::vector<bool> traced(n, false);
+    reflected.assign(n, Rgb::Zero());
+    traced.assign(n, 0);
     if (!mirror.empty()) {
       Intersect(&mirror, false);
       mirror_hits.resize(mirror.size());
-      std::vector<RTCRay> mirror_shadow;
+      mirror_shadow.clear();
       mirror_shadow_owner.clear();
       for (size_t k = 0; k < mirror.size(); ++k) {
         const SurfaceHit& owner = hits[mirror_owner[k]];
         // Footprint grows with total path length; approximate with the sum.
-        mirror_hits[k] = Resolve(scene, mirror[k], frame.pixel_angle * (1.0f + owner.distance / std::max(mirror[k].ray.tfar, 1e-3f)), options.texture_lod_bias);
+        mirror_hits[k] =
+            Resolve(scene, mirror[k],
+                    frame.pixel_angle *
+                        (1.0f + owner.distance / std::max(mirror[k].ray.tfar, 1e-3f)),
+                    options.texture_lod_bias);
         const SurfaceHit& h = mirror_hits[k];
         if (h.valid && options.shadows && h.normal.dot(frame.sky.sun_dir) > 0.0f) {
           RTCRayHit tmp;
-          InitRay(&tmp, h.position + 1e-4f * std::max(1.0f, h.distance) * h.geometric_normal,
+          InitRay(&tmp,
+                  h.position + 1e-4f * std::max(1.0f, h.distance) * h.geometric_normal,
                   frame.sky.sun_dir, 0.0f, kInf);
           mirror_shadow.push_back(tmp.ray);
           mirror_shadow_owner.push_back(static_cast<int>(k));
         }
       }
       Occluded(&mirror_shadow);
-      std::vector<float> mirror_vis(mirror.size(), options.shadows ? 0.0f : 1.0f);
+      mirror_vis.assign(mirror.size(), options.shadows ? 0.0f : 1.0f);
       for (size_t k = 0; k < mirror_shadow.size(); ++k) {
         mirror_vis[mirror_shadow_owner[k]] = mirror_shadow[k].tfar < 0.0f ? 0.0f : 1.0f;
       }
@@ -292,21 +392,23 @@ void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
         const int owner = mirror_owner[k];
         const SurfaceHit& h = mirror_hits[k];
         const Vector3f dir(mirror[k].ray.dir_x, mirror[k].ray.dir_y, mirror[k].ray.dir_z);
-        reflected[owner] = h.valid ? Light(frame.sky, h, mirror_vis[k], Rgb::Zero(), false, nullptr)
-                                   : frame.sky.Radiance(dir.normalized(), false);
-        traced[owner] = true;
+        reflected[owner] =
+            h.valid ? Light(frame.sky, h, mirror_vis[k], Rgb::Zero(), false, nullptr)
+                    : frame.sky.Radiance(dir.normalized(), false);
+        traced[owner] = 1;
       }
     }
 
     for (int i = 0; i < n; ++i) {
       const SurfaceHit& h = hits[i];
       if (!h.valid) {
-        const Vector3f dir(primary[i].ray.dir_x, primary[i].ray.dir_y, primary[i].ray.dir_z);
+        const Vector3f dir(primary[i].ray.dir_x, primary[i].ray.dir_y,
+                           primary[i].ray.dir_z);
         accum[i] += frame.sky.Radiance(dir, true);
         continue;
       }
       Rgb spec;
-      accum[i] += Light(frame.sky, h, visibility[i], reflected[i], traced[i], &spec);
+      accum[i] += Light(frame.sky, h, visibility[i], reflected[i], traced[i] != 0, &spec);
       spec_accum[i] += spec;
     }
 
@@ -315,14 +417,23 @@ void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
     for (int i = 0; i < n; ++i) {
       const int x = x0 + i % w, y = y0 + i / w;
       const SurfaceHit& h = hits[i];
-      if (!h.valid) continue;
+      if (!h.valid) {
+        out->depth.at<float>(y, x) = kInf;
+        out->instance.at<uint16_t>(y, x) = 0;
+        out->object_class.at<uint8_t>(y, x) = 0;
+        out->normal.at<cv::Vec3f>(y, x) = cv::Vec3f(0, 0, 0);
+        continue;
+      }
       const Mesh& mesh = scene.meshes[h.geom];
-      const Vector3f dir(primary[i].ray.dir_x, primary[i].ray.dir_y, primary[i].ray.dir_z);
+      const Vector3f dir(primary[i].ray.dir_x, primary[i].ray.dir_y,
+                         primary[i].ray.dir_z);
       const Vector3f optical_axis = rot.col(2);
       out->depth.at<float>(y, x) = h.distance * dir.dot(optical_axis);
-      out->instance.at<uint16_t>(y, x) = static_cast<uint16_t>(std::min<uint32_t>(mesh.instance_id, 65535));
+      out->instance.at<uint16_t>(y, x) =
+          static_cast<uint16_t>(std::min<uint32_t>(mesh.instance_id, 65535));
       out->object_class.at<uint8_t>(y, x) = static_cast<uint8_t>(mesh.object_class);
-      out->normal.at<cv::Vec3f>(y, x) = cv::Vec3f(h.normal.x(), h.normal.y(), h.normal.z());
+      out->normal.at<cv::Vec3f>(y, x) =
+          cv::Vec3f(h.normal.x(), h.normal.y(), h.normal.z());
     }
   }
   const float inv = 1.0f / spp;
@@ -335,18 +446,52 @@ void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
   }
 }
 
-RenderedFrame Renderer::Render(const RenderRequest& req) const {
+RenderedFrame Renderer::Render(const RenderRequest& request) const {
+  RenderedFrame frame;
+  Render(request, &frame);
+  return frame;
+}
+
+std::shared_ptr<const std::vector<Vector3f>> Renderer::Impl::RayGrid(
+    const slam::Camera& cam) {
+  std::lock_guard<std::mutex> lock(ray_grid_mutex);
+  const auto same = [&](const slam::Camera& c) {
+    return c.width == cam.width && c.height == cam.height && c.fx == cam.fx &&
+           c.fy == cam.fy && c.cx == cam.cx && c.cy == cam.cy && c.k1 == cam.k1 &&
+           c.k2 == cam.k2 && c.p1 == cam.p1 && c.p2 == cam.p2 && c.k3 == cam.k3;
+  };
+  if (!ray_grid_camera || !same(*ray_grid_camera)) {
+    // Built once per camera: undistortion is iterative and costs per pixel.
+    std::vector<Vector3f> grid(static_cast<size_t>(cam.width) * cam.height);
+    for (int y = 0; y < cam.height; ++y) {
+      for (int x = 0; x < cam.width; ++x) {
+        grid[static_cast<size_t>(y) * cam.width + x] =
+            cam.CamFromImg(Eigen::Vector2d(x, y)).cast<float>();
+      }
+    }
+    ray_grid = std::make_shared<const std::vector<Vector3f>>(std::move(grid));
+    ray_grid_camera = cam;
+  }
+  return ray_grid;
+}
+
+void Renderer::Render(const RenderRequest& req, RenderedFrame* out_frame) const {
+  RenderedFrame& out = *out_frame;
   const slam::Camera& cam = req.camera;
   PTISIM_CHECK(cam.Check()) << "invalid camera";
   const int spp = options_.samples_per_pixel;
-  FrameContext frame{&req, SkyModel(req.sun_sky), {}, {}, {}, {}, 0.0f, Vector3f::Zero()};
+  FrameContext frame{&req, SkyModel(req.sun_sky), {}, {}, {}, nullptr, 0.0f, {},
+                     {},   Vector3f::Zero()};
   frame.pixel_angle = static_cast<float>(1.0 / std::max(cam.fx, cam.fy));
+  frame.sun_t1 = AnyPerpendicular(frame.sky.sun_dir);
+  frame.sun_t2 = frame.sky.sun_dir.cross(frame.sun_t1);
 
   // Sample times spread over the exposure; stratified pixel offsets (AA).
   for (int s = 0; s < spp; ++s) {
     slam::Rigid3d pose = req.world_from_cam;
     if (req.world_from_cam_shutter_close && spp > 1) {
-      const slam::Rigid3d open = slam::Interpolate(*req.world_from_cam_shutter_close, req.world_from_cam, 2.0);
+      const slam::Rigid3d open =
+          slam::Interpolate(*req.world_from_cam_shutter_close, req.world_from_cam, 2.0);
       pose = slam::Interpolate(open, *req.world_from_cam_shutter_close, (s + 0.5) / spp);
     }
     frame.world_from_cam_rotation.push_back(pose.RotationMatrix().cast<float>());
@@ -355,15 +500,7 @@ RenderedFrame Renderer::Render(const RenderRequest& req) const {
     frame.pixel_offset.emplace_back(spp == 1 ? 0.0f : ((s % side) + 0.5f) / side - 0.5f,
                                     spp == 1 ? 0.0f : ((s / side) + 0.5f) / side - 0.5f);
   }
-  if (spp == 1) {
-    frame.ray_grid.resize(static_cast<size_t>(cam.width) * cam.height);
-    for (int y = 0; y < cam.height; ++y) {
-      for (int x = 0; x < cam.width; ++x) {
-        frame.ray_grid[static_cast<size_t>(y) * cam.width + x] =
-            cam.CamFromImg(Eigen::Vector2d(x, y)).cast<float>();
-      }
-    }
-  }
+  if (spp == 1) frame.ray_grid = impl_->RayGrid(cam);
   // Veiling glare: light scattered inside the lens when the sun is near the view.
   {
     const Vector3f axis = frame.world_from_cam_rotation[0].col(2);
@@ -374,21 +511,27 @@ RenderedFrame Renderer::Render(const RenderRequest& req) const {
     frame.veil = frame.sky.sun_irradiance * (req.sun_sky.veiling_glare * t * t);
   }
 
-  RenderedFrame out;
   out.t_ns = req.t_ns;
   out.world_from_cam = req.world_from_cam;
+  // create() reuses a buffer of the right size; every pixel is written below.
   out.radiance.create(cam.height, cam.width, CV_32FC3);
   out.depth.create(cam.height, cam.width, CV_32FC1);
-  out.depth.setTo(kInf);
-  out.instance = cv::Mat::zeros(cam.height, cam.width, CV_16UC1);
-  out.object_class = cv::Mat::zeros(cam.height, cam.width, CV_8UC1);
-  out.normal = cv::Mat::zeros(cam.height, cam.width, CV_32FC3);
-  cv::Mat specular(cam.height, cam.width, CV_32FC1);
+  out.instance.create(cam.height, cam.width, CV_16UC1);
+  out.object_class.create(cam.height, cam.width, CV_8UC1);
+  out.normal.create(cam.height, cam.width, CV_32FC3);
+  out.glint.create(cam.height, cam.width, CV_8UC1);
+  // Per-pixel specular radiance for the glint mask; kept per calling thread
+  // (lambdas below must use the pointer: a thread_local named inside them
+  // would be the worker thread's own).
+  thread_local cv::Mat specular_buffer;
+  specular_buffer.create(cam.height, cam.width, CV_32FC1);
+  cv::Mat& specular = specular_buffer;
 
   const int ts = options_.tile_size;
   const int tiles_x = (cam.width + ts - 1) / ts, tiles_y = (cam.height + ts - 1) / ts;
   const auto run_tile = [&](int tx, int ty) {
-    impl_->RenderTile(scene_, options_, frame, tx * ts, ty * ts, std::min(cam.width, (tx + 1) * ts),
+    impl_->RenderTile(scene_, options_, frame, tx * ts, ty * ts,
+                      std::min(cam.width, (tx + 1) * ts),
                       std::min(cam.height, (ty + 1) * ts), &out, &specular);
   };
   if (options_.num_threads == 1) {
@@ -400,7 +543,8 @@ RenderedFrame Renderer::Render(const RenderRequest& req) const {
       tbb::parallel_for(tbb::blocked_range2d<int>(0, tiles_y, 1, 0, tiles_x, 1),
                         [&](const tbb::blocked_range2d<int>& r) {
                           for (int ty = r.rows().begin(); ty < r.rows().end(); ++ty) {
-                            for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx) run_tile(tx, ty);
+                            for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx)
+                              run_tile(tx, ty);
                           }
                         });
     };
@@ -412,33 +556,35 @@ RenderedFrame Renderer::Render(const RenderRequest& req) const {
     }
   }
 
-  const double gain = req.exposure_gain > 0.0 ? req.exposure_gain : sensor_.MeteredGain(out.radiance);
+  const double gain =
+      req.exposure_gain > 0.0 ? req.exposure_gain : sensor_.MeteredGain(out.radiance);
   sensor_.Apply(out.radiance, gain, options_.seed, req.frame_index, &out);
   // Glints: a specular highlight brighter than the threshold that dominates.
-  out.glint = cv::Mat::zeros(cam.height, cam.width, CV_8UC1);
   for (int y = 0; y < cam.height; ++y) {
     const float* sp = specular.ptr<float>(y);
     const cv::Vec3f* rad = out.radiance.ptr<cv::Vec3f>(y);
     uint8_t* g = out.glint.ptr<uint8_t>(y);
     for (int x = 0; x < cam.width; ++x) {
       const float total = (rad[x][0] + rad[x][1] + rad[x][2]) / 3.0f;
-      if (sp[x] * gain > options_.glint_threshold && sp[x] > 0.5f * total) g[x] = 255;
+      g[x] = (sp[x] * gain > options_.glint_threshold && sp[x] > 0.5f * total) ? 255 : 0;
     }
   }
-  return out;
 }
 
 std::optional<double> Renderer::CastRay(const Eigen::Vector3d& origin,
                                         const Eigen::Vector3d& direction) const {
   std::vector<RTCRayHit> ray(1);
-  InitRay(&ray[0], origin.cast<float>(), direction.normalized().cast<float>(), 0.0f, kInf);
+  InitRay(&ray[0], origin.cast<float>(), direction.normalized().cast<float>(), 0.0f,
+          kInf);
   impl_->Intersect(&ray, false);
   if (ray[0].hit.geomID == kNoHit) return std::nullopt;
   return static_cast<double>(ray[0].ray.tfar);
 }
 
-double Renderer::DistanceToGeometry(const Eigen::Vector3d& point, double max_distance_m) const {
-  return impl_->bvh.DistanceToGeometry(point.cast<float>(), static_cast<float>(max_distance_m));
+double Renderer::DistanceToGeometry(const Eigen::Vector3d& point,
+                                    double max_distance_m) const {
+  return impl_->bvh.DistanceToGeometry(point.cast<float>(),
+                                       static_cast<float>(max_distance_m));
 }
 
 }  // namespace ptisim::sim

@@ -32,15 +32,16 @@ struct RenderRequest {
 class Renderer {
  public:
   struct Options {
-    int samples_per_pixel = 1;     // 1: pixel centres; > 1: stratified jitter (AA) and time
-    bool shadows = true;           // trace sun shadow rays (soft: jittered over the disc)
-    int specular_bounces = 1;      // 0: analytic sky reflection only; 1: trace mirror rays
-    float mirror_roughness = 0.3f; // materials smoother than this trace reflection rays
-    float texture_lod_bias = 0.0f; // added to the mip level (negative: sharper)
-    float glint_threshold = 1.0f;  // exposed specular value above which a pixel is a glint
-    int tile_size = 16;            // pixels per tile side
-    int num_threads = 0;           // 0: all cores (TBB default); 1: serial
-    uint64_t seed = 1;             // drives jitter, soft shadows and sensor noise
+    int samples_per_pixel = 1;  // 1: pixel centres; > 1: stratified jitter (AA) and time
+    bool shadows = true;        // trace sun shadow rays (soft: jittered over the disc)
+    int specular_bounces = 1;   // 0: analytic sky reflection only; 1: trace mirror rays
+    float mirror_roughness = 0.3f;  // materials smoother than this trace reflection rays
+    float texture_lod_bias = 0.0f;  // added to the mip level (negative: sharper)
+    float glint_threshold =
+        1.0f;             // exposed specular value above which a pixel is a glint
+    int tile_size = 16;   // pixels per tile side
+    int num_threads = 0;  // 0: all cores (TBB default); 1: serial
+    uint64_t seed = 1;    // drives jitter, soft shadows and sensor noise
     Sensor::Options sensor;
     // True when all fields are in range.
     bool Check() const;
@@ -53,12 +54,16 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Renders one frame with all ground-truth layers.
+  // Renders one frame with all ground-truth layers. Thread-safe.
   RenderedFrame Render(const RenderRequest& request) const;
+  // The same into `out`, reusing its buffers when the size matches (the
+  // fast path for sequences).
+  void Render(const RenderRequest& request, RenderedFrame* out) const;
 
   // Distance along a world ray to the first surface, or nullopt (for tests
   // and flight-plan safety checks).
-  std::optional<double> CastRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
+  std::optional<double> CastRay(const Eigen::Vector3d& origin,
+                                const Eigen::Vector3d& direction) const;
   // Distance from a point to the nearest surface, capped at max_distance_m.
   double DistanceToGeometry(const Eigen::Vector3d& point, double max_distance_m) const;
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <utility>
 
@@ -9,10 +11,10 @@
 #include <emmintrin.h>
 #endif
 
-#include <opencv2/imgproc.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <opencv2/imgproc.hpp>
 
 #include "slam/core/check.h"
 #include "slam/core/error.h"
@@ -30,47 +32,39 @@ constexpr int kLutSize = 16384;
 constexpr uint32_t kLumaR = 9798, kLumaG = 19235, kLumaB = 3735;
 constexpr int kLumaShift = 15;
 
+// Cap on the above-threshold light of one value entering the glare pyramid.
+constexpr float kMaxGlareSource = 1e20f;
+
 // 1 / standard deviation of the sum of four uniform 16-bit integers.
 constexpr float kInvIrwinHallSigma = 1.0f / 37837.23f;
 
 // First option out of range as "field: reason"; empty when all are fine.
 std::string FirstProblem(const Sensor::Options& o) {
-  auto finite = [](double v) { return std::isfinite(v); };
-  if (!(finite(o.white_point) && o.white_point > 0)) return "white_point: must be > 0";
-  if (!(finite(o.target_grey) && o.target_grey > 0 && o.target_grey < o.white_point)) {
-    return "target_grey: must be in (0, white_point)";
+  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  auto in = [](double v, double lo, double hi) {
+    return std::isfinite(v) && v >= lo && v <= hi;
+  };
+  const std::pair<bool, const char*> rules[] = {
+      {positive(o.white_point), "white_point: must be > 0"},
+      {positive(o.target_grey) && o.target_grey < o.white_point,
+       "target_grey: must be in (0, white_point)"},
+      {positive(o.metering_centre_sigma), "metering_centre_sigma: must be > 0"},
+      {positive(o.metering_clip_stops), "metering_clip_stops: must be > 0"},
+      {in(o.bloom_threshold, 0, HUGE_VAL), "bloom_threshold: must be >= 0"},
+      {in(o.bloom_strength, 0, 1), "bloom_strength: must be in [0, 1]"},
+      {positive(o.bloom_radius) && o.bloom_radius <= 1,
+       "bloom_radius: must be in (0, 1]"},
+      {in(o.streak_strength, 0, 1), "streak_strength: must be in [0, 1]"},
+      {positive(o.streak_length) && o.streak_length <= 1,
+       "streak_length: must be in (0, 1]"},
+      {in(o.vignetting, 0, 1) && o.vignetting < 1, "vignetting: must be in [0, 1)"},
+      {positive(o.full_well_electrons), "full_well_electrons: must be > 0"},
+      {in(o.read_noise_electrons, 0, HUGE_VAL), "read_noise_electrons: must be >= 0"},
+      {o.num_threads >= 0, "num_threads: must be >= 0"},
+  };
+  for (const auto& [ok, problem] : rules) {
+    if (!ok) return problem;
   }
-  if (!(finite(o.metering_centre_sigma) && o.metering_centre_sigma > 0)) {
-    return "metering_centre_sigma: must be > 0";
-  }
-  if (!(finite(o.metering_clip_stops) && o.metering_clip_stops > 0)) {
-    return "metering_clip_stops: must be > 0";
-  }
-  if (!(finite(o.bloom_threshold) && o.bloom_threshold >= 0)) {
-    return "bloom_threshold: must be >= 0";
-  }
-  if (!(finite(o.bloom_strength) && o.bloom_strength >= 0 && o.bloom_strength <= 1)) {
-    return "bloom_strength: must be in [0, 1]";
-  }
-  if (!(finite(o.bloom_radius) && o.bloom_radius > 0 && o.bloom_radius <= 1)) {
-    return "bloom_radius: must be in (0, 1]";
-  }
-  if (!(finite(o.streak_strength) && o.streak_strength >= 0 && o.streak_strength <= 1)) {
-    return "streak_strength: must be in [0, 1]";
-  }
-  if (!(finite(o.streak_length) && o.streak_length > 0 && o.streak_length <= 1)) {
-    return "streak_length: must be in (0, 1]";
-  }
-  if (!(finite(o.vignetting) && o.vignetting >= 0 && o.vignetting < 1)) {
-    return "vignetting: must be in [0, 1)";
-  }
-  if (!(finite(o.full_well_electrons) && o.full_well_electrons > 0)) {
-    return "full_well_electrons: must be > 0";
-  }
-  if (!(finite(o.read_noise_electrons) && o.read_noise_electrons >= 0)) {
-    return "read_noise_electrons: must be >= 0";
-  }
-  if (o.num_threads < 0) return "num_threads: must be >= 0";
   return {};
 }
 
@@ -83,8 +77,9 @@ void ForRows(int rows, int num_threads, const Body& body) {
     return;
   }
   auto run = [&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, rows, 16),
-                      [&](const tbb::blocked_range<int>& r) { body(r.begin(), r.end()); });
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, rows, 16),
+        [&](const tbb::blocked_range<int>& r) { body(r.begin(), r.end()); });
   };
   if (num_threads == 0) {
     run();
@@ -140,55 +135,84 @@ void NoiseSigma(const float* x, int n, float a, float b, float* out) {
   for (; i < n; ++i) out[i] = std::sqrt(a * std::max(x[i], 0.0f) + b);
 }
 
+// Largest of x[0..n) (NaN ignored), at least `floor`.
+float Max(const float* x, int n, float floor) {
+  int i = 0;
+  float m = floor;
+#if defined(__SSE2__)
+  __m128 vm = _mm_set1_ps(floor);
+  for (; i + 4 <= n; i += 4) vm = _mm_max_ps(_mm_loadu_ps(x + i), vm);
+  alignas(16) float lanes[4];
+  _mm_store_ps(lanes, vm);
+  m = std::max(std::max(lanes[0], lanes[1]), std::max(lanes[2], lanes[3]));
+#endif
+  for (; i < n; ++i) m = x[i] > m ? x[i] : m;
+  return m;
+}
+
 // Approximately standard normal from 64 random bits: the Irwin-Hall sum of
 // four 16-bit uniforms, standardised. Mean and variance are exact, tails stop
 // at 3.46 sigma; a Box-Muller log/sqrt/cos per channel would cost ~10x more.
 inline float NormalFromBits(uint64_t h) {
   constexpr uint64_t kMask = 0x0000FFFF0000FFFFULL;
   const uint64_t pairs = (h & kMask) + ((h >> 16) & kMask);
-  const uint32_t sum = static_cast<uint32_t>(pairs & 0xFFFFFFFFULL) +
-                       static_cast<uint32_t>(pairs >> 32);
+  const uint32_t sum =
+      static_cast<uint32_t>(pairs & 0xFFFFFFFFULL) + static_cast<uint32_t>(pairs >> 32);
   return (static_cast<float>(sum) - 131070.0f) * kInvIrwinHallSigma;
 }
 
 // Two-sided exponential blur a^|i| along rows (horizontal) or columns,
-// normalised to keep the energy: the streak kernel.
-void ExpBlur(const cv::Mat& src, float a, bool horizontal, cv::Mat* dst) {
+// normalised to keep the energy: the streak kernel. `forward` is scratch.
+void ExpBlur(const cv::Mat& src, float a, bool horizontal, cv::Mat* dst,
+             cv::Mat* forward) {
   const float norm = (1.0f - a) / (1.0f + a);
   dst->create(src.size(), src.type());
+  forward->create(src.size(), src.type());
   const int n = src.cols * 3;
   if (horizontal) {
-    std::vector<float> fwd(n);
     for (int y = 0; y < src.rows; ++y) {
       const float* s = src.ptr<float>(y);
+      float* f = forward->ptr<float>(y);
       float* d = dst->ptr<float>(y);
-      for (int c = 0; c < 3; ++c) {
-        float f = 0.0f;
-        for (int i = c; i < n; i += 3) fwd[i] = f = s[i] + a * f;
-        float b = 0.0f;
-        for (int i = n - 3 + c; i >= 0; i -= 3) {
-          b = s[i] + a * b;
-          d[i] = (fwd[i] + b - s[i]) * norm;
-        }
+      // Three independent recursions (R, G, B) side by side.
+      float f0 = 0, f1 = 0, f2 = 0;
+      for (int i = 0; i < n; i += 3) {
+        f[i] = f0 = s[i] + a * f0;
+        f[i + 1] = f1 = s[i + 1] + a * f1;
+        f[i + 2] = f2 = s[i + 2] + a * f2;
+      }
+      float b0 = 0, b1 = 0, b2 = 0;
+      for (int i = n - 3; i >= 0; i -= 3) {
+        b0 = s[i] + a * b0;
+        b1 = s[i + 1] + a * b1;
+        b2 = s[i + 2] + a * b2;
+        d[i] = (f[i] + b0 - s[i]) * norm;
+        d[i + 1] = (f[i + 1] + b1 - s[i + 1]) * norm;
+        d[i + 2] = (f[i + 2] + b2 - s[i + 2]) * norm;
       }
     }
     return;
   }
-  cv::Mat fwd(src.size(), src.type());
+  // Columns: the recursion runs down the rows, vectorised across a row.
   for (int y = 0; y < src.rows; ++y) {
     const float* s = src.ptr<float>(y);
-    const float* prev = y > 0 ? fwd.ptr<float>(y - 1) : nullptr;
-    float* f = fwd.ptr<float>(y);
-    for (int i = 0; i < n; ++i) f[i] = s[i] + (prev ? a * prev[i] : 0.0f);
+    float* f = forward->ptr<float>(y);
+    if (y == 0) {
+      std::copy(s, s + n, f);
+      continue;
+    }
+    const float* prev = forward->ptr<float>(y - 1);
+    for (int i = 0; i < n; ++i) f[i] = s[i] + a * prev[i];
   }
-  std::vector<float> bwd(n, 0.0f);
+  std::vector<float> backward(n, 0.0f);  // backward recursion of the row below
   for (int y = src.rows - 1; y >= 0; --y) {
     const float* s = src.ptr<float>(y);
-    const float* f = fwd.ptr<float>(y);
+    const float* f = forward->ptr<float>(y);
     float* d = dst->ptr<float>(y);
+    float* b = backward.data();
     for (int i = 0; i < n; ++i) {
-      bwd[i] = s[i] + a * bwd[i];
-      d[i] = (f[i] + bwd[i] - s[i]) * norm;
+      b[i] = s[i] + a * b[i];
+      d[i] = (f[i] + b[i] - s[i]) * norm;
     }
   }
 }
@@ -196,19 +220,25 @@ void ExpBlur(const cv::Mat& src, float a, bool horizontal, cv::Mat* dst) {
 // Scratch rows of one thread; allocated once per chunk of rows.
 struct RowBuffers {
   explicit RowBuffers(int width)
-      : gain(width), exposed(3 * width), sigma(3 * width), normal(3 * width),
+      : gain(3 * width),
+        exposed(3 * width),
+        sigma(3 * width),
+        normal(3 * width),
+        index(3 * width),
         glare(3 * ((width + 1) / 2)) {}
-  std::vector<float> gain;     // exposure gain x vignetting per pixel
+  std::vector<float> gain;     // exposure gain x vignetting per value
   std::vector<float> exposed;  // RGB exposed values of the row
   std::vector<float> sigma;    // noise SD per value
   std::vector<float> normal;   // standard normal draw per value
+  std::vector<int32_t> index;  // LUT index per value
   std::vector<float> glare;    // glare row at half resolution, interpolated vertically
 };
 
 // Everything one row of Apply needs, shared by all rows.
 struct RowContext {
   const cv::Mat* radiance;
-  const cv::Mat* glare;  // half resolution, may be empty
+  const cv::Mat* glare;       // half resolution, may be empty
+  const uint8_t* glare_rows;  // per glare row: 1 when not all zero
   const Vignette* vignette;
   const uint8_t* lut;
   float lut_scale, white, gain;
@@ -220,13 +250,17 @@ struct RowContext {
 
 // Adds the half-resolution glare to a full-resolution row by bilinear
 // interpolation: full pixel x sits at x / 2 - 0.25 in the half image.
-void AddGlareRow(const cv::Mat& glare, int y, int width, float* half_row, float* exposed) {
+void AddGlareRow(const cv::Mat& glare, const uint8_t* glare_rows, int y, int width,
+                 float* half_row, float* exposed) {
   const int half_w = glare.cols, half_h = glare.rows;
   const float v = 0.5f * y - 0.25f;
   const int lo = static_cast<int>(std::floor(v));
   const float wy = v - lo;
-  const float* g0 = glare.ptr<float>(std::clamp(lo, 0, half_h - 1));
-  const float* g1 = glare.ptr<float>(std::clamp(lo + 1, 0, half_h - 1));
+  const int row0 = std::clamp(lo, 0, half_h - 1),
+            row1 = std::clamp(lo + 1, 0, half_h - 1);
+  if (!glare_rows[row0] && !glare_rows[row1]) return;
+  const float* g0 = glare.ptr<float>(row0);
+  const float* g1 = glare.ptr<float>(row1);
   for (int i = 0; i < 3 * half_w; ++i) half_row[i] = g0[i] + wy * (g1[i] - g0[i]);
   for (int k = 0; k < half_w; ++k) {
     const float* left = half_row + 3 * std::max(k - 1, 0);
@@ -251,20 +285,18 @@ void ApplyRow(const RowContext& ctx, int y, RowBuffers* buf) {
   float* gain = buf->gain.data();
   float* exposed = buf->exposed.data();
   ctx.vignette->Row(y, ctx.gain, gain);
-  for (int x = 0; x < width; ++x) {
-    for (int c = 0; c < 3; ++c) exposed[3 * x + c] = src[3 * x + c] * gain[x];
-  }
+  for (int i = 0; i < n; ++i) exposed[i] = src[i] * gain[i];
   if constexpr (kGlare) {
-    AddGlareRow(*ctx.glare, y, width, buf->glare.data(), exposed);
+    AddGlareRow(*ctx.glare, ctx.glare_rows, y, width, buf->glare.data(), exposed);
   }
   if constexpr (kNoise) {
     float* sigma = buf->sigma.data();
     float* normal = buf->normal.data();
-    const float a = ctx.noise_a, b = ctx.noise_b;
-    for (int i = 0; i < n; ++i) sigma[i] = std::sqrt(a * std::max(exposed[i], 0.0f) + b);
+    NoiseSigma(exposed, n, ctx.noise_a, ctx.noise_b, sigma);
     // The hash chain of HashUniform(seed, frame_index, pixel_index, channel).
     const uint64_t frame_key = ctx.frame_key;
-    const uint64_t k0 = ctx.channel_key[0], k1 = ctx.channel_key[1], k2 = ctx.channel_key[2];
+    const uint64_t k0 = ctx.channel_key[0], k1 = ctx.channel_key[1],
+                   k2 = ctx.channel_key[2];
     const uint64_t first_pixel = static_cast<uint64_t>(y) * width;
     for (int x = 0; x < width; ++x) {
       const uint64_t pixel_key = slam::HashCombine(frame_key, first_pixel + x);
@@ -274,24 +306,22 @@ void ApplyRow(const RowContext& ctx, int y, RowBuffers* buf) {
     }
     for (int i = 0; i < n; ++i) exposed[i] += sigma[i] * normal[i];
   }
-  // Clip to [0, white] (NaN -> 0) and scale to LUT indices, still vectorised.
+  // Clip to [0, white] (NaN -> 0) and round to the nearest LUT entry; after
+  // the clip the index is at most kLutSize - 1.
   const float white = ctx.white, scale = ctx.lut_scale;
+  int32_t* index = buf->index.data();
   for (int i = 0; i < n; ++i) {
     float e = exposed[i] > 0.0f ? exposed[i] : 0.0f;
     e = e < white ? e : white;
-    exposed[i] = e * scale + 0.5f;
+    index[i] = static_cast<int32_t>(e * scale + 0.5f);
   }
   const uint8_t* lut = ctx.lut;
   uint8_t* rgb = ctx.out->rgb.ptr<uint8_t>(y);
   uint8_t* gray = ctx.out->gray.ptr<uint8_t>(y);
   uint8_t* sat = ctx.out->saturated.ptr<uint8_t>(y);
+  for (int i = 0; i < n; ++i) rgb[i] = lut[index[i]];
   for (int x = 0; x < width; ++x) {
-    const uint32_t r = lut[std::min(static_cast<int>(exposed[3 * x]), kLutSize - 1)];
-    const uint32_t g = lut[std::min(static_cast<int>(exposed[3 * x + 1]), kLutSize - 1)];
-    const uint32_t b = lut[std::min(static_cast<int>(exposed[3 * x + 2]), kLutSize - 1)];
-    rgb[3 * x] = static_cast<uint8_t>(r);
-    rgb[3 * x + 1] = static_cast<uint8_t>(g);
-    rgb[3 * x + 2] = static_cast<uint8_t>(b);
+    const uint32_t r = rgb[3 * x], g = rgb[3 * x + 1], b = rgb[3 * x + 2];
     gray[x] = static_cast<uint8_t>(
         (r * kLumaR + g * kLumaG + b * kLumaB + (1u << (kLumaShift - 1))) >> kLumaShift);
     sat[x] = (r == 255 || g == 255 || b == 255) ? 255 : 0;
@@ -300,9 +330,36 @@ void ApplyRow(const RowContext& ctx, int y, RowBuffers* buf) {
 
 }  // namespace
 
+// Glare buffers kept between frames: allocating ~4 MB per frame costs more in
+// page faults than the glare itself.
+struct Sensor::Scratch {
+  cv::Mat bright, glare, up, horizontal, vertical, forward;
+  std::vector<cv::Mat> levels, sums;
+  std::vector<uint8_t> glare_rows;  // 1 where a half-resolution glare row is not all 0
+};
+
+// Each Apply takes a Scratch for its whole duration and gives it back, so
+// concurrent or nested (TBB work-stealing) calls never share buffers.
+struct Sensor::ScratchPool {
+  std::unique_ptr<Scratch> Acquire() {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (free.empty()) return std::make_unique<Scratch>();
+    std::unique_ptr<Scratch> scratch = std::move(free.back());
+    free.pop_back();
+    return scratch;
+  }
+  void Release(std::unique_ptr<Scratch> scratch) {
+    std::lock_guard<std::mutex> lock(mutex);
+    free.push_back(std::move(scratch));
+  }
+  std::mutex mutex;
+  std::vector<std::unique_ptr<Scratch>> free;
+};
+
 bool Sensor::Options::Check() const { return FirstProblem(*this).empty(); }
 
-Sensor::Sensor(const Options& options) : options_(options) {
+Sensor::Sensor(const Options& options)
+    : options_(options), scratch_pool_(std::make_shared<ScratchPool>()) {
   const std::string problem = FirstProblem(options_);
   if (!problem.empty()) {
     slam::InputLocation where;
@@ -311,11 +368,12 @@ Sensor::Sensor(const Options& options) : options_(options) {
   }
   // 1 / (1 + k^2)^2 = 1 - vignetting at the corners.
   vignetting_k2_ = 1.0 / std::sqrt(1.0 - options_.vignetting) - 1.0;
-  lut_.resize(kLutSize);
+  lut_.resize(kLutSize + 1);  // one spare entry guards the rounding at white
   for (int i = 0; i < kLutSize; ++i) {
     const double exposed = options_.white_point * i / (kLutSize - 1);
     lut_[i] = static_cast<uint8_t>(std::lround(Encode(exposed)));
   }
+  lut_[kLutSize] = lut_[kLutSize - 1];
   lut_scale_ = static_cast<float>((kLutSize - 1) / options_.white_point);
 }
 
@@ -347,7 +405,9 @@ double Sensor::MeteredGain(const cv::Mat& radiance) const {
   const double sigma = options_.metering_centre_sigma * std::max(std::hypot(cx, cy), 1.0);
   const double inv_2s2 = 1.0 / (2.0 * sigma * sigma);
   std::vector<double> wx;
-  for (int x = step / 2; x < w; x += step) wx.push_back(std::exp(-(x - cx) * (x - cx) * inv_2s2));
+  for (int x = step / 2; x < w; x += step) {
+    wx.push_back(std::exp(-(x - cx) * (x - cx) * inv_2s2));
+  }
 
   std::vector<std::pair<double, double>> samples;  // (log2 luminance, weight)
   samples.reserve(wx.size() * (h / step + 1));
@@ -358,7 +418,9 @@ double Sensor::MeteredGain(const cv::Mat& radiance) const {
       const float* px = p + 3 * (step / 2 + i * step);
       // Rec.709 relative luminance of linear RGB.
       const double lum = 0.2126 * px[0] + 0.7152 * px[1] + 0.0722 * px[2];
-      if (lum > 0.0 && std::isfinite(lum)) samples.emplace_back(std::log2(lum), wx[i] * wy);
+      if (lum > 0.0 && std::isfinite(lum)) {
+        samples.emplace_back(std::log2(lum), wx[i] * wy);
+      }
     }
   }
   if (samples.empty()) return 1.0;
@@ -378,7 +440,8 @@ double Sensor::MeteredGain(const cv::Mat& radiance) const {
   return options_.target_grey / std::exp2(mean);
 }
 
-cv::Mat Sensor::Glare(const cv::Mat& radiance, double exposure_gain) const {
+cv::Mat Sensor::Glare(const cv::Mat& radiance, double exposure_gain,
+                      Scratch* scratch) const {
   const bool bloom = options_.bloom_strength > 0.0;
   const bool streak = options_.streak_strength > 0.0;
   if (!bloom && !streak) return {};
@@ -387,79 +450,100 @@ cv::Mat Sensor::Glare(const cv::Mat& radiance, double exposure_gain) const {
   const Vignette vignette(w, h, vignetting_k2_);
   const float gain = static_cast<float>(exposure_gain);
   const float threshold = static_cast<float>(options_.bloom_threshold);
+  Scratch& ws = *scratch;
 
   // Bright pass at half resolution: 2x2 mean of the light above threshold.
-  cv::Mat bright(hh, hw, CV_32FC3);
+  // Vignetting only darkens, so a row whose brightest value is under the
+  // threshold at full gain is skipped after one max scan: the usual case.
+  ws.bright.create(hh, hw, CV_32FC3);
   std::vector<uint8_t> row_has_light(hh, 0);
   ForRows(hh, options_.num_threads, [&](int j0, int j1) {
-    std::vector<float> row_gain(w), above[2] = {std::vector<float>(3 * w + 3),
-                                                 std::vector<float>(3 * w + 3)};
+    std::vector<float> row_gain(3 * w),
+        above[2] = {std::vector<float>(3 * w + 3), std::vector<float>(3 * w + 3)};
     for (int j = j0; j < j1; ++j) {
+      float* dst = ws.bright.ptr<float>(j);
+      bool lit[2] = {false, false};
       for (int r = 0; r < 2; ++r) {
         const int y = std::min(2 * j + r, h - 1);
         const float* src = radiance.ptr<float>(y);
+        lit[r] = Max(src, 3 * w, 0.0f) * gain > threshold;
         float* a = above[r].data();
+        if (!lit[r]) {
+          std::fill(a, a + 3 * w + 3, 0.0f);
+          continue;
+        }
         vignette.Row(y, gain, row_gain.data());
-        for (int x = 0; x < w; ++x) {
-          for (int c = 0; c < 3; ++c) {
-            a[3 * x + c] = std::max(src[3 * x + c] * row_gain[x] - threshold, 0.0f);
-          }
+        for (int i = 0; i < 3 * w; ++i) {
+          // NaN -> 0 and +inf -> a finite cap, so one bad pixel cannot poison
+          // the whole pyramid.
+          const float above_threshold = src[i] * row_gain[i] - threshold;
+          a[i] =
+              above_threshold > 0.0f ? std::min(above_threshold, kMaxGlareSource) : 0.0f;
         }
         // An odd width repeats the last column, as the clamped 2x2 mean needs.
         for (int c = 0; c < 3; ++c) a[3 * w + c] = a[3 * (w - 1) + c];
       }
-      float* dst = bright.ptr<float>(j);
+      if (!lit[0] && !lit[1]) {
+        std::fill(dst, dst + 3 * hw, 0.0f);
+        continue;
+      }
       const float* a0 = above[0].data();
       const float* a1 = above[1].data();
-      float any = 0.0f;
       for (int i = 0; i < hw; ++i) {
         for (int c = 0; c < 3; ++c) {
           const int k = 6 * i + c;
           dst[3 * i + c] = 0.25f * (a0[k] + a0[k + 3] + a1[k] + a1[k + 3]);
-          any = std::max(any, dst[3 * i + c]);
         }
       }
-      row_has_light[j] = any > 0.0f;
+      row_has_light[j] = Max(dst, 3 * hw, 0.0f) > 0.0f;
     }
   });
   if (std::find(row_has_light.begin(), row_has_light.end(), 1) == row_has_light.end()) {
-    return {};
+    return {};  // the common case: nothing bright enough, no glare work at all
   }
 
-  cv::Mat glare = cv::Mat::zeros(hh, hw, CV_32FC3);
+  ws.glare.create(hh, hw, CV_32FC3);
+  ws.glare.setTo(0.0);
   if (bloom) {
     // Multi-scale Gaussian pyramid: equal energy in each octave gives the
     // heavy-tailed (~1/r^2) glare PSF of a real lens, for the cost of a few
     // small pyrDown/pyrUp. The coarsest level's sigma is ~bloom_radius.
     const double radius_px = options_.bloom_radius * w;
-    const int num_levels = std::max(1, static_cast<int>(std::ceil(std::log2(radius_px))));
-    std::vector<cv::Mat> levels{bright};
-    while (static_cast<int>(levels.size()) < num_levels && levels.back().cols >= 4 &&
-           levels.back().rows >= 4) {
-      cv::Mat down;
-      cv::pyrDown(levels.back(), down);
-      levels.push_back(std::move(down));
+    const int wanted = std::max(1, static_cast<int>(std::ceil(std::log2(radius_px))));
+    ws.levels.resize(wanted);
+    ws.sums.resize(wanted);
+    ws.levels[0] = ws.bright;
+    int num_levels = 1;
+    while (num_levels < wanted && ws.levels[num_levels - 1].cols >= 4 &&
+           ws.levels[num_levels - 1].rows >= 4) {
+      cv::pyrDown(ws.levels[num_levels - 1], ws.levels[num_levels]);
+      ++num_levels;
     }
-    cv::Mat acc = levels.back();
-    for (int k = static_cast<int>(levels.size()) - 2; k >= 0; --k) {
-      cv::Mat up, sum;  // fresh buffers: acc starts as an alias of levels.back()
-      cv::pyrUp(acc, up, levels[k].size());
-      cv::add(up, levels[k], sum);
-      acc = sum;
+    // sums[k] = levels[k] + up(sums[k + 1]); each level is its own buffer, so
+    // nothing is reallocated from one frame to the next.
+    const cv::Mat* acc = &ws.levels[num_levels - 1];
+    for (int k = num_levels - 2; k >= 0; --k) {
+      cv::pyrUp(*acc, ws.up, ws.levels[k].size());
+      cv::add(ws.up, ws.levels[k], ws.sums[k]);
+      acc = &ws.sums[k];
     }
-    // Each level carries the whole bright energy once, hence / levels.
-    cv::addWeighted(glare, 1.0, acc, options_.bloom_strength / levels.size(), 0.0, glare);
+    // Each level carries the whole bright energy once, hence / num_levels.
+    acc->convertTo(ws.glare, CV_32F, options_.bloom_strength / num_levels);
   }
   if (streak) {
     const float a = static_cast<float>(std::exp(-1.0 / (options_.streak_length * hw)));
-    cv::Mat horizontal, vertical;
-    ExpBlur(bright, a, true, &horizontal);
-    ExpBlur(bright, a, false, &vertical);
+    ExpBlur(ws.bright, a, true, &ws.horizontal, &ws.forward);
+    ExpBlur(ws.bright, a, false, &ws.vertical, &ws.forward);
     const double half = 0.5 * options_.streak_strength;
-    cv::scaleAdd(horizontal, half, glare, glare);
-    cv::scaleAdd(vertical, half, glare, glare);
+    cv::scaleAdd(ws.horizontal, half, ws.glare, ws.glare);
+    cv::scaleAdd(ws.vertical, half, ws.glare, ws.glare);
   }
-  return glare;
+  // Rows the glare never reaches (it is >= 0 everywhere) are skipped in Apply.
+  ws.glare_rows.resize(hh);
+  for (int j = 0; j < hh; ++j) {
+    ws.glare_rows[j] = Max(ws.glare.ptr<float>(j), 3 * hw, 0.0f) > 0.0f;
+  }
+  return ws.glare;
 }
 
 void Sensor::Apply(const cv::Mat& radiance, double exposure_gain, uint64_t seed,
@@ -474,12 +558,14 @@ void Sensor::Apply(const cv::Mat& radiance, double exposure_gain, uint64_t seed,
   out->saturated.create(h, w, CV_8UC1);
   out->exposure_gain = exposure_gain;
 
-  const cv::Mat glare = Glare(radiance, exposure_gain);
+  std::unique_ptr<Scratch> scratch = scratch_pool_->Acquire();
+  const cv::Mat glare = Glare(radiance, exposure_gain, scratch.get());
   const Vignette vignette(w, h, vignetting_k2_);
 
   RowContext ctx;
   ctx.radiance = &radiance;
   ctx.glare = &glare;
+  ctx.glare_rows = scratch->glare_rows.data();
   ctx.vignette = &vignette;
   ctx.lut = lut_.data();
   ctx.lut_scale = lut_scale_;
@@ -495,13 +581,15 @@ void Sensor::Apply(const cv::Mat& radiance, double exposure_gain, uint64_t seed,
   for (int c = 0; c < 3; ++c) ctx.channel_key[c] = slam::Mix64(c);
   ctx.out = out;
 
-  auto* row_fn = !glare.empty()
-                     ? (options_.noise ? &ApplyRow<true, true> : &ApplyRow<true, false>)
-                     : (options_.noise ? &ApplyRow<false, true> : &ApplyRow<false, false>);
+  auto* row_fn =
+      !glare.empty()
+          ? (options_.noise ? &ApplyRow<true, true> : &ApplyRow<true, false>)
+          : (options_.noise ? &ApplyRow<false, true> : &ApplyRow<false, false>);
   ForRows(h, options_.num_threads, [&](int y0, int y1) {
     RowBuffers buffers(w);
     for (int y = y0; y < y1; ++y) row_fn(ctx, y, &buffers);
   });
+  scratch_pool_->Release(std::move(scratch));
 }
 
 }  // namespace ptisim::sim

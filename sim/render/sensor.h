@@ -14,6 +14,7 @@
 // number of threads.
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -35,23 +36,24 @@ class Sensor {
     double metering_clip_stops = 2.0;    // log2 luminance clipped to the mean +- this
                                          // before averaging, stops
 
-    double bloom_threshold = 1.0;  // exposed value above which light spreads (1.0 = white)
+    double bloom_threshold = 1.0;  // exposed value above which light spreads (1 = white)
     double bloom_strength = 0.04;  // fraction of the above-threshold light scattered into
                                    // the glare halo; 0 = no bloom
     double bloom_radius = 0.05;    // widest glare scale (about its Gaussian sigma),
                                    // fraction of the image width
     double streak_strength = 0.0;  // fraction of the above-threshold light spread into a
-                                   // horizontal + vertical streak cross; 0 = off
+                                   // horizontal + vertical streak cross; 0 = off, ~3e-4
+                                   // gives faint sun streaks (1e-2 floods the frame)
     double streak_length = 0.1;    // e-folding length of the streaks, fraction of width
 
     double vignetting = 0.3;  // fraction of light lost at the image corners, [0, 1),
                               // cos^4-like radial falloff; 0 = none
 
-    bool noise = true;                    // add shot and read noise
-    double full_well_electrons = 10000;   // electrons at white_point per output pixel
-                                          // (1.55 um pixels hold ~5k e-, binning to
-                                          // 640x480 adds more)
-    double read_noise_electrons = 3.0;    // read noise standard deviation, electrons
+    bool noise = true;                   // add shot and read noise
+    double full_well_electrons = 10000;  // electrons at white_point per output pixel
+                                         // (1.55 um pixels hold ~5k e-, binning to
+                                         // 640x480 adds more)
+    double read_noise_electrons = 3.0;   // read noise standard deviation, electrons
 
     int num_threads = 0;  // 0: TBB's default arena; 1: serial in the calling thread;
                           // n > 1: an arena of n threads. Output never depends on it.
@@ -95,14 +97,20 @@ class Sensor {
   const Options& options() const { return options_; }
 
  private:
+  struct Scratch;      // glare buffers reused between frames (sensor.cc)
+  struct ScratchPool;  // thread-safe free list of Scratch
+
   // Half-resolution glare (bloom + streaks) in exposed units, already scaled by
-  // the strengths; empty when no pixel exceeds the threshold.
-  cv::Mat Glare(const cv::Mat& radiance, double exposure_gain) const;
+  // the strengths, in scratch's buffers; empty when no pixel exceeds the threshold.
+  cv::Mat Glare(const cv::Mat& radiance, double exposure_gain, Scratch* scratch) const;
 
   Options options_;
-  double vignetting_k2_ = 0.0;  // k^2 of the falloff 1 / (1 + k^2 r^2)^2, r = 1 at corners
-  std::vector<uint8_t> lut_;    // exposed [0, white_point] -> 8-bit output
-  float lut_scale_ = 0.0f;      // LUT entries per exposed unit
+  // k^2 of the vignetting falloff 1 / (1 + k^2 r^2)^2, r = 1 at the corners.
+  double vignetting_k2_ = 0.0;
+  std::vector<uint8_t> lut_;  // exposed [0, white_point] -> 8-bit output
+  float lut_scale_ = 0.0f;    // LUT entries per exposed unit
+  // Shared by copies of this Sensor; Apply may run concurrently.
+  std::shared_ptr<ScratchPool> scratch_pool_;
 };
 
 }  // namespace ptisim::sim

@@ -19,9 +19,10 @@ Rgb Bilinear(const Texture::Level& level, float u, float v) {
   };
   const int x0 = wrap(static_cast<int>(fx), level.width), x1 = (x0 + 1) % level.width;
   const int y0 = wrap(static_cast<int>(fy), level.height), y1 = (y0 + 1) % level.height;
+  const float* to_linear = SrgbToLinearTable();
   const auto texel = [&](int xi, int yi) {
-    const float* p = &level.rgb[(static_cast<size_t>(yi) * level.width + xi) * 3];
-    return Rgb(p[0], p[1], p[2]);
+    const uint8_t* p = &level.srgb[(static_cast<size_t>(yi) * level.width + xi) * 3];
+    return Rgb(to_linear[p[0]], to_linear[p[1]], to_linear[p[2]]);
   };
   return (1 - ty) * ((1 - tx) * texel(x0, y0) + tx * texel(x1, y0)) +
          ty * ((1 - tx) * texel(x0, y1) + tx * texel(x1, y1));
@@ -68,15 +69,16 @@ float SmithVisibility(float n_dot_l, float n_dot_v, float alpha) {
   return 0.5f / std::max(gv + gl, 1e-7f);
 }
 
-Rgb SpecularTimesCos(const SurfaceSample& s, const Eigen::Vector3f& n, const Eigen::Vector3f& v,
-                     const Eigen::Vector3f& l) {
+Rgb SpecularTimesCos(const SurfaceSample& s, const Eigen::Vector3f& n,
+                     const Eigen::Vector3f& v, const Eigen::Vector3f& l) {
   const float n_dot_l = n.dot(l);
   const float n_dot_v = std::max(n.dot(v), 1e-4f);
   if (n_dot_l <= 0.0f) return Rgb::Zero();
   const Eigen::Vector3f h = (v + l).normalized();
   const float n_dot_h = std::max(n.dot(h), 0.0f);
   const Rgb f = FresnelSchlick(s.f0, std::max(v.dot(h), 0.0f));
-  return f * (GgxD(n_dot_h, s.alpha) * SmithVisibility(n_dot_l, n_dot_v, s.alpha) * n_dot_l);
+  return f *
+         (GgxD(n_dot_h, s.alpha) * SmithVisibility(n_dot_l, n_dot_v, s.alpha) * n_dot_l);
 }
 
 SkyModel::SkyModel(const SunSky& ss)
@@ -101,9 +103,10 @@ Rgb SkyModel::Radiance(const Eigen::Vector3f& d, bool with_sun_disc) const {
   const float t = std::sqrt(d.z());
   Rgb sky = (1 - t) * horizon + t * zenith;
   const float cos_sun = d.dot(sun_dir);
-  // Aureole: forward scattering around the sun, strongest near the disc.
-  const float angle = std::acos(std::clamp(cos_sun, -1.0f, 1.0f));
-  sky += horizon * (aureole * (std::exp(-angle * 8.0f) * 4.0f + std::exp(-angle * 1.5f) * 0.5f));
+  // Aureole: forward scattering around the sun, strongest near the disc; two
+  // rational lobes in (1 - cos), about exp(-8 angle) and exp(-1.5 angle).
+  const float x = 1.0f - cos_sun;
+  sky += horizon * (aureole * (4.0f / (1.0f + 244.0f * x) + 0.5f / (1.0f + 7.7f * x)));
   if (with_sun_disc && cos_sun >= cos_sun_radius) sky += sun_disc_radiance;
   return sky;
 }

@@ -41,8 +41,8 @@ float SmithVisibility(float n_dot_l, float n_dot_v, float alpha);
 
 // Specular BRDF times cos(n, l): the radiance per unit irradiance reflected
 // from direction l to v (all unit vectors, n facing v).
-Rgb SpecularTimesCos(const SurfaceSample& s, const Eigen::Vector3f& n, const Eigen::Vector3f& v,
-                     const Eigen::Vector3f& l);
+Rgb SpecularTimesCos(const SurfaceSample& s, const Eigen::Vector3f& n,
+                     const Eigen::Vector3f& v, const Eigen::Vector3f& l);
 
 // Precomputed lighting terms for one SunSky.
 struct SkyModel {
@@ -54,11 +54,11 @@ struct SkyModel {
   // normal n, divided by pi (so multiplying by albedo gives radiance).
   Rgb AmbientOverPi(const Eigen::Vector3f& n) const;
 
-  Eigen::Vector3f sun_dir;    // unit, towards the sun
+  Eigen::Vector3f sun_dir;  // unit, towards the sun
   Rgb sun_irradiance;
-  float cos_sun_radius;       // cos of the solar disc's angular radius
+  float cos_sun_radius;  // cos of the solar disc's angular radius
   float sun_radius_rad;
-  Rgb sun_disc_radiance;      // irradiance / solid angle of the disc
+  Rgb sun_disc_radiance;  // irradiance / solid angle of the disc
   Rgb zenith, horizon, ground;
   float aureole;
 };

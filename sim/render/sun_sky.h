@@ -8,14 +8,17 @@
 namespace ptisim::sim {
 
 struct SunSky {
-  Eigen::Vector3d sun_direction{0.5, -0.3, 0.81};  // world ENU, towards the sun (normalised on use)
-  double sun_angular_diameter_deg = 0.53;          // the solar disc; sets shadow softness
-  Eigen::Vector3f sun_irradiance{3.14f, 3.05f, 2.90f};  // linear RGB, on a surface facing the sun
-  Eigen::Vector3f sky_zenith{0.10f, 0.17f, 0.36f};      // sky radiance straight up
-  Eigen::Vector3f sky_horizon{0.38f, 0.43f, 0.50f};     // sky radiance at the horizon
-  Eigen::Vector3f ground_bounce{0.12f, 0.11f, 0.10f};   // radiance from below the horizon
-  float aureole = 0.6f;   // brightness of the glow around the sun (x horizon radiance)
-  float veiling_glare = 0.02f;  // lens veil when the sun is near the view (x sun irradiance)
+  Eigen::Vector3d sun_direction{0.5, -0.3,
+                                0.81};  // world ENU, towards the sun (normalised on use)
+  double sun_angular_diameter_deg = 0.53;  // the solar disc; sets shadow softness
+  Eigen::Vector3f sun_irradiance{3.14f, 3.05f,
+                                 2.90f};  // linear RGB, on a surface facing the sun
+  Eigen::Vector3f sky_zenith{0.10f, 0.17f, 0.36f};     // sky radiance straight up
+  Eigen::Vector3f sky_horizon{0.38f, 0.43f, 0.50f};    // sky radiance at the horizon
+  Eigen::Vector3f ground_bounce{0.12f, 0.11f, 0.10f};  // radiance from below the horizon
+  float aureole = 0.6f;  // brightness of the glow around the sun (x horizon radiance)
+  float veiling_glare =
+      0.02f;  // lens veil when the sun is near the view (x sun irradiance)
 
   // Elevation of the sun above the horizon, degrees.
   double SunElevationDeg() const;

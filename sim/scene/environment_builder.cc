@@ -28,8 +28,8 @@ void AddParapet(MeshBuilder* wall, MeshBuilder* coping, double size, double heig
   const double h = 0.5 * size, thick = 0.25;
   const Vector3f lo[4] = {V(-h, -h, 0), V(-h, h - thick, 0), V(-h, -h + thick, 0),
                           V(h - thick, -h + thick, 0)};
-  const Vector3f hi[4] = {V(h, -h + thick, height), V(h, h, height), V(-h + thick, h - thick, height),
-                          V(h, h - thick, height)};
+  const Vector3f hi[4] = {V(h, -h + thick, height), V(h, h, height),
+                          V(-h + thick, h - thick, height), V(h, h - thick, height)};
   for (int i = 0; i < 4; ++i) {
     wall->AddBox(lo[i], hi[i]);
     coping->AddBox(lo[i] + V(-0.03, -0.03, height), hi[i] + V(0.03, 0.03, 0.06));
@@ -43,31 +43,38 @@ void AddRoofClutter(const SceneSpec& spec, SceneAssembler* a) {
   const double half = 0.5 * spec.ground.size_m - 0.8;
   const double keep_clear = 0.5 * spec.ground.gravel_bed_m + 0.6;
   const uint32_t id = a->NewInstance();
-  MeshBuilder units = a->NewMesh("roof_units", id, ObjectClass::kBackground, "paint_grey");
-  MeshBuilder vents = a->NewMesh("roof_vents", id, ObjectClass::kBackground, "paint_white");
+  MeshBuilder units =
+      a->NewMesh("roof_units", id, ObjectClass::kBackground, "paint_grey");
+  MeshBuilder vents =
+      a->NewMesh("roof_vents", id, ObjectClass::kBackground, "paint_white");
   MeshBuilder house = a->NewMesh("stair_house", id, ObjectClass::kBackground, "brick");
   MeshBuilder slabs = a->NewMesh("roof_slabs", id, ObjectClass::kBackground, "concrete");
   // The stair house sits in one corner.
   const double s = std::max(1.0, 0.14 * spec.ground.size_m);
-  if (half > keep_clear + s) house.AddBox(V(half - s, half - 0.8 * s, 0), V(half, half, 2.6));
-  for (int i = 0, placed = 0; placed < spec.ground.clutter && i < 50 * spec.ground.clutter; ++i) {
+  if (half > keep_clear + s)
+    house.AddBox(V(half - s, half - 0.8 * s, 0), V(half, half, 2.6));
+  for (int i = 0, placed = 0;
+       placed < spec.ground.clutter && i < 50 * spec.ground.clutter; ++i) {
     const double x = rng.Uniform(-half, half), y = rng.Uniform(-half, half);
     if (std::max(std::abs(x), std::abs(y)) < keep_clear) continue;
     if (x > half - s - 0.5 && y > half - 0.8 * s - 0.5) continue;  // the stair house
     const double yaw = rng.Uniform(0.0, 90.0);
     switch (placed % 4) {
       case 0:
-        units.AddOrientedBox(V(x, y, 0.45), V(rng.Uniform(0.4, 0.8), rng.Uniform(0.3, 0.6), 0.45),
+        units.AddOrientedBox(V(x, y, 0.45),
+                             V(rng.Uniform(0.4, 0.8), rng.Uniform(0.3, 0.6), 0.45),
                              static_cast<float>(yaw));
         break;
       case 1:
-        vents.AddCylinder(V(x, y, 0), V(x, y, rng.Uniform(0.4, 1.1)), rng.Uniform(0.08, 0.2), 16);
+        vents.AddCylinder(V(x, y, 0), V(x, y, rng.Uniform(0.4, 1.1)),
+                          rng.Uniform(0.08, 0.2), 16);
         break;
       case 2:
         slabs.AddOrientedBox(V(x, y, 0.06), V(0.3, 0.3, 0.06), static_cast<float>(yaw));
         break;
       default:
-        units.AddOrientedBox(V(x, y, 0.25), V(rng.Uniform(0.2, 0.4), rng.Uniform(0.2, 0.4), 0.25),
+        units.AddOrientedBox(V(x, y, 0.25),
+                             V(rng.Uniform(0.2, 0.4), rng.Uniform(0.2, 0.4), 0.25),
                              static_cast<float>(yaw));
     }
     ++placed;
@@ -78,7 +85,8 @@ void AddFieldClutter(const SceneSpec& spec, SceneAssembler* a) {
   slam::Rng& rng = a->rng();
   const double half = 0.5 * spec.ground.size_m;
   const uint32_t id = a->NewInstance();
-  MeshBuilder stones = a->NewMesh("field_stones", id, ObjectClass::kBackground, "concrete");
+  MeshBuilder stones =
+      a->NewMesh("field_stones", id, ObjectClass::kBackground, "concrete");
   MeshBuilder sheds = a->NewMesh("field_sheds", id, ObjectClass::kBackground, "brick");
   for (int i = 0; i < spec.ground.clutter; ++i) {
     const double r = rng.Uniform(4.0, 0.8 * half), phi = rng.Uniform(0, 2 * M_PI);
@@ -119,12 +127,15 @@ void AddGround(const SceneSpec& spec, SceneAssembler* a) {
   }
   if (g.parapet_height_m > 0) {
     MeshBuilder wall = a->NewMesh("parapet", id, ObjectClass::kGround, "brick");
-    MeshBuilder coping = a->NewMesh("parapet_coping", id, ObjectClass::kGround, "concrete");
+    MeshBuilder coping =
+        a->NewMesh("parapet_coping", id, ObjectClass::kGround, "concrete");
     AddParapet(&wall, &coping, g.size_m, g.parapet_height_m);
   }
   if (g.street_depth_m > 0) {
-    MeshBuilder street = a->NewMesh("street", a->NewInstance(), ObjectClass::kBackground, "asphalt");
-    AddSquare(&street, 20.0 * g.size_m + 4.0 * spec.background.max_distance_m, -g.street_depth_m);
+    MeshBuilder street =
+        a->NewMesh("street", a->NewInstance(), ObjectClass::kBackground, "asphalt");
+    AddSquare(&street, 20.0 * g.size_m + 4.0 * spec.background.max_distance_m,
+              -g.street_depth_m);
   }
   AddRoofClutter(spec, a);
 }
@@ -136,15 +147,16 @@ void AddBackground(const SceneSpec& spec, SceneAssembler* a) {
   for (int i = 0; i < b.buildings; ++i) {
     const double phi = 2 * M_PI * (i + rng.Uniform(-0.3, 0.3)) / std::max(1, b.buildings);
     const double dist = rng.Uniform(b.min_distance_m, b.max_distance_m);
-    const double w = rng.Uniform(0.25, 0.5) * dist * 2 * M_PI / std::max(6, b.buildings);
+    const double w = rng.Uniform(0.55, 0.95) * dist * 2 * M_PI / std::max(6, b.buildings);
     const double depth = rng.Uniform(8.0, 16.0);
     const double top = rng.Uniform(b.min_height_m, b.max_height_m);
     const std::string facade = "facade" + std::to_string(rng.UniformInt(0, 3));
     const uint32_t id = a->NewInstance();
-    MeshBuilder walls = a->NewMesh("building_" + std::to_string(i), id, ObjectClass::kBackground, facade);
+    MeshBuilder walls =
+        a->NewMesh("building_" + std::to_string(i), id, ObjectClass::kBackground, facade);
     // Facing the tower: yaw so the local +x face looks at the origin.
-    const Vector3f centre = V((dist + 0.5 * depth) * std::cos(phi), (dist + 0.5 * depth) * std::sin(phi),
-                              0.5 * (base_z + top));
+    const Vector3f centre = V((dist + 0.5 * depth) * std::cos(phi),
+                              (dist + 0.5 * depth) * std::sin(phi), 0.5 * (base_z + top));
     walls.AddOrientedBox(centre, V(0.5 * depth, 0.5 * w, 0.5 * (top - base_z)),
                          static_cast<float>(phi * 180.0 / M_PI));
   }

@@ -22,7 +22,9 @@ int MeshBuilder::AddVertex(const Eigen::Vector3f& p, const Eigen::Vector3f& n,
   return static_cast<int>(mesh_->positions.size()) - 1;
 }
 
-void MeshBuilder::AddTriangle(int a, int b, int c) { mesh_->triangles.emplace_back(a, b, c); }
+void MeshBuilder::AddTriangle(int a, int b, int c) {
+  mesh_->triangles.emplace_back(a, b, c);
+}
 
 void MeshBuilder::AddQuad(const Eigen::Vector3f& p0, const Eigen::Vector3f& p1,
                           const Eigen::Vector3f& p2, const Eigen::Vector3f& p3) {
@@ -34,7 +36,8 @@ void MeshBuilder::AddQuad(const Eigen::Vector3f& p0, const Eigen::Vector3f& p1,
     return Eigen::Vector2f((p - p0).dot(eu) / uv_tile_m_, (p - p0).dot(ev) / uv_tile_m_);
   };
   // Offset by the world position so adjacent quads do not repeat in phase.
-  const Eigen::Vector2f offset(0.37f * p0.x() + 0.11f * p0.z(), 0.29f * p0.y() + 0.13f * p0.z());
+  const Eigen::Vector2f offset(0.37f * p0.x() + 0.11f * p0.z(),
+                               0.29f * p0.y() + 0.13f * p0.z());
   const int a = AddVertex(p0, n, uv(p0) + offset);
   const int b = AddVertex(p1, n, uv(p1) + offset);
   const int c = AddVertex(p2, n, uv(p2) + offset);
@@ -47,25 +50,28 @@ void MeshBuilder::AddBox(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
   AddOrientedBox(0.5f * (lo + hi), 0.5f * (hi - lo), 0.0f);
 }
 
-void MeshBuilder::AddOrientedBox(const Eigen::Vector3f& centre, const Eigen::Vector3f& half,
-                                 float yaw_deg) {
-  const Eigen::Matrix3f r =
-      Eigen::AngleAxisf(yaw_deg * static_cast<float>(M_PI) / 180.0f, Eigen::Vector3f::UnitZ())
-          .toRotationMatrix();
+void MeshBuilder::AddOrientedBox(const Eigen::Vector3f& centre,
+                                 const Eigen::Vector3f& half, float yaw_deg) {
+  const Eigen::Matrix3f r = Eigen::AngleAxisf(yaw_deg * static_cast<float>(M_PI) / 180.0f,
+                                              Eigen::Vector3f::UnitZ())
+                                .toRotationMatrix();
   const auto corner = [&](float sx, float sy, float sz) -> Eigen::Vector3f {
     return centre + r * Eigen::Vector3f(sx * half.x(), sy * half.y(), sz * half.z());
   };
   // Faces seen from outside, counter-clockwise.
-  AddQuad(corner(-1, -1, 1), corner(1, -1, 1), corner(1, 1, 1), corner(-1, 1, 1));      // top
-  AddQuad(corner(-1, 1, -1), corner(1, 1, -1), corner(1, -1, -1), corner(-1, -1, -1));  // bottom
-  AddQuad(corner(-1, -1, -1), corner(1, -1, -1), corner(1, -1, 1), corner(-1, -1, 1));  // -y
-  AddQuad(corner(1, 1, -1), corner(-1, 1, -1), corner(-1, 1, 1), corner(1, 1, 1));      // +y
-  AddQuad(corner(1, -1, -1), corner(1, 1, -1), corner(1, 1, 1), corner(1, -1, 1));      // +x
-  AddQuad(corner(-1, 1, -1), corner(-1, -1, -1), corner(-1, -1, 1), corner(-1, 1, 1));  // -x
+  AddQuad(corner(-1, -1, 1), corner(1, -1, 1), corner(1, 1, 1), corner(-1, 1, 1));  // top
+  AddQuad(corner(-1, 1, -1), corner(1, 1, -1), corner(1, -1, -1),
+          corner(-1, -1, -1));  // bottom
+  AddQuad(corner(-1, -1, -1), corner(1, -1, -1), corner(1, -1, 1),
+          corner(-1, -1, 1));                                                       // -y
+  AddQuad(corner(1, 1, -1), corner(-1, 1, -1), corner(-1, 1, 1), corner(1, 1, 1));  // +y
+  AddQuad(corner(1, -1, -1), corner(1, 1, -1), corner(1, 1, 1), corner(1, -1, 1));  // +x
+  AddQuad(corner(-1, 1, -1), corner(-1, -1, -1), corner(-1, -1, 1),
+          corner(-1, 1, 1));  // -x
 }
 
-void MeshBuilder::AddAngleMember(const Eigen::Vector3f& a, const Eigen::Vector3f& b, float leg,
-                                 float t, const Eigen::Vector3f& outward) {
+void MeshBuilder::AddAngleMember(const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+                                 float leg, float t, const Eigen::Vector3f& outward) {
   const Eigen::Vector3f axis = (b - a).normalized();
   // The heel of the L points along `outward` (projected off the axis); the
   // two legs run back from it at +-45 degrees.
@@ -76,8 +82,12 @@ void MeshBuilder::AddAngleMember(const Eigen::Vector3f& a, const Eigen::Vector3f
   // Section polygon in (side, heel) coordinates, counter-clockwise.
   const float c = leg * 0.70710678f, tc = t * 1.41421356f;
   const std::vector<Eigen::Vector2f> section = {
-      {0.0f, 0.0f}, {c, -c}, {c - t * 0.70710678f, -c - t * 0.70710678f},
-      {0.0f, -tc},  {-c + t * 0.70710678f, -c - t * 0.70710678f}, {-c, -c}};
+      {0.0f, 0.0f},
+      {c, -c},
+      {c - t * 0.70710678f, -c - t * 0.70710678f},
+      {0.0f, -tc},
+      {-c + t * 0.70710678f, -c - t * 0.70710678f},
+      {-c, -c}};
   float area2 = 0.0f;
   const int n = static_cast<int>(section.size());
   for (int i = 0; i < n; ++i) {
@@ -93,7 +103,8 @@ void MeshBuilder::AddAngleMember(const Eigen::Vector3f& a, const Eigen::Vector3f
     const Eigen::Vector2f s0 = section[i], s1 = section[(i + 1) % n];
     const Eigen::Vector2f d = s1 - s0;
     const Eigen::Vector3f out = orientation * to3d(Eigen::Vector2f(d.y(), -d.x()));
-    Eigen::Vector3f p0 = a + to3d(s0), p1 = a + to3d(s1), p2 = b + to3d(s1), p3 = b + to3d(s0);
+    Eigen::Vector3f p0 = a + to3d(s0), p1 = a + to3d(s1), p2 = b + to3d(s1),
+                    p3 = b + to3d(s0);
     if ((p1 - p0).cross(p3 - p0).dot(out) < 0) {
       std::swap(p0, p1);
       std::swap(p2, p3);
@@ -102,8 +113,8 @@ void MeshBuilder::AddAngleMember(const Eigen::Vector3f& a, const Eigen::Vector3f
   }
 }
 
-void MeshBuilder::AddCylinder(const Eigen::Vector3f& a, const Eigen::Vector3f& b, float radius,
-                              int segments, bool caps) {
+void MeshBuilder::AddCylinder(const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+                              float radius, int segments, bool caps) {
   const float length = (b - a).norm();
   PTISIM_CHECK(length > 0.0f);
   std::vector<Eigen::Vector2f> profile;
@@ -126,37 +137,55 @@ void MeshBuilder::AddLathe(const Eigen::Vector3f& origin, const Eigen::Vector3f&
   const Eigen::Vector3f axis = axis_in.normalized();
   const Eigen::Vector3f e1 = AnyPerpendicular(axis);
   const Eigen::Vector3f e2 = axis.cross(e1);
-  // Each profile segment is its own ring pair with normals of that segment,
-  // so repeated points give creases and smooth runs stay faceted-but-lit.
+  // Outward normal of each profile segment in (radius, height) space: the
+  // tangent rotated by -90 degrees; zero for a repeated point (a crease).
+  const size_t n_seg = profile.size() - 1;
+  std::vector<Eigen::Vector2f> seg_normal(n_seg, Eigen::Vector2f::Zero());
+  for (size_t k = 0; k < n_seg; ++k) {
+    const Eigen::Vector2f d = profile[k + 1] - profile[k];
+    if (d.norm() > 1e-7f) seg_normal[k] = Eigen::Vector2f(d.y(), -d.x()).normalized();
+  }
+  // Normal at each end of a segment: averaged with the neighbour segment when
+  // they meet at less than 50 degrees (a smooth profile), else its own
+  // (a crease). Smooth normals let glazed sheds glint over a band, as real
+  // curved glaze does, instead of only at one sun angle per facet.
+  const float kSmoothCos = std::cos(50.0f * static_cast<float>(M_PI) / 180.0f);
+  const auto end_normal = [&](size_t k, bool at_start) -> Eigen::Vector2f {
+    const Eigen::Vector2f own = seg_normal[k];
+    const bool has_neighbour = at_start ? k > 0 : k + 1 < n_seg;
+    if (!has_neighbour) return own;
+    const Eigen::Vector2f other = seg_normal[at_start ? k - 1 : k + 1];
+    if (other.isZero() || own.dot(other) < kSmoothCos) return own;
+    return (own + other).normalized();
+  };
   float arc = 0.0f;
-  for (size_t k = 0; k + 1 < profile.size(); ++k) {
+  for (size_t k = 0; k < n_seg; ++k) {
+    if (seg_normal[k].isZero()) continue;
     const Eigen::Vector2f p = profile[k], q = profile[k + 1];
-    const Eigen::Vector2f d = q - p;
-    const float seg_len = d.norm();
-    if (seg_len < 1e-7f) continue;
-    // Outward normal in (radius, height) space: rotate the tangent by -90 deg.
-    const Eigen::Vector2f n2(d.y() / seg_len, -d.x() / seg_len);
+    const float seg_len = (q - p).norm();
+    const Eigen::Vector2f np = end_normal(k, true), nq = end_normal(k, false);
     const int base = static_cast<int>(mesh_->positions.size());
     for (int s = 0; s <= segments; ++s) {
       const float phi = 2.0f * static_cast<float>(M_PI) * s / segments;
       const Eigen::Vector3f radial = std::cos(phi) * e1 + std::sin(phi) * e2;
       const float u = s / static_cast<float>(segments) * 2.0f * static_cast<float>(M_PI) *
                       std::max(p.x(), q.x()) / uv_tile_m_;
-      Eigen::Vector3f normal = n2.x() * radial + n2.y() * axis;
-      AddVertex(origin + p.x() * radial + p.y() * axis, normal, {u, arc / uv_tile_m_});
-      AddVertex(origin + q.x() * radial + q.y() * axis, normal,
+      AddVertex(origin + p.x() * radial + p.y() * axis, np.x() * radial + np.y() * axis,
+                {u, arc / uv_tile_m_});
+      AddVertex(origin + q.x() * radial + q.y() * axis, nq.x() * radial + nq.y() * axis,
                 {u, (arc + seg_len) / uv_tile_m_});
     }
     arc += seg_len;
+    // Winding so the geometric normal agrees with this segment's outward side.
+    const Eigen::Vector3f probe = seg_normal[k].x() * e1 + seg_normal[k].y() * axis;
+    const Eigen::Vector3f& a = mesh_->positions[base];
+    const Eigen::Vector3f geo =
+        (mesh_->positions[base + 2] - a).cross(mesh_->positions[base + 3] - a) +
+        (mesh_->positions[base + 3] - a).cross(mesh_->positions[base + 1] - a);
+    const bool keep_order = geo.dot(probe) >= 0;
     for (int s = 0; s < segments; ++s) {
       const int i0 = base + 2 * s, i1 = i0 + 1, j0 = base + 2 * (s + 1), j1 = j0 + 1;
-      // Winding chosen so the geometric normal agrees with the shading normal.
-      const Eigen::Vector3f& a = mesh_->positions[i0];
-      const Eigen::Vector3f& b = mesh_->positions[j0];
-      const Eigen::Vector3f& c = mesh_->positions[j1];
-      const Eigen::Vector3f& e = mesh_->positions[i1];
-      const Eigen::Vector3f geo = (b - a).cross(c - a) + (c - a).cross(e - a);
-      if (geo.dot(mesh_->normals[i0]) >= 0) {
+      if (keep_order) {
         AddTriangle(i0, j0, j1);
         AddTriangle(i0, j1, i1);
       } else {
@@ -170,12 +199,14 @@ void MeshBuilder::AddLathe(const Eigen::Vector3f& origin, const Eigen::Vector3f&
 void MeshBuilder::AddTube(const std::vector<Eigen::Vector3f>& path, float radius,
                           int segments) {
   for (size_t i = 0; i + 1 < path.size(); ++i) {
-    if ((path[i + 1] - path[i]).norm() > 1e-6f) AddCylinder(path[i], path[i + 1], radius, segments, false);
+    if ((path[i + 1] - path[i]).norm() > 1e-6f)
+      AddCylinder(path[i], path[i + 1], radius, segments, false);
   }
 }
 
-std::vector<Eigen::Vector3f> CatenaryPoints(const Eigen::Vector3f& a, const Eigen::Vector3f& b,
-                                            float sag_m, int samples) {
+std::vector<Eigen::Vector3f> CatenaryPoints(const Eigen::Vector3f& a,
+                                            const Eigen::Vector3f& b, float sag_m,
+                                            int samples) {
   // A parabola is within a fraction of a percent of a catenary at the sags
   // of transmission spans; it hangs `sag_m` below the chord at mid-span.
   std::vector<Eigen::Vector3f> points;

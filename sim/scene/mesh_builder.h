@@ -16,11 +16,12 @@ class MeshBuilder {
  public:
   // Builds into `mesh` (not owned; must outlive the builder).
   // `uv_tile_m` is how many metres one texture repeat spans.
-  explicit MeshBuilder(Mesh* mesh, float uv_tile_m = 1.0f) : mesh_(mesh), uv_tile_m_(uv_tile_m) {}
+  explicit MeshBuilder(Mesh* mesh, float uv_tile_m = 1.0f)
+      : mesh_(mesh), uv_tile_m_(uv_tile_m) {}
 
   // Planar quad p0 p1 p2 p3 (counter-clockwise seen from the front).
-  void AddQuad(const Eigen::Vector3f& p0, const Eigen::Vector3f& p1, const Eigen::Vector3f& p2,
-               const Eigen::Vector3f& p3);
+  void AddQuad(const Eigen::Vector3f& p0, const Eigen::Vector3f& p1,
+               const Eigen::Vector3f& p2, const Eigen::Vector3f& p3);
   // Axis-aligned box from `lo` to `hi` (all six faces, outward).
   void AddBox(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi);
   // Box with centre, half extents and rotation about +z (degrees).
@@ -39,10 +40,12 @@ class MeshBuilder {
   void AddLathe(const Eigen::Vector3f& origin, const Eigen::Vector3f& axis,
                 const std::vector<Eigen::Vector2f>& profile, int segments);
   // Tube of constant radius along a polyline (conductors, wires).
-  void AddTube(const std::vector<Eigen::Vector3f>& path, float radius_m, int segments = 8);
+  void AddTube(const std::vector<Eigen::Vector3f>& path, float radius_m,
+               int segments = 8);
 
  private:
-  int AddVertex(const Eigen::Vector3f& p, const Eigen::Vector3f& n, const Eigen::Vector2f& uv);
+  int AddVertex(const Eigen::Vector3f& p, const Eigen::Vector3f& n,
+                const Eigen::Vector2f& uv);
   void AddTriangle(int a, int b, int c);
 
   Mesh* mesh_;
@@ -53,7 +56,8 @@ class MeshBuilder {
 Eigen::Vector3f AnyPerpendicular(const Eigen::Vector3f& v);
 
 // Points of a catenary hanging between a and b with mid-span sag (metres).
-std::vector<Eigen::Vector3f> CatenaryPoints(const Eigen::Vector3f& a, const Eigen::Vector3f& b,
-                                            float sag_m, int samples);
+std::vector<Eigen::Vector3f> CatenaryPoints(const Eigen::Vector3f& a,
+                                            const Eigen::Vector3f& b, float sag_m,
+                                            int samples);
 
 }  // namespace ptisim::sim

@@ -33,40 +33,66 @@ bool ParseObjectClass(const std::string& name, ObjectClass* out) {
   return false;
 }
 
+const float* SrgbToLinearTable() {
+  static const auto* table = [] {
+    auto* t = new float[256];
+    for (int i = 0; i < 256; ++i) t[i] = SrgbToLinear(static_cast<uint8_t>(i));
+    return t;
+  }();
+  return table;
+}
+
+uint8_t LinearToSrgbByte(float linear) {
+  const float* table = SrgbToLinearTable();
+  // The byte whose decoded value is nearest: binary search, then the closer
+  // of the two neighbours.
+  int lo = 0, hi = 255;
+  while (hi - lo > 1) {
+    const int mid = (lo + hi) / 2;
+    (table[mid] <= linear ? lo : hi) = mid;
+  }
+  return static_cast<uint8_t>(linear - table[lo] <= table[hi] - linear ? lo : hi);
+}
+
 void Texture::BuildMips() {
   mips.clear();
+  const float* to_linear = SrgbToLinearTable();
   Level base;
   base.width = width;
   base.height = height;
-  base.rgb.resize(static_cast<size_t>(width) * height * 3);
-  float lut[256];
-  for (int i = 0; i < 256; ++i) lut[i] = SrgbToLinear(static_cast<uint8_t>(i));
-  for (size_t i = 0; i < base.rgb.size(); ++i) base.rgb[i] = lut[srgb[i]];
+  base.srgb = srgb;
   mips.push_back(std::move(base));
-  while (mips.back().width > 1 || mips.back().height > 1) {
-    const Level& src = mips.back();
-    Level dst;
-    dst.width = std::max(1, src.width / 2);
-    dst.height = std::max(1, src.height / 2);
-    dst.rgb.resize(static_cast<size_t>(dst.width) * dst.height * 3);
-    for (int y = 0; y < dst.height; ++y) {
-      for (int x = 0; x < dst.width; ++x) {
+  // Average in linear light; each level is encoded back to bytes.
+  int w = width, h = height;
+  std::vector<float> level(srgb.size());
+  for (size_t i = 0; i < srgb.size(); ++i) level[i] = to_linear[srgb[i]];
+  while (w > 1 || h > 1) {
+    const int dw = std::max(1, w / 2), dh = std::max(1, h / 2);
+    std::vector<float> next(static_cast<size_t>(dw) * dh * 3);
+    for (int y = 0; y < dh; ++y) {
+      for (int x = 0; x < dw; ++x) {
         for (int c = 0; c < 3; ++c) {
           float sum = 0.0f;
-          int n = 0;
           for (int dy = 0; dy < 2; ++dy) {
             for (int dx = 0; dx < 2; ++dx) {
-              const int sx = std::min(2 * x + dx, src.width - 1);
-              const int sy = std::min(2 * y + dy, src.height - 1);
-              sum += src.rgb[(static_cast<size_t>(sy) * src.width + sx) * 3 + c];
-              ++n;
+              const int sx = std::min(2 * x + dx, w - 1),
+                        sy = std::min(2 * y + dy, h - 1);
+              sum += level[(static_cast<size_t>(sy) * w + sx) * 3 + c];
             }
           }
-          dst.rgb[(static_cast<size_t>(y) * dst.width + x) * 3 + c] = sum / n;
+          next[(static_cast<size_t>(y) * dw + x) * 3 + c] = 0.25f * sum;
         }
       }
     }
+    Level dst;
+    dst.width = dw;
+    dst.height = dh;
+    dst.srgb.resize(next.size());
+    for (size_t i = 0; i < next.size(); ++i) dst.srgb[i] = LinearToSrgbByte(next[i]);
     mips.push_back(std::move(dst));
+    level = std::move(next);
+    w = dw;
+    h = dh;
   }
 }
 
@@ -139,7 +165,8 @@ void ComputeComponents(Scene* scene) {
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
     c.axis = eig.eigenvectors().col(2).normalized();
     // A stable sign: the axis points up, or east when horizontal.
-    if (c.axis.z() < -1e-9 || (std::abs(c.axis.z()) <= 1e-9 && c.axis.x() < 0)) c.axis = -c.axis;
+    if (c.axis.z() < -1e-9 || (std::abs(c.axis.z()) <= 1e-9 && c.axis.x() < 0))
+      c.axis = -c.axis;
     double lo = 0.0, hi = 0.0;
     for (const Eigen::Vector3d& p : acc.points) {
       const double s = (p - c.centroid_enu).dot(c.axis);

@@ -28,24 +28,30 @@ const char* ObjectClassName(ObjectClass c);
 // Parses a lower-case name; false when unknown.
 bool ParseObjectClass(const std::string& name, ObjectClass* out);
 
-// An 8-bit sRGB texture, row-major, 3 channels, with a linear-light mip chain
-// built by BuildMips() for filtered lookups.
+// An 8-bit sRGB texture, row-major, 3 channels, with a mip chain built by
+// BuildMips() for filtered lookups (averaged in linear light, stored as sRGB
+// bytes: a quarter of the memory traffic of floats).
 struct Texture {
   std::string name;
   int width = 0;
   int height = 0;
   std::vector<uint8_t> srgb;  // width * height * 3, row 0 at the top (v = 0)
 
-  // Mip level i: linear RGB floats, level 0 is the full image.
+  // Mip level i: sRGB bytes, level 0 is the full image.
   struct Level {
     int width = 0, height = 0;
-    std::vector<float> rgb;  // width * height * 3
+    std::vector<uint8_t> srgb;  // width * height * 3
   };
   std::vector<Level> mips;
 
-  // Fills `mips` from `srgb` (box-filtered down to 1x1).
+  // Fills `mips` from `srgb` (box-filtered in linear light down to 1x1).
   void BuildMips();
 };
+
+// sRGB byte to linear light, as a 256-entry table.
+const float* SrgbToLinearTable();
+// Linear light in [0, 1] to the nearest sRGB byte.
+uint8_t LinearToSrgbByte(float linear);
 
 // Metallic-roughness material, as glTF 2.0 defines it. Glazed ceramic is a
 // dielectric with low roughness, galvanised steel a metal with medium
@@ -53,9 +59,9 @@ struct Texture {
 struct Material {
   std::string name;
   Eigen::Vector3f base_color{0.5f, 0.5f, 0.5f};  // linear RGB, multiplies texture
-  int base_color_texture = -1;                    // index into Scene::textures, -1: none
-  float metallic = 0.0f;                          // 0 dielectric .. 1 metal
-  float roughness = 0.8f;                         // perceptual roughness, GGX alpha = r^2
+  int base_color_texture = -1;                   // index into Scene::textures, -1: none
+  float metallic = 0.0f;                         // 0 dielectric .. 1 metal
+  float roughness = 0.8f;                        // perceptual roughness, GGX alpha = r^2
   float specular = 0.5f;  // dielectric reflectance control: F0 = 0.08 * specular
 };
 
@@ -64,7 +70,7 @@ struct Mesh {
   std::string name;
   uint32_t instance_id = 0;  // 0 is reserved for sky; every component has its own
   ObjectClass object_class = ObjectClass::kBackground;
-  int material = 0;  // index into Scene::materials
+  int material = 0;                        // index into Scene::materials
   std::vector<Eigen::Vector3f> positions;  // world ENU, metres
   std::vector<Eigen::Vector3f> normals;    // per vertex, unit; empty: flat shading
   std::vector<Eigen::Vector2f> uvs;        // per vertex; empty: no texture
@@ -78,15 +84,15 @@ struct Component {
   ObjectClass object_class = ObjectClass::kBackground;
   Eigen::Vector3d centroid_enu = Eigen::Vector3d::Zero();  // area-weighted, metres
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();         // principal axis, unit
-  double length_m = 0.0;  // extent along the axis
+  double length_m = 0.0;                                   // extent along the axis
 };
 
 // WGS84 position of the scene's ENU origin (the tower base centre).
 struct GeodeticAnchor {
-  double latitude_deg = 30.5284;   // degrees north
-  double longitude_deg = 114.3566; // degrees east
-  double altitude_m = 40.0;        // ellipsoidal height, metres
-  double heading_deg = 90.0;       // crossarm direction, clockwise from north (90: east)
+  double latitude_deg = 30.5284;    // degrees north
+  double longitude_deg = 114.3566;  // degrees east
+  double altitude_m = 40.0;         // ellipsoidal height, metres
+  double heading_deg = 90.0;        // crossarm direction, clockwise from north (90: east)
 };
 
 struct Scene {

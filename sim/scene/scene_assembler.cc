@@ -8,12 +8,13 @@ namespace {
 
 struct CatalogueEntry {
   const char* name;
-  Material material;     // base_color_texture filled in from `texture`
-  const char* texture;   // texture kind, "" for none
-  float tile_m;          // metres per texture repeat
+  Material material;    // base_color_texture filled in from `texture`
+  const char* texture;  // texture kind, "" for none
+  float tile_m;         // metres per texture repeat
 };
 
-Material Make(Eigen::Vector3f color, float metallic, float roughness, float specular = 0.5f) {
+Material Make(Eigen::Vector3f color, float metallic, float roughness,
+              float specular = 0.5f) {
   Material m;
   m.base_color = color;
   m.metallic = metallic;
@@ -24,11 +25,11 @@ Material Make(Eigen::Vector3f color, float metallic, float roughness, float spec
 
 // Linear-RGB base colours; textures multiply them.
 const CatalogueEntry kCatalogue[] = {
-    {"steel", Make({0.60f, 0.61f, 0.63f}, 1.0f, 0.45f), "galvanised_steel", 0.6f},
+    {"steel", Make({0.42f, 0.43f, 0.45f}, 1.0f, 0.55f), "galvanised_steel", 0.6f},
     {"fitting_steel", Make({0.55f, 0.55f, 0.57f}, 1.0f, 0.30f), "", 1.0f},
     {"aluminium", Make({0.75f, 0.75f, 0.77f}, 1.0f, 0.50f), "", 1.0f},
-    // Glazed porcelain: smooth dielectric, light grey-brown glaze.
-    {"ceramic", Make({0.62f, 0.60f, 0.56f}, 0.0f, 0.08f, 0.5f), "glaze", 0.35f},
+    // Glazed porcelain: smooth dielectric, the brown glaze of 35 kV discs.
+    {"ceramic", Make({0.20f, 0.075f, 0.035f}, 0.0f, 0.08f, 0.5f), "glaze", 0.35f},
     // Toughened glass discs: dark green, very smooth, a little more reflective.
     {"glass", Make({0.05f, 0.16f, 0.12f}, 0.0f, 0.03f, 0.6f), "", 1.0f},
     {"gravel", Make({1.0f, 1.0f, 1.0f}, 0.0f, 0.90f, 0.4f), "gravel", 1.6f},
@@ -59,7 +60,9 @@ int SceneAssembler::TextureIndex(const std::string& kind, uint64_t variant) {
   const std::string key = kind + "#" + std::to_string(variant);
   const auto it = textures_.find(key);
   if (it != textures_.end()) return it->second;
-  Texture t = MakeTextureByName(kind, slam::HashCombine(seed_, slam::HashCombine(variant, std::hash<std::string>()(kind))));
+  Texture t = MakeTextureByName(
+      kind, slam::HashCombine(
+                seed_, slam::HashCombine(variant, std::hash<std::string>()(kind))));
   t.name = kind + "_" + std::to_string(variant);
   scene_->textures.push_back(std::move(t));
   const int index = static_cast<int>(scene_->textures.size()) - 1;
@@ -75,7 +78,8 @@ int SceneAssembler::MaterialIndex(const std::string& name) {
   m.name = name;
   if (e.texture[0] != '\0') {
     // Facade variants get their own texture; other kinds share one.
-    const uint64_t variant = std::string(e.texture) == "facade" ? static_cast<uint64_t>(name.back()) : 0;
+    const uint64_t variant =
+        std::string(e.texture) == "facade" ? static_cast<uint64_t>(name.back()) : 0;
     m.base_color_texture = TextureIndex(e.texture, variant);
   }
   const int index = scene_->AddMaterial(m);
@@ -83,10 +87,13 @@ int SceneAssembler::MaterialIndex(const std::string& name) {
   return index;
 }
 
-float SceneAssembler::TileMetres(const std::string& name) const { return Lookup(name).tile_m; }
+float SceneAssembler::TileMetres(const std::string& name) const {
+  return Lookup(name).tile_m;
+}
 
 MeshBuilder SceneAssembler::NewMesh(const std::string& name, uint32_t instance,
-                                    ObjectClass object_class, const std::string& material) {
+                                    ObjectClass object_class,
+                                    const std::string& material) {
   Mesh& mesh = pending_.emplace_back();
   mesh.name = name;
   mesh.instance_id = instance;

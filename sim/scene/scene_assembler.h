@@ -26,8 +26,8 @@ class SceneAssembler {
   uint32_t NewInstance() { return next_instance_++; }
   // Adds an empty mesh and returns a builder for it, textured at the
   // material's tile size. Builders stay valid until Finish().
-  MeshBuilder NewMesh(const std::string& name, uint32_t instance, ObjectClass object_class,
-                      const std::string& material);
+  MeshBuilder NewMesh(const std::string& name, uint32_t instance,
+                      ObjectClass object_class, const std::string& material);
   // Moves the non-empty meshes into the scene.
   void Finish();
   slam::Rng& rng() { return rng_; }

@@ -15,16 +15,18 @@ namespace {
 // `heading_deg` clockwise from north, so heading 90 keeps x east.
 Eigen::Matrix3f EnuFromTower(double heading_deg) {
   const double yaw = (90.0 - heading_deg) * M_PI / 180.0;
-  return Eigen::AngleAxisf(static_cast<float>(yaw), Eigen::Vector3f::UnitZ()).toRotationMatrix();
+  return Eigen::AngleAxisf(static_cast<float>(yaw), Eigen::Vector3f::UnitZ())
+      .toRotationMatrix();
 }
 
 void ImportModels(const SceneSpec& spec, Scene* scene) {
   const std::filesystem::path base = std::filesystem::path(spec.file).parent_path();
   for (const ModelSpec& model : spec.models) {
     GltfImportOptions options;
-    Eigen::Affine3d placement = Eigen::Translation3d(model.position) *
-                                Eigen::AngleAxisd(model.yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()) *
-                                Eigen::Scaling(model.scale);
+    Eigen::Affine3d placement =
+        Eigen::Translation3d(model.position) *
+        Eigen::AngleAxisd(model.yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()) *
+        Eigen::Scaling(model.scale);
     options.world_from_model = placement.matrix();
     ParseObjectClass(model.object_class, &options.default_class);
     const std::filesystem::path path = std::filesystem::path(model.path).is_absolute()

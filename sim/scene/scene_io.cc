@@ -37,7 +37,8 @@ TowerSpec ReadTower(const YamlMap& m) {
   for (const YamlMap& a : m.MapList("crossarms")) {
     CrossarmSpec c;
     c.height_m = a.Number("height_m", 0.1, 150.0);
-    if (c.height_m > t.body_height_m) a.Fail("height_m", "crossarm above the body top (body_height_m)");
+    if (c.height_m > t.body_height_m)
+      a.Fail("height_m", "crossarm above the body top (body_height_m)");
     c.span_m = a.Number("span_m", 0.05, 30.0);
     c.depth_m = a.Number("depth_m", 0.2 * c.span_m, 0.02, 5.0);
     c.strings = a.Bool("strings", c.strings);
@@ -45,7 +46,8 @@ TowerSpec ReadTower(const YamlMap& m) {
     t.crossarms.push_back(c);
   }
   t.insulator = ReadInsulator(m.MapOrEmpty("insulator"), t.insulator);
-  if (t.top_width_m > t.base_width_m) m.Fail("top_width_m", "must not exceed base_width_m");
+  if (t.top_width_m > t.base_width_m)
+    m.Fail("top_width_m", "must not exceed base_width_m");
   m.Finish();
   return t;
 }
@@ -60,10 +62,13 @@ SceneSpec ParseSceneSpec(const std::string& text, const std::string& name,
   s.name = root.String("name", std::filesystem::path(name).stem().string());
 
   const YamlMap anchor = root.MapOrEmpty("anchor");
-  s.anchor.latitude_deg = anchor.Number("latitude_deg", s.anchor.latitude_deg, -90.0, 90.0);
-  s.anchor.longitude_deg = anchor.Number("longitude_deg", s.anchor.longitude_deg, -180.0, 180.0);
+  s.anchor.latitude_deg =
+      anchor.Number("latitude_deg", s.anchor.latitude_deg, -90.0, 90.0);
+  s.anchor.longitude_deg =
+      anchor.Number("longitude_deg", s.anchor.longitude_deg, -180.0, 180.0);
   s.anchor.altitude_m = anchor.Number("altitude_m", s.anchor.altitude_m, -500.0, 9000.0);
-  s.anchor.heading_deg = anchor.Number("heading_deg", s.anchor.heading_deg, -360.0, 360.0);
+  s.anchor.heading_deg =
+      anchor.Number("heading_deg", s.anchor.heading_deg, -360.0, 360.0);
   anchor.Finish();
 
   s.tower = ReadTower(root.Map("tower"));
@@ -92,17 +97,23 @@ SceneSpec ParseSceneSpec(const std::string& text, const std::string& name,
   s.ground.type = g.Choice("type", s.ground.type, {"roof", "field"});
   s.ground.size_m = g.Number("size_m", s.ground.size_m, 2.0, 5000.0);
   s.ground.gravel_bed_m = g.Number("gravel_bed_m", s.ground.gravel_bed_m, 0.0, 5000.0);
-  s.ground.parapet_height_m = g.Number("parapet_height_m", s.ground.parapet_height_m, 0.0, 5.0);
-  s.ground.street_depth_m = g.Number("street_depth_m", s.ground.street_depth_m, 0.0, 300.0);
+  s.ground.parapet_height_m =
+      g.Number("parapet_height_m", s.ground.parapet_height_m, 0.0, 5.0);
+  s.ground.street_depth_m =
+      g.Number("street_depth_m", s.ground.street_depth_m, 0.0, 300.0);
   s.ground.clutter = g.Int("clutter", s.ground.clutter, 0, 500);
   g.Finish();
 
   const YamlMap b = root.MapOrEmpty("background");
   s.background.buildings = b.Int("buildings", s.background.buildings, 0, 1000);
-  s.background.min_distance_m = b.Number("min_distance_m", s.background.min_distance_m, 1.0, 1e4);
-  s.background.max_distance_m = b.Number("max_distance_m", s.background.max_distance_m, 1.0, 1e4);
-  s.background.min_height_m = b.Number("min_height_m", s.background.min_height_m, 0.5, 1000.0);
-  s.background.max_height_m = b.Number("max_height_m", s.background.max_height_m, 0.5, 1000.0);
+  s.background.min_distance_m =
+      b.Number("min_distance_m", s.background.min_distance_m, 1.0, 1e4);
+  s.background.max_distance_m =
+      b.Number("max_distance_m", s.background.max_distance_m, 1.0, 1e4);
+  s.background.min_height_m =
+      b.Number("min_height_m", s.background.min_height_m, 0.5, 1000.0);
+  s.background.max_height_m =
+      b.Number("max_height_m", s.background.max_height_m, 0.5, 1000.0);
   if (s.background.max_distance_m < s.background.min_distance_m) {
     b.Fail("max_distance_m", "must be at least min_distance_m");
   }
@@ -117,9 +128,9 @@ SceneSpec ParseSceneSpec(const std::string& text, const std::string& name,
     model.position = m.Vector3("position", model.position);
     model.yaw_deg = m.Number("yaw_deg", 0.0, -360.0, 360.0);
     model.scale = m.Number("scale", 1.0, 1e-6, 1e6);
-    model.object_class = m.Choice("class", model.object_class,
-                                  {"insulator", "tower", "conductor", "fitting", "ground",
-                                   "background"});
+    model.object_class =
+        m.Choice("class", model.object_class,
+                 {"insulator", "tower", "conductor", "fitting", "ground", "background"});
     m.Finish();
     s.models.push_back(model);
   }
@@ -130,7 +141,8 @@ SceneSpec ParseSceneSpec(const std::string& text, const std::string& name,
 SceneSpec LoadSceneSpec(const std::string& path,
                         const std::vector<slam::YamlOverride>& overrides) {
   std::ifstream in(path);
-  if (!in) throw slam::InputError(slam::InputLocation{path, 0, 0, ""}, "cannot open scene file");
+  if (!in)
+    throw slam::InputError(slam::InputLocation{path, 0, 0, ""}, "cannot open scene file");
   std::stringstream text;
   text << in.rdbuf();
   return ParseSceneSpec(text.str(), path, overrides);

@@ -14,20 +14,20 @@ namespace ptisim::sim {
 
 // A suspension insulator string of cap-and-pin discs (35 kV: 3 x XP-70).
 struct InsulatorSpec {
-  int discs = 3;                   // number of discs
-  double disc_diameter_m = 0.255;  // shed diameter
-  double pitch_m = 0.146;          // axial spacing of discs
+  int discs = 3;                     // number of discs
+  double disc_diameter_m = 0.255;    // shed diameter
+  double pitch_m = 0.146;            // axial spacing of discs
   std::string material = "ceramic";  // "ceramic" (glazed porcelain) or "glass"
-  double tilt_deg = 0.0;           // swing from vertical, about the conductor direction
-  bool fittings = true;            // link fitting on top, suspension clamp below
+  double tilt_deg = 0.0;             // swing from vertical, about the conductor direction
+  bool fittings = true;              // link fitting on top, suspension clamp below
 };
 
 // One lattice crossarm pair, left (-x) and right (+x) of the body.
 struct CrossarmSpec {
-  double height_m = 2.0;   // height of the lower chords above the base
-  double span_m = 1.0;     // tip distance from the tower axis, each side
-  double depth_m = 0.2;    // chord spacing across the arm
-  bool strings = true;     // an insulator string hangs from each tip
+  double height_m = 2.0;  // height of the lower chords above the base
+  double span_m = 1.0;    // tip distance from the tower axis, each side
+  double depth_m = 0.2;   // chord spacing across the arm
+  bool strings = true;    // an insulator string hangs from each tip
 };
 
 struct TowerSpec {
@@ -50,44 +50,44 @@ struct TowerSpec {
 struct StandSpec {
   std::string name = "stand";
   Eigen::Vector3d base = Eigen::Vector3d::Zero();  // foot of the post, metres
-  double height_m = 1.5;   // height of the arm the string hangs from
-  double arm_m = 0.35;     // horizontal arm length towards +y
-  double yaw_deg = 0.0;    // arm direction, degrees about +z from +y
+  double height_m = 1.5;  // height of the arm the string hangs from
+  double arm_m = 0.35;    // horizontal arm length towards +y
+  double yaw_deg = 0.0;   // arm direction, degrees about +z from +y
 };
 
 struct ConductorSpec {
-  bool enabled = false;   // conductors from every crossarm string
-  double length_m = 40.0; // horizontal run each way along +-y
-  double sag_m = 1.0;     // mid-span sag
+  bool enabled = false;    // conductors from every crossarm string
+  double length_m = 40.0;  // horizontal run each way along +-y
+  double sag_m = 1.0;      // mid-span sag
   double radius_m = 0.012;
-  bool dampers = true;    // Stockbridge dampers near the clamps
+  bool dampers = true;       // Stockbridge dampers near the clamps
   bool ground_wire = false;  // a shield wire from the tower peak
 };
 
 struct GroundSpec {
-  std::string type = "roof";       // "roof" (gravel bed, membrane, parapet) or "field"
-  double size_m = 18.0;            // side of the roof or field square
-  double gravel_bed_m = 7.0;       // side of the gravel square around the tower (roof)
-  double parapet_height_m = 1.0;   // roof edge wall height (roof)
-  double street_depth_m = 18.0;    // street level below the roof (roof)
-  int clutter = 10;                // roof units, vents, crates / field stones and sheds
+  std::string type = "roof";      // "roof" (gravel bed, membrane, parapet) or "field"
+  double size_m = 18.0;           // side of the roof or field square
+  double gravel_bed_m = 7.0;      // side of the gravel square around the tower (roof)
+  double parapet_height_m = 1.0;  // roof edge wall height (roof)
+  double street_depth_m = 18.0;   // street level below the roof (roof)
+  int clutter = 10;               // roof units, vents, crates / field stones and sheds
 };
 
 struct BackgroundSpec {
-  int buildings = 28;                   // number of buildings around the site
-  double min_distance_m = 22.0;         // nearest building face from the tower
-  double max_distance_m = 60.0;         // farthest
-  double min_height_m = 6.0;            // above the ground or roof level
+  int buildings = 28;            // number of buildings around the site
+  double min_distance_m = 22.0;  // nearest building face from the tower
+  double max_distance_m = 60.0;  // farthest
+  double min_height_m = 6.0;     // above the ground or roof level
   double max_height_m = 30.0;
 };
 
 // A glTF model placed into the scene (merged after the procedural parts).
 struct ModelSpec {
-  std::string path;                                    // .gltf or .glb, relative to the scene file
+  std::string path;  // .gltf or .glb, relative to the scene file
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // metres, tower frame
   double yaw_deg = 0.0;                                // about +z
   double scale = 1.0;
-  std::string object_class = "background";             // class when the file names none
+  std::string object_class = "background";  // class when the file names none
 };
 
 struct SceneSpec {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "slam/core/check.h"
 #include "slam/core/random.h"
@@ -46,57 +47,102 @@ void ForEachTexel(int size, Fn&& fn) {
   }
 }
 
-// A square tile of colours that wraps at its edges, so shapes drawn across an
-// edge continue on the opposite side and the texture tiles seamlessly.
+// A square tile of 8-bit sRGB colours that wraps at its edges, so shapes drawn
+// across an edge continue on the opposite side and the texture tiles
+// seamlessly. It holds the texture's own bytes: little memory is touched
+// besides the mips (page faults dominate otherwise).
 class Canvas {
  public:
   Canvas(int size, Rgb fill)
-      : size_(size), mask_(size - 1), px_(static_cast<size_t>(size) * size, fill) {}
-  int size() const { return size_; }
-  Rgb& operator[](size_t i) { return px_[i]; }
-  Rgb& At(int x, int y) {
-    return px_[static_cast<size_t>(y & mask_) * size_ + (x & mask_)];
+      : size_(size), mask_(size - 1), srgb_(static_cast<size_t>(size) * size * 3) {
+    for (size_t i = 0; i < srgb_.size() / 3; ++i) Set(i, fill);
   }
-  void Blend(int x, int y, Rgb c, float alpha) { At(x, y) = Lerp(At(x, y), c, alpha); }
-  void Scale(int x, int y, float s) { At(x, y) = At(x, y) * s; }
-
-  // Quantises to 8-bit sRGB and builds the mip chain.
-  Texture ToTexture(const char* name) const {
+  int size() const { return size_; }
+  Rgb Get(size_t i) const {
+    const uint8_t* p = &srgb_[3 * i];
+    return Rgb{float(p[0]), float(p[1]), float(p[2])} * (1.0f / 255.0f);
+  }
+  void Set(size_t i, Rgb c) {
+    uint8_t* p = &srgb_[3 * i];
+    p[0] = ToByte(c.r), p[1] = ToByte(c.g), p[2] = ToByte(c.b);
+  }
+  void Blend(int x, int y, Rgb c, float alpha) {
+    const size_t i = Index(x, y);
+    Set(i, alpha >= 1.0f ? c : Lerp(Get(i), c, alpha));
+  }
+  void Scale(int x, int y, float s) {
+    const size_t i = Index(x, y);
+    Set(i, Get(i) * s);
+  }
+  // Shifts the picture cyclically by (dx, dy) texels (the tile stays
+  // seamless), e.g. so that no joint or slab line runs along the tile's edge.
+  void Roll(int dx, int dy) {
+    const size_t row = static_cast<size_t>(size_) * 3;
+    std::rotate(srgb_.begin(), srgb_.end() - (dy & mask_) * row, srgb_.end());
+    for (auto it = srgb_.begin(); it != srgb_.end(); it += row) {
+      std::rotate(it, it + row - (dx & mask_) * 3, it + row);
+    }
+  }
+  // Moves the bytes into a texture and builds its mip chain; empties the canvas.
+  Texture ToTexture(const char* name) {
     Texture t;
     t.name = name;
     t.width = t.height = size_;
-    t.srgb.resize(px_.size() * 3);
-    auto to_byte = [](float v) { return static_cast<uint8_t>(Clamp01(v) * 255.0f + 0.5f); };
-    for (size_t i = 0; i < px_.size(); ++i) {
-      t.srgb[3 * i] = to_byte(px_[i].r);
-      t.srgb[3 * i + 1] = to_byte(px_[i].g);
-      t.srgb[3 * i + 2] = to_byte(px_[i].b);
-    }
+    t.srgb = std::move(srgb_);
     t.BuildMips();
     return t;
   }
 
  private:
+  static uint8_t ToByte(float v) {
+    return static_cast<uint8_t>(Clamp01(v) * 255.0f + 0.5f);
+  }
+  size_t Index(int x, int y) const {
+    return static_cast<size_t>(y & mask_) * size_ + (x & mask_);
+  }
   int size_, mask_;
-  std::vector<Rgb> px_;
+  std::vector<uint8_t> srgb_;  // size_ * size_ * 3, row-major
 };
 
-// A scalar value per texel of a square tile, row-major.
-using Field = std::vector<float>;
+// A smooth scalar field over a square tile, stored on a wrapping grid of
+// grid x grid samples (coarser than the tile where the field is smooth: less
+// memory to touch) and read bilinearly.
+class Field {
+ public:
+  Field(int size, int grid)
+      : grid_(grid),
+        scale_(static_cast<float>(grid) / size),
+        v_(static_cast<size_t>(grid) * grid, 0.0f) {}
+  int grid() const { return grid_; }
+  float* row(int y) { return &v_[static_cast<size_t>(y) * grid_]; }
+  std::vector<float>& values() { return v_; }
+  // Value at texel coordinates (px, py), wrapping; texel (x, y) has its centre
+  // at (x + 0.5, y + 0.5).
+  float At(float px, float py) const {
+    const float gx = px * scale_ - 0.5f, gy = py * scale_ - 0.5f;
+    const float fx = std::floor(gx), fy = std::floor(gy), tx = gx - fx, ty = gy - fy;
+    const int m = grid_ - 1, x0 = static_cast<int>(fx) & m, y0 = static_cast<int>(fy) & m;
+    const float* r0 = &v_[static_cast<size_t>(y0) * grid_];
+    const float* r1 = &v_[static_cast<size_t>((y0 + 1) & m) * grid_];
+    const float a = r0[x0] + (r0[(x0 + 1) & m] - r0[x0]) * tx;
+    const float b = r1[x0] + (r1[(x0 + 1) & m] - r1[x0]) * tx;
+    return a + (b - a) * ty;
+  }
+  // Value at the centre of texel (x, y).
+  float operator()(int x, int y) const { return At(x + 0.5f, y + 0.5f); }
 
-// The field's value at texel coordinates (x, y), wrapping.
-float Sample(const Field& f, int size, float x, float y) {
-  const int m = size - 1;
-  return f[static_cast<size_t>(static_cast<int>(std::floor(y)) & m) * size +
-           (static_cast<int>(std::floor(x)) & m)];
-}
+ private:
+  int grid_;
+  float scale_;
+  std::vector<float> v_;  // grid_ * grid_, row-major
+};
 
-// Lattice cell and smoothstep weight of each texel along one axis, `cells`
-// lattice cells across `size` texels, wrapping.
-void LatticeAxis(int size, int cells, std::vector<int>* i0, std::vector<int>* i1,
+// Lattice cell and smoothstep weight of each sample along one axis, `cells`
+// lattice cells across `n` samples, wrapping.
+void LatticeAxis(int n, int cells, std::vector<int>* i0, std::vector<int>* i1,
                  std::vector<float>* t) {
-  for (int x = 0; x < size; ++x) {
-    const float f = (x + 0.5f) * cells / size - 0.5f;
+  for (int x = 0; x < n; ++x) {
+    const float f = (x + 0.5f) * cells / n - 0.5f;
     const int c = static_cast<int>(std::floor(f));
     const float w = f - c;
     (*i0)[x] = (c + cells) % cells;
@@ -105,36 +151,45 @@ void LatticeAxis(int size, int cells, std::vector<int>* i0, std::vector<int>* i1
   }
 }
 
-// Tileable fractal value noise: `octaves` layers, the first with cells_x by
-// cells_y lattice cells across the tile, each next one twice as fine and
-// `gain` times as strong. Standardised to mean 0, standard deviation 1.
+// Tileable fractal value noise over a size x size tile: `octaves` layers, the
+// first with cells_x by cells_y lattice cells across the tile, each next one
+// twice as fine and `gain` times as strong. Standardised to mean 0, standard
+// deviation 1; stored with at least 4 samples across the finest cell.
 Field Fbm(uint64_t seed, int size, int cells_x, int cells_y, int octaves,
           float gain = 0.5f) {
-  Field out(static_cast<size_t>(size) * size, 0.0f);
-  std::vector<int> x0(size), x1(size), y0(size), y1(size);
-  std::vector<float> tx(size), ty(size), lattice;
+  int n = 16;
+  while (n < size && n < 4 * (std::max(cells_x, cells_y) << (octaves - 1))) n *= 2;
+  Field out(size, n);
+  std::vector<int> x0(n), x1(n), y0(n), y1(n);
+  std::vector<float> tx(n), ty(n), lattice, rows;
   float amp = 1.0f;
   for (int o = 0; o < octaves; ++o, amp *= gain) {
-    const int lx = std::min(cells_x << o, size), ly = std::min(cells_y << o, size);
-    lattice.resize(static_cast<size_t>(lx) * ly);
+    const int lx = std::min(cells_x << o, n), ly = std::min(cells_y << o, n);
+    LatticeAxis(n, lx, &x0, &x1, &tx);
+    LatticeAxis(n, ly, &y0, &y1, &ty);
+    // Separable: each lattice row interpolated along x once, then rows blended.
+    lattice.resize(lx);
+    rows.resize(static_cast<size_t>(ly) * n);
     for (int j = 0; j < ly; ++j) {
-      for (int i = 0; i < lx; ++i) lattice[j * lx + i] = HashUniform(seed, o, i, j);
+      for (int i = 0; i < lx; ++i) lattice[i] = HashUniform(seed, o, i, j);
+      float* row = &rows[static_cast<size_t>(j) * n];
+      for (int x = 0; x < n; ++x) {
+        row[x] = lattice[x0[x]] + (lattice[x1[x]] - lattice[x0[x]]) * tx[x];
+      }
     }
-    LatticeAxis(size, lx, &x0, &x1, &tx);
-    LatticeAxis(size, ly, &y0, &y1, &ty);
-    ForEachTexel(size, [&](int x, int y, int i) {
-      const float* r0 = &lattice[y0[y] * lx];
-      const float* r1 = &lattice[y1[y] * lx];
-      const float a = r0[x0[x]] + (r0[x1[x]] - r0[x0[x]]) * tx[x];
-      const float b = r1[x0[x]] + (r1[x1[x]] - r1[x0[x]]) * tx[x];
-      out[i] += amp * (a + (b - a) * ty[y]);
-    });
+    for (int y = 0; y < n; ++y) {
+      const float* a = &rows[static_cast<size_t>(y0[y]) * n];
+      const float* b = &rows[static_cast<size_t>(y1[y]) * n];
+      float* dst = out.row(y);
+      for (int x = 0; x < n; ++x) dst[x] += amp * (a[x] + (b[x] - a[x]) * ty[y]);
+    }
   }
+  std::vector<float>& v = out.values();
   double sum = 0.0, sum2 = 0.0;
-  for (float v : out) sum += v, sum2 += static_cast<double>(v) * v;
-  const double mean = sum / out.size();
-  const double sigma = std::sqrt(std::max(1e-12, sum2 / out.size() - mean * mean));
-  for (float& v : out) v = static_cast<float>((v - mean) / sigma);
+  for (float f : v) sum += f, sum2 += static_cast<double>(f) * f;
+  const double mean = sum / v.size();
+  const double sigma = std::sqrt(std::max(1e-12, sum2 / v.size() - mean * mean));
+  for (float& f : v) f = static_cast<float>((f - mean) / sigma);
   return out;
 }
 
@@ -143,20 +198,26 @@ Field Fbm(uint64_t seed, int size, int cells_x, int cells_y, int octaves,
 class CellNoise {
  public:
   // Distances (cell units) to the nearest and second-nearest points, the
-  // nearest point's cell id and the offset (cell units) from it.
+  // offset (cell units) from the nearest one, and its cell id.
   struct Hit {
     float f1, f2, dx, dy;
     int id;
   };
-  CellNoise(uint64_t seed, int cells) : cells_(cells), px_(cells * cells), py_(cells * cells) {
+  CellNoise(uint64_t seed, int cells)
+      : cells_(cells), px_(cells * cells), py_(cells * cells), value_(2 * cells * cells) {
     for (int i = 0; i < cells * cells; ++i) {
       px_[i] = HashUniform(seed, i, 0);
       py_[i] = HashUniform(seed, i, 1);
+      value_[2 * i] = HashUniform(seed, i, 2);
+      value_[2 * i + 1] = HashUniform(seed, i, 3);
     }
   }
-  // Evaluates at (u, v) in cell units, 0 <= u, v < cells.
-  Hit At(float u, float v) const {
-    const int cu = static_cast<int>(std::floor(u)), cv = static_cast<int>(std::floor(v));
+  // Two uniform [0, 1) values (n = 0, 1) attached to cell `id`.
+  float Value(int id, int n) const { return value_[2 * id + n]; }
+  // Evaluates at texel (x, y) of a `size` tile.
+  Hit At(int x, int y, int size) const {
+    const float u = (x + 0.5f) * cells_ / size, v = (y + 0.5f) * cells_ / size;
+    const int cu = static_cast<int>(u), cv = static_cast<int>(v);
     float d1 = 1e9f, d2 = 1e9f, bx = 0.0f, by = 0.0f;
     int best = 0;
     for (int j = cv - 1; j <= cv + 1; ++j) {
@@ -176,7 +237,7 @@ class CellNoise {
 
  private:
   int cells_;
-  std::vector<float> px_, py_;
+  std::vector<float> px_, py_, value_;
 };
 
 // Calls fn(x, y, px, py) for every texel whose centre (px, py) lies in the box
@@ -194,27 +255,30 @@ void ForBox(float x0, float y0, float x1, float y1, Fn&& fn) {
 // [x0, x1) x [y0, y1) with anti-aliased edges.
 template <typename Fn>
 void ForRect(float x0, float y0, float x1, float y1, Fn&& fn) {
-  ForBox(x0 - 1.0f, y0 - 1.0f, x1 + 1.0f, y1 + 1.0f, [&](int x, int y, float px, float py) {
-    const float cov = Clamp01(std::min(px - x0, x1 - px) + 0.5f) *
-                      Clamp01(std::min(py - y0, y1 - py) + 0.5f);
-    if (cov > 0.0f) fn(x, y, cov, px, py);
-  });
+  ForBox(x0 - 1.0f, y0 - 1.0f, x1 + 1.0f, y1 + 1.0f,
+         [&](int x, int y, float px, float py) {
+           const float cov = Clamp01(std::min(px - x0, x1 - px) + 0.5f) *
+                             Clamp01(std::min(py - y0, y1 - py) + 0.5f);
+           if (cov > 0.0f) fn(x, y, cov, px, py);
+         });
 }
 
 // Calls fn(x, y, coverage, u, v) over an ellipse with radii (rx, ry) texels
 // rotated by `angle` (radians); its edge fades over `soft` texels and (u, v)
 // are ellipse coordinates, u^2 + v^2 = 1 on the rim.
 template <typename Fn>
-void ForEllipse(float cx, float cy, float rx, float ry, float angle, float soft, Fn&& fn) {
+void ForEllipse(float cx, float cy, float rx, float ry, float angle, float soft,
+                Fn&& fn) {
   const float c = std::cos(angle), s = std::sin(angle), r_min = std::min(rx, ry);
   const float q_max = 1.0f + 0.5f * soft / r_min, reach = std::max(rx, ry) * q_max;
-  ForBox(cx - reach, cy - reach, cx + reach, cy + reach, [&](int x, int y, float px, float py) {
-    const float u = (c * (px - cx) + s * (py - cy)) / rx;
-    const float v = (-s * (px - cx) + c * (py - cy)) / ry;
-    const float q2 = u * u + v * v;
-    if (q2 >= q_max * q_max) return;
-    fn(x, y, Clamp01(0.5f - (std::sqrt(q2) - 1.0f) * r_min / soft), u, v);
-  });
+  ForBox(cx - reach, cy - reach, cx + reach, cy + reach,
+         [&](int x, int y, float px, float py) {
+           const float u = (c * (px - cx) + s * (py - cy)) / rx;
+           const float v = (-s * (px - cx) + c * (py - cy)) / ry;
+           const float q2 = u * u + v * v;
+           if (q2 >= q_max * q_max) return;
+           fn(x, y, Clamp01(0.5f - (std::sqrt(q2) - 1.0f) * r_min / soft), u, v);
+         });
 }
 
 // Calls fn(x, y, coverage) over a thick line (capsule) from a to b.
@@ -225,13 +289,14 @@ void ForSegment(float ax, float ay, float bx, float by, float half_width, Fn&& f
   // Walk along the major axis and, across it, only the band the line covers.
   const bool steep = std::fabs(ey) > std::fabs(ex);
   const float a0 = steep ? ay : ax, a1 = steep ? by : bx, b0 = steep ? ax : ay;
-  const float slope = steep ? ex / (ey + 1e-9f) : ey / (ex + 1e-9f);
+  const float slope = steep ? ex / ey : ey / (ex + 1e-9f);
   const float band = reach * std::sqrt(1.0f + slope * slope);
   const float lo = std::min(a0, a1), hi = std::max(a0, a1);
-  for (int m = static_cast<int>(std::floor(lo - reach)); m <= static_cast<int>(hi + reach); ++m) {
+  for (int m = static_cast<int>(std::floor(lo - reach));
+       m <= static_cast<int>(hi + reach); ++m) {
     const float centre = b0 + slope * (std::min(hi, std::max(lo, m + 0.5f)) - a0);
-    for (int n = static_cast<int>(std::floor(centre - band)); n <= static_cast<int>(centre + band);
-         ++n) {
+    const int n1 = static_cast<int>(centre + band);
+    for (int n = static_cast<int>(std::floor(centre - band)); n <= n1; ++n) {
       const int x = steep ? n : m, y = steep ? m : n;
       const float t = Clamp01(((x + 0.5f - ax) * ex + (y + 0.5f - ay) * ey) / len2);
       const float dx = x + 0.5f - ax - t * ex, dy = y + 0.5f - ay - t * ey;
@@ -241,35 +306,78 @@ void ForSegment(float ax, float ay, float bx, float by, float half_width, Fn&& f
   }
 }
 
-// Multiplies every texel by 1 +- amount of per-texel white noise.
-void Grain(Canvas* canvas, uint64_t seed, float amount) {
-  ForEachTexel(canvas->size(), [&](int, int, int i) {
-    const float u = static_cast<float>(slam::HashToUnit(slam::Mix64(seed + i)));
-    (*canvas)[i] = (*canvas)[i] * (1.0f + amount * (2.0f * u - 1.0f));
+// Blends colour c at opacity `alpha` over a rectangle.
+void FillRect(Canvas* canvas, float x0, float y0, float x1, float y1, Rgb c,
+              float alpha = 1.0f) {
+  ForRect(x0, y0, x1, y1, [&](int x, int y, float cov, float, float) {
+    canvas->Blend(x, y, c, alpha * cov);
   });
 }
 
-// Scatters `count` small specks (radius r_min..r_max texels) of the given
-// colours, each at a random opacity in [alpha_min, 1].
+// Multiplies a rectangle by s (shadows, laps, grooves).
+void ScaleRect(Canvas* canvas, float x0, float y0, float x1, float y1, float s) {
+  ForRect(x0, y0, x1, y1, [&](int x, int y, float cov, float, float) {
+    canvas->Scale(x, y, 1.0f + (s - 1.0f) * cov);
+  });
+}
+
+// Blends colour c at opacity `alpha` over a disc of radius r texels.
+void FillDisc(Canvas* canvas, float cx, float cy, float r, Rgb c, float alpha = 1.0f,
+              float soft = 1.0f) {
+  ForEllipse(cx, cy, r, r, 0.0f, soft, [&](int x, int y, float cov, float, float) {
+    canvas->Blend(x, y, c, alpha * cov);
+  });
+}
+
+// A streak fading out downwards from (cx, y0) over `len` texels (rust, dirt).
+void DrawRunoff(Canvas* canvas, float cx, float y0, float half_width, float len, Rgb c,
+                float alpha) {
+  ForRect(cx - half_width, y0, cx + half_width, y0 + len,
+          [&](int x, int y, float cov, float, float py) {
+            canvas->Blend(x, y, c, alpha * cov * (1 - (py - y0) / len));
+          });
+}
+
+// Multiplies every texel by 1 +- amount of per-texel white noise.
+void Grain(Canvas* canvas, uint64_t seed, float amount) {
+  const size_t texels = static_cast<size_t>(canvas->size()) * canvas->size();
+  for (size_t i = 0; i < texels; i += 4) {  // one hash gives 16 bits for each of 4 texels
+    const uint64_t h = slam::Mix64(seed + i);
+    for (size_t j = 0; j < 4; ++j) {
+      const float u = ((h >> (16 * j)) & 0xffff) * (2.0f / 65536.0f) - 1.0f;
+      canvas->Set(i + j, canvas->Get(i + j) * (1.0f + amount * u));
+    }
+  }
+}
+
+// Scatters `count` small specks (radius r_min..r_max texels), half dark and
+// half light, each at a random opacity in [alpha_min, 1].
 void Speckle(Canvas* canvas, Rng* rng, int count, float r_min, float r_max, Rgb dark,
              Rgb light, float alpha_min) {
   for (int i = 0; i < count; ++i) {
-    const float cx = rng->Uniform(0, canvas->size()), cy = rng->Uniform(0, canvas->size());
+    const float cx = rng->Uniform(0, canvas->size()),
+                cy = rng->Uniform(0, canvas->size());
     const float r = rng->Uniform(r_min, r_max), a = rng->Uniform(alpha_min, 1.0);
     const Rgb c = rng->Uniform() < 0.5 ? dark : light;
-    ForEllipse(cx, cy, r, r * rng->Uniform(0.6, 1.0), rng->Uniform(0, kPi), 1.0f,
-               [&](int x, int y, float cov, float, float) { canvas->Blend(x, y, c, a * cov); });
+    ForEllipse(
+        cx, cy, r, r * rng->Uniform(0.6, 1.0), rng->Uniform(0, kPi), 1.0f,
+        [&](int x, int y, float cov, float, float) { canvas->Blend(x, y, c, a * cov); });
   }
 }
 
 // Draws one stone seen from above and lit from the upper left: a convex
 // faceted rock (crushed ballast) or a rounded pebble, with a contact shadow.
 void DrawStone(Canvas* canvas, Rng* rng, float cx, float cy, float radius, Rgb color) {
-  const float rx = radius, ry = radius * rng->Uniform(0.6, 1.0), angle = rng->Uniform(0, kPi);
-  ForEllipse(cx + 0.3f * rx, cy + 0.35f * rx, 1.1f * rx, 1.1f * ry, angle, 0.4f * rx + 1.0f,
-             [&](int x, int y, float cov, float, float) { canvas->Scale(x, y, 1.0f - 0.5f * cov); });
+  const float rx = radius, ry = radius * rng->Uniform(0.6, 1.0),
+              angle = rng->Uniform(0, kPi);
+  if (radius > 2.5f) {
+    ForEllipse(cx + 0.3f * rx, cy + 0.35f * rx, 1.1f * rx, 1.1f * ry, angle,
+               0.4f * rx + 1, [&](int x, int y, float cov, float, float) {
+                 canvas->Scale(x, y, 1 - 0.5f * cov);
+               });
+  }
   const int facets = rng->Uniform() < 0.7 ? static_cast<int>(rng->UniformInt(5, 8)) : 0;
-  float nx[8], ny[8];
+  float nx[8], ny[8];  // outward facet normals in ellipse coordinates
   const float phase = rng->Uniform(0, 2 * kPi);
   for (int f = 0; f < facets; ++f) {
     const float a = phase + 2 * kPi * f / facets + rng->Uniform(-0.3, 0.3);
@@ -277,32 +385,38 @@ void DrawStone(Canvas* canvas, Rng* rng, float cx, float cy, float radius, Rgb c
   }
   const float tilt = rng->Uniform(0.45, 0.8), top = rng->Uniform(0.3, 0.6);
   const float c = std::cos(angle), s = std::sin(angle), d_max = 1.0f + 0.5f / ry;
-  const float lx = -0.5f, ly = -0.6f, lz = 0.62f;  // unit direction to the light
-  ForBox(cx - rx - 1, cy - rx - 1, cx + rx + 1, cy + rx + 1, [&](int x, int y, float px, float py) {
-    const float u = (c * (px - cx) + s * (py - cy)) / rx;
-    const float v = (-s * (px - cx) + c * (py - cy)) / ry;
-    float d, du = u, dv = v, nz;
-    if (facets > 0) {  // the facet whose plane is furthest out bounds the rock
-      int best = 0;
-      d = u * nx[0] + v * ny[0];
-      for (int f = 1; f < facets; ++f) {
-        const float proj = u * nx[f] + v * ny[f];
-        if (proj > d) d = proj, best = f;
-      }
-      if (d >= d_max) return;
-      const bool flat_top = d < top;
-      du = flat_top ? 0.0f : tilt * nx[best], dv = flat_top ? 0.0f : tilt * ny[best];
-      nz = flat_top ? 1.0f : std::sqrt(1 - tilt * tilt);
-    } else {  // a dome
-      const float q2 = u * u + v * v;
-      if (q2 >= d_max * d_max) return;
-      d = std::sqrt(q2), nz = std::sqrt(std::max(0.0f, 1.0f - q2));
-    }
-    const float cov = Clamp01(0.5f - (d - 1.0f) * ry);
-    const float lambert = std::max(0.0f, (c * du - s * dv) * lx + (s * du + c * dv) * ly + nz * lz);
-    const float shade = (0.3f + 0.8f * lambert) * (0.7f + 0.3f * SmoothStep(1.0f, 0.7f, d));
-    canvas->Blend(x, y, color * shade, cov);
-  });
+  // Light from the upper left, (-0.5, -0.6, 0.62) in texture space, turned
+  // into the stone's ellipse frame.
+  const float lu = -0.5f * c - 0.6f * s, lv = 0.5f * s - 0.6f * c, lz = 0.62f;
+  auto lit = [&](float nu, float nv, float nz) {
+    return 0.4f + 0.75f * std::max(0.0f, nu * lu + nv * lv + nz * lz);
+  };
+  float facet_lit[8];
+  const float side_z = std::sqrt(1 - tilt * tilt), top_lit = lit(0, 0, 1);
+  for (int f = 0; f < facets; ++f) facet_lit[f] = lit(tilt * nx[f], tilt * ny[f], side_z);
+  ForBox(cx - rx - 1, cy - rx - 1, cx + rx + 1, cy + rx + 1,
+         [&](int x, int y, float px, float py) {
+           const float u = (c * (px - cx) + s * (py - cy)) / rx;
+           const float v = (-s * (px - cx) + c * (py - cy)) / ry;
+           float d, shade;    // d: rim distance, 1 on the rim
+           if (facets > 0) {  // the facet plane furthest out bounds the rock
+             int best = 0;
+             d = u * nx[0] + v * ny[0];
+             for (int f = 1; f < facets; ++f) {
+               const float proj = u * nx[f] + v * ny[f];
+               if (proj > d) d = proj, best = f;
+             }
+             if (d >= d_max) return;
+             shade = d < top ? top_lit : facet_lit[best];
+           } else {  // a dome
+             const float q2 = u * u + v * v;
+             if (q2 >= d_max * d_max) return;
+             d = std::sqrt(q2);
+             shade = lit(u, v, std::sqrt(std::max(0.0f, 1.0f - q2)));
+           }
+           shade *= 0.7f + 0.3f * SmoothStep(1.0f, 0.7f, d);  // darker towards the rim
+           canvas->Blend(x, y, color * shade, Clamp01(0.5f - (d - 1.0f) * ry));
+         });
 }
 
 // A crack: a random walk of short segments that now and then forks.
@@ -312,8 +426,9 @@ void DrawCrack(Canvas* canvas, Rng* rng, float x, float y, float heading, int st
     heading += rng->Normal(0.0, 0.25);
     const float len = rng->Uniform(2.5, 5.0);
     const float nx = x + len * std::cos(heading), ny = y + len * std::sin(heading);
-    ForSegment(x, y, nx, ny, half_width,
-               [&](int px, int py, float cov) { canvas->Blend(px, py, color, 0.85f * cov); });
+    ForSegment(x, y, nx, ny, half_width, [&](int px, int py, float cov) {
+      canvas->Blend(px, py, color, 0.85f * cov);
+    });
     if (steps > 24 && rng->Uniform() < 0.02) {
       const float turn = (rng->Uniform() < 0.5 ? -1.0f : 1.0f) * rng->Uniform(0.5, 1.2);
       DrawCrack(canvas, rng, nx, ny, heading + turn, steps / 3, 0.7f * half_width, color);
@@ -325,21 +440,13 @@ void DrawCrack(Canvas* canvas, Rng* rng, float x, float y, float heading, int st
 // A lapped membrane seam: the overlapping band [x0, x1) x [y0, y1), and along
 // its far edge (bottom or right) a bright sealant bead and the lap's shadow.
 void DrawLap(Canvas* canvas, float x0, float y0, float x1, float y1, float k) {
-  auto scale = [&](float s) {
-    return [canvas, s](int x, int y, float cov, float, float) {
-      canvas->Scale(x, y, 1.0f + (s - 1.0f) * cov);
-    };
-  };
-  auto bead = [&](int x, int y, float cov, float, float) {
-    canvas->Blend(x, y, kWhite, 0.35f * cov);
-  };
-  ForRect(x0, y0, x1, y1, scale(1.05f));
+  ScaleRect(canvas, x0, y0, x1, y1, 1.05f);
   if (x1 - x0 > y1 - y0) {
-    ForRect(x0, y1 - 1.2f * k, x1, y1, bead);
-    ForRect(x0, y1, x1, y1 + 1.6f * k, scale(0.6f));
+    FillRect(canvas, x0, y1 - 1.2f * k, x1, y1, kWhite, 0.35f);
+    ScaleRect(canvas, x0, y1, x1, y1 + 1.6f * k, 0.6f);
   } else {
-    ForRect(x1 - 1.2f * k, y0, x1, y1, bead);
-    ForRect(x1, y0, x1 + 1.6f * k, y1, scale(0.6f));
+    FillRect(canvas, x1 - 1.2f * k, y0, x1, y1, kWhite, 0.35f);
+    ScaleRect(canvas, x1, y0, x1 + 1.6f * k, y1, 0.6f);
   }
 }
 
@@ -349,9 +456,7 @@ void DrawDrain(Canvas* canvas, float cx, float cy, float r) {
   ForEllipse(cx, cy, 3 * r, 3 * r, 0, 2 * r, [&](int x, int y, float cov, float, float) {
     canvas->Scale(x, y, 1.0f - 0.3f * cov);
   });
-  ForEllipse(cx, cy, 1.4f * r, 1.4f * r, 0, 1, [&](int x, int y, float cov, float, float) {
-    canvas->Blend(x, y, {0.66f, 0.66f, 0.63f}, cov);
-  });
+  FillDisc(canvas, cx, cy, 1.4f * r, {0.66f, 0.66f, 0.63f});
   ForEllipse(cx, cy, r, r, 0, 1, [&](int x, int y, float cov, float u, float v) {
     const float q = std::sqrt(u * u + v * v);
     const float spoke = std::fmod(std::atan2(v, u) * 8 / kPi + 16.0f, 2.0f);
@@ -360,30 +465,197 @@ void DrawDrain(Canvas* canvas, float cx, float cy, float r) {
   });
 }
 
+// Membrane sheets: one roll every `roll_w` texels down the tile, each lapped
+// over the one above with a row of fasteners, and cut by 1-2 roll-end laps.
+void DrawRoofSheets(Canvas* canvas, Rng* rng, int rolls, float k) {
+  const int size = canvas->size(),
+            fasteners = static_cast<int>(std::lround(size / (36 * k)));
+  const float roll_w = static_cast<float>(size) / rolls, lap = 10 * k;
+  for (int r = 0; r < rolls; ++r) {
+    const float y = r * roll_w;
+    DrawLap(canvas, 0, y, size, y + lap, k);
+    for (int f = 0; f < fasteners; ++f) {
+      const float fx = f * static_cast<float>(size) / fasteners;
+      FillDisc(canvas, fx, y + lap / 2, 3 * k, {0.2f, 0.2f, 0.2f});
+      FillDisc(canvas, fx, y + lap / 2, 2 * k, {0.78f, 0.78f, 0.76f});
+    }
+    for (int e = static_cast<int>(rng->UniformInt(1, 2)); e > 0; --e) {
+      const float x = rng->Uniform(0, size);
+      DrawLap(canvas, x, y + lap, x + lap, y + roll_w, k);
+    }
+  }
+}
+
+// A row of square walkway pads across the tile at height y, with knobbly tops
+// and drop shadows.
+void DrawWalkwayPads(Canvas* canvas, Rng* rng, float y, float k) {
+  const int size = canvas->size(), pads = std::max(1, static_cast<int>(size / (60 * k)));
+  const float pitch = static_cast<float>(size) / pads, side = 0.8f * pitch, knob = 8 * k;
+  for (int p = 0; p < pads; ++p) {
+    const float x0 = p * pitch, shade = rng->Uniform(0.9, 1.1);
+    ScaleRect(canvas, x0 + 2 * k, y + 2 * k, x0 + side + 2 * k, y + side + 2 * k, 0.55f);
+    ForRect(
+        x0, y, x0 + side, y + side, [&](int x, int yy, float cov, float px, float py) {
+          const bool on_knob = std::fmod(px - x0, knob) < 0.4f * knob &&
+                               std::fmod(py - y, knob) < 0.4f * knob;
+          canvas->Blend(x, yy,
+                        Rgb{0.6f, 0.59f, 0.56f} * (shade * (on_knob ? 0.8f : 1.0f)), cov);
+        });
+  }
+}
+
+// A pipe run across the whole tile at height y: dark rubber support blocks
+// every ~70 texels under a round pipe, each casting a shadow.
+void DrawPipeRun(Canvas* canvas, float y, float k) {
+  const int size = canvas->size(),
+            blocks = std::max(1, static_cast<int>(size / (70 * k)));
+  const float pitch = static_cast<float>(size) / blocks, r = 4 * k;
+  for (int b = 0; b < blocks; ++b) {
+    const float x = b * pitch;
+    ScaleRect(canvas, x + 2 * k, y - 8 * k, x + 14 * k, y + 12 * k, 0.6f);
+    FillRect(canvas, x, y - 10 * k, x + 12 * k, y + 10 * k, {0.14f, 0.14f, 0.15f});
+  }
+  ScaleRect(canvas, 0, y + r, size, y + r + 4 * k, 0.6f);
+  ForRect(0, y - r, size, y + r, [&](int x, int yy, float cov, float, float py) {
+    const float t = (py - y) / r;  // -1 top .. 1 bottom of the pipe
+    canvas->Blend(x, yy, Rgb{0.72f, 0.72f, 0.7f} * (1.05f - 0.45f * t * std::fabs(t)),
+                  cov);
+  });
+}
+
+// Painted markings: two worn yellow walkway lines down the whole tile and a
+// hatched yellow / black keep-out zone.
+void DrawRoofMarkings(Canvas* canvas, Rng* rng, const Field& wear, float k) {
+  const int size = canvas->size();
+  const Rgb yellow{0.85f, 0.72f, 0.15f};
+  const float line_x = rng->Uniform(0, size);
+  for (float x0 : {line_x, line_x + 80 * k}) {
+    ForRect(x0, 0, x0 + 4 * k, size, [&](int x, int y, float cov, float px, float py) {
+      canvas->Blend(x, y, yellow, cov * Clamp01(0.8f + 0.3f * wear.At(px, py)));
+    });
+  }
+  const float hx = rng->Uniform(0, size), hy = rng->Uniform(0, size), stripe = 16 * k;
+  ForRect(hx, hy, hx + 160 * k, hy + 80 * k,
+          [&](int x, int y, float cov, float px, float py) {
+            const bool on = std::fmod(px - hx + py - hy, stripe) < stripe / 2;
+            canvas->Blend(x, y, on ? yellow : Rgb{0.1f, 0.1f, 0.1f}, 0.9f * cov);
+          });
+}
+
+// Where a facade's windows are: floors and bays per tile, and the window
+// opening as fractions of a bay (width) and a floor (top, height).
+struct FacadeLayout {
+  int floors, bays, panes;
+  float floor_h, bay_w;  // texels
+  float win_w, win_top, win_h;
+};
+
+// Punched windows (60 %), ribbon windows (20 %) or a curtain wall (20 %).
+FacadeLayout RandomFacadeLayout(Rng* rng, int size) {
+  const int kFloors[] = {6, 8, 8, 10, 12}, kBays[] = {6, 8, 10, 12, 16};
+  FacadeLayout f;
+  f.floors = kFloors[Pick(rng->Uniform(), 5)];
+  f.bays = kBays[Pick(rng->Uniform(), 5)];
+  f.panes = static_cast<int>(rng->UniformInt(1, 3));
+  f.floor_h = static_cast<float>(size) / f.floors;
+  f.bay_w = static_cast<float>(size) / f.bays;
+  const double style = rng->Uniform();
+  f.win_w = style < 0.6 ? rng->Uniform(0.45, 0.72) : style < 0.8 ? 0.96f : 0.9f;
+  f.win_top = style < 0.8 ? 0.22f : 0.06f;
+  f.win_h = style < 0.6 ? rng->Uniform(0.45, 0.62) : style < 0.8 ? 0.46f : 0.7f;
+  return f;
+}
+
+// One window pane: what is behind it, how far a curtain or blind is drawn and
+// how strongly its (slightly tilted) glass reflects the sky.
+struct Pane {
+  float state, drawn, tilt;
+};
+
+// The colour of a pane at height wy (0 top .. 1 bottom of the window).
+Rgb PaneColor(const Pane& p, Rgb glass, float reflect, float wy, int x, int y, float k) {
+  if (p.state < 0.12f) return Rgb{0.8f, 0.68f, 0.45f} * (0.7f + 0.3f * p.drawn);  // lit
+  if (p.state < 0.35f && wy < p.drawn) {  // a curtain with folds
+    return Rgb{0.72f, 0.68f, 0.6f} * (0.85f + 0.15f * std::sin(x * 1.3f / k));
+  }
+  if (p.state < 0.5f && wy < p.drawn) {  // blinds
+    return Rgb{0.62f, 0.63f, 0.62f} *
+           ((static_cast<int>(y / (2 * k)) & 1) ? 0.75f : 1.0f);
+  }
+  return Lerp(glass, Rgb{0.62f, 0.68f, 0.76f}, Clamp01(reflect * p.tilt));
+}
+
+// Outdoor AC units under some windows where the wall leaves room, else beside
+// them in the pier; none when neither fits.
+void DrawAcUnits(Canvas* canvas, Rng* rng, const FacadeLayout& f, float k) {
+  const float w = 0.28f * f.bay_w, h = 0.16f * f.floor_h;
+  const bool below = 0.92f - f.win_top - f.win_h > 0.2f;
+  if (!below && (1 - f.win_w) * f.bay_w < w + 6 * k) return;
+  for (int fl = 0; fl < f.floors; ++fl) {
+    for (int bay = 0; bay < f.bays; ++bay) {
+      if (rng->Uniform() > 0.2) continue;
+      const float x0 = below ? (bay + 0.5f + rng->Uniform(-0.4, 0.1) * f.win_w) * f.bay_w
+                             : (bay + 0.5f + f.win_w / 2) * f.bay_w + 3 * k;
+      const float y0 = (fl + f.win_top + f.win_h + (below ? 0.03f : -0.18f)) * f.floor_h;
+      ScaleRect(canvas, x0 + 2 * k, y0 + 3 * k, x0 + w + 2 * k, y0 + h + 3 * k, 0.6f);
+      ForRect(x0, y0, x0 + w, y0 + h, [&](int x, int y, float cov, float px, float py) {
+        const bool fin = std::fmod(py - y0, 3 * k) < 1.2f * k && px > x0 + 0.5f * w;
+        canvas->Blend(x, y, Rgb{0.8f, 0.8f, 0.78f} * (fin ? 0.7f : 1.0f), cov);
+      });
+      FillDisc(canvas, x0 + 0.27f * w, y0 + h / 2, 0.35f * h, {0.25f, 0.25f, 0.25f});
+    }
+  }
+}
+
+// 1-3 shop or company signs over 2-4 bays, with block letters.
+void DrawSigns(Canvas* canvas, Rng* rng, const FacadeLayout& f) {
+  const Rgb kBoards[] = {{0.75f, 0.1f, 0.1f},
+                         {0.1f, 0.25f, 0.6f},
+                         {0.95f, 0.95f, 0.92f},
+                         {0.1f, 0.45f, 0.2f}};
+  for (int n = static_cast<int>(rng->UniformInt(1, 3)); n > 0; --n) {
+    const float x0 = (rng->UniformInt(0, f.bays - 1) + 0.1f) * f.bay_w;
+    const float y0 = (rng->UniformInt(0, f.floors - 1) + 0.02f) * f.floor_h;
+    const float w = (rng->UniformInt(2, 4) - 0.2f) * f.bay_w, h = 0.17f * f.floor_h;
+    const Rgb board = kBoards[Pick(rng->Uniform(), 4)];
+    const Rgb ink =
+        Lerp(board, board.r + board.g > 1.5f ? Rgb{0.1f, 0.1f, 0.12f} : kWhite, 0.6f);
+    FillRect(canvas, x0, y0, x0 + w, y0 + h, board);
+    for (float lx = x0 + 0.3f * h; lx < x0 + w - 0.6f * h;) {
+      const float lw = rng->Uniform(0.18, 0.48) * h;
+      FillRect(canvas, lx, y0 + 0.2f * h, lx + lw, y0 + 0.8f * h, ink);
+      lx += lw + rng->Uniform(0.15, 0.6) * h;
+    }
+  }
+}
+
 }  // namespace
 
 Texture MakeGravelTexture(uint64_t seed, int size) {
   CheckSize(size);
   const float k = size / 1024.0f;
   Rng rng(HashCombine(seed, 0x67726176656cULL));
-  Canvas canvas(size, {0.1f, 0.09f, 0.08f});
+  Canvas canvas(size, {0.13f, 0.12f, 0.1f});
   const Field region = Fbm(rng.Fork(), size, 4, 4, 4);  // lighter / darker stone patches
   const Field coarse = Fbm(rng.Fork(), size, 8, 8, 3);  // where the big stones gather
-  const Rgb kStones[] = {{0.62f, 0.61f, 0.58f}, {0.42f, 0.42f, 0.43f}, {0.7f, 0.65f, 0.55f},
-                         {0.56f, 0.49f, 0.42f}, {0.64f, 0.57f, 0.54f}, {0.8f, 0.78f, 0.74f}};
+  const Rgb kStones[] = {{0.62f, 0.61f, 0.58f}, {0.42f, 0.42f, 0.43f},
+                         {0.7f, 0.65f, 0.55f},  {0.56f, 0.49f, 0.42f},
+                         {0.64f, 0.57f, 0.54f}, {0.8f, 0.78f, 0.74f}};
   // Blocks visited in random order, each filled to the same stone area, so the
   // cover stays even where the stones are small.
   const int blocks = 16;
   const float block = static_cast<float>(size) / blocks;
   std::vector<int> order(blocks * blocks);
   for (int i = 0; i < blocks * blocks; ++i) order[i] = i;
-  for (int i = blocks * blocks - 1; i > 0; --i) std::swap(order[i], order[rng.UniformInt(0, i)]);
+  for (int i = blocks * blocks - 1; i > 0; --i)
+    std::swap(order[i], order[rng.UniformInt(0, i)]);
   for (int b : order) {
-    for (float area = 0.0f; area < 1.8f * block * block;) {
-      const float cx = (b % blocks + rng.Uniform()) * block, cy = (b / blocks + rng.Uniform()) * block;
-      const float big = std::max(0.5f, 1.0f + 0.3f * Sample(coarse, size, cx, cy)), u = rng.Uniform();
+    for (float area = 0.0f; area < 1.5f * block * block;) {
+      const float cx = (b % blocks + rng.Uniform()) * block;
+      const float cy = (b / blocks + rng.Uniform()) * block, u = rng.Uniform();
+      const float big = std::max(0.6f, 1.0f + 0.15f * coarse.At(cx, cy));
       const float radius = std::max(1.5f, k * (2.0f + 9.0f * u * u) * big);
-      const float shade = rng.Uniform(0.75, 1.2) * (1.0f + 0.12f * Sample(region, size, cx, cy));
+      const float shade = rng.Uniform(0.75, 1.2) * (1.0f + 0.07f * region.At(cx, cy));
       DrawStone(&canvas, &rng, cx, cy, radius, kStones[Pick(rng.Uniform(), 6)] * shade);
       area += 0.8f * kPi * radius * radius;
     }
@@ -399,84 +671,43 @@ Texture MakeRoofMembraneTexture(uint64_t seed, int size) {
   struct Look {
     Rgb base, stain;
   };
-  const Look kLooks[] = {{{0.64f, 0.65f, 0.66f}, {0.40f, 0.38f, 0.34f}},   // light PVC
-                         {{0.46f, 0.47f, 0.48f}, {0.27f, 0.26f, 0.24f}},   // grey TPO
-                         {{0.19f, 0.19f, 0.20f}, {0.46f, 0.44f, 0.40f}},   // dusty bitumen
-                         {{0.41f, 0.44f, 0.39f}, {0.24f, 0.25f, 0.21f}}};  // mineral cap sheet
+  const Look kLooks[] = {{{0.64f, 0.65f, 0.66f}, {0.40f, 0.38f, 0.34f}},  // light PVC
+                         {{0.46f, 0.47f, 0.48f}, {0.27f, 0.26f, 0.24f}},  // grey TPO
+                         {{0.19f, 0.19f, 0.20f}, {0.46f, 0.44f, 0.40f}},  // dusty bitumen
+                         {{0.41f, 0.44f, 0.39f}, {0.24f, 0.25f, 0.21f}}};  // mineral cap
   const Look look = kLooks[Pick(rng.Uniform(), 4)];
   const int rolls = 8;
-  const float roll_w = static_cast<float>(size) / rolls;
-  std::vector<float> roll_shade(rolls);
+  std::vector<float> roll_shade(rolls);  // each roll from a slightly different batch
   for (float& s : roll_shade) s = rng.Uniform(0.93, 1.07);
-  const Field mottle = Fbm(rng.Fork(), size, 8, 8, 5);
-  const Field stain = Fbm(rng.Fork(), size, 5, 5, 6, 0.6f);
+  const Field mottle = Fbm(rng.Fork(), size, 8, 8, 4);
+  const Field stain = Fbm(rng.Fork(), size, 5, 5, 5, 0.6f);
   Canvas canvas(size, look.base);
-  ForEachTexel(size, [&](int, int y, int i) {
+  ForEachTexel(size, [&](int x, int y, int i) {
     // Ponding stains: sharp-edged blots with a stronger tide line at the rim.
-    const float t = stain[i] - 0.8f;
-    const float a = 0.3f * SmoothStep(-0.04f, 0.04f, t) + 0.35f * SmoothStep(0.07f, 0.0f, std::fabs(t));
-    const Rgb c = look.base * (roll_shade[static_cast<int>(y / roll_w)] * (1 + 0.05f * mottle[i]));
-    canvas[i] = Lerp(c, look.stain, std::min(0.8f, a));
+    const float t = stain(x, y) - 0.8f;
+    const float a = 0.3f * SmoothStep(-0.04f, 0.04f, t) +
+                    0.35f * SmoothStep(0.07f, 0.0f, std::fabs(t));
+    const Rgb c = look.base * (roll_shade[y * rolls / size] * (1 + 0.05f * mottle(x, y)));
+    canvas.Set(i, Lerp(c, look.stain, std::min(0.8f, a)));
   });
-  const float lap = 10 * k;
-  const int fasteners = static_cast<int>(std::lround(size / (36 * k)));
-  for (int r = 0; r < rolls; ++r) {
-    const float y = r * roll_w;
-    DrawLap(&canvas, 0, y, size, y + lap, k);
-    for (int f = 0; f < fasteners; ++f) {  // termination-bar fasteners along the lap
-      ForEllipse(f * size / float(fasteners), y + lap / 2, 3 * k, 3 * k, 0, 1,
-                 [&](int x, int yy, float cov, float u, float v) {
-                   const float q = u * u + v * v;
-                   canvas.Blend(x, yy, q > 0.5f ? Rgb{0.2f, 0.2f, 0.2f} : Rgb{0.78f, 0.78f, 0.76f}, cov);
-                 });
-    }
-    for (int e = static_cast<int>(rng.UniformInt(1, 2)); e > 0; --e) {  // roll-end laps
-      const float x = rng.Uniform(0, size);
-      DrawLap(&canvas, x, y + lap, x + lap, y + roll_w, k);
-    }
-  }
-  for (int p = 0; p < 14; ++p) {  // repair patches with a sealed, darker rim
-    const float x0 = rng.Uniform(0, size), y0 = rng.Uniform(0, size);
+  DrawRoofSheets(&canvas, &rng, rolls, k);
+  for (int p = 0; p < 20; ++p) {  // repair patches with a sealed, darker rim
+    const float x0 = rng.Uniform(0, size), y0 = rng.Uniform(0, size), rim = 1.5f * k;
     const float x1 = x0 + rng.Uniform(25, 140) * k, y1 = y0 + rng.Uniform(25, 140) * k;
-    const Rgb c = look.base * rng.Uniform(0.75, 1.3);
-    ForRect(x0 - 1.5f * k, y0 - 1.5f * k, x1 + 1.5f * k, y1 + 1.5f * k,
-            [&](int x, int y, float cov, float, float) { canvas.Blend(x, y, look.base * 0.55f, cov); });
-    ForRect(x0, y0, x1, y1, [&](int x, int y, float cov, float, float) { canvas.Blend(x, y, c, cov); });
+    FillRect(&canvas, x0 - rim, y0 - rim, x1 + rim, y1 + rim, look.base * 0.5f);
+    FillRect(&canvas, x0, y0, x1, y1, look.base * rng.Uniform(0.65, 1.4));
   }
-  // A row of walkway pads across the tile, textured with small bumps.
-  const int pads = std::max(1, static_cast<int>(std::lround(size / (60 * k))));
-  const float pitch = static_cast<float>(size) / pads, side = 0.8f * pitch, bump = 8 * k;
-  const float pad_y = rng.Uniform(0, size);
-  for (int p = 0; p < pads; ++p) {
-    const float x0 = p * pitch, shade = rng.Uniform(0.9, 1.1);
-    ForRect(x0 + 2 * k, pad_y + 2 * k, x0 + side + 2 * k, pad_y + side + 2 * k,
-            [&](int x, int y, float cov, float, float) { canvas.Scale(x, y, 1 - 0.45f * cov); });
-    ForRect(x0, pad_y, x0 + side, pad_y + side, [&](int x, int y, float cov, float px, float py) {
-      const bool knob = std::fmod(px - x0, bump) < 0.4f * bump && std::fmod(py - pad_y, bump) < 0.4f * bump;
-      canvas.Blend(x, y, Rgb{0.6f, 0.59f, 0.56f} * (shade * (knob ? 0.8f : 1.0f)), cov);
-    });
-  }
+  DrawWalkwayPads(&canvas, &rng, rng.Uniform(0, size), k);
+  DrawPipeRun(&canvas, rng.Uniform(0, size), k);
   DrawDrain(&canvas, rng.Uniform(0, size), rng.Uniform(0, size), 16 * k);
-  // Worn yellow walkway lines (full tile height) and a hatched keep-out zone.
-  const Rgb yellow{0.85f, 0.72f, 0.15f};
-  const float line_x = rng.Uniform(0, size);
-  for (float x0 : {line_x, line_x + 80 * k}) {
-    ForRect(x0, 0, x0 + 4 * k, size, [&](int x, int y, float cov, float, float) {
-      canvas.Blend(x, y, yellow, cov * Clamp01(0.8f + 0.3f * mottle[(y & (size - 1)) * size + (x & (size - 1))]));
-    });
-  }
-  const float hx = rng.Uniform(0, size), hy = rng.Uniform(0, size), stripe = 16 * k;
-  ForRect(hx, hy, hx + 160 * k, hy + 80 * k, [&](int x, int y, float cov, float px, float py) {
-    const bool on = std::fmod(px - hx + py - hy, stripe) < stripe / 2;
-    canvas.Blend(x, y, on ? yellow : Rgb{0.1f, 0.1f, 0.1f}, 0.9f * cov);
-  });
-  // Debris: pebbles blown onto the roof and dark leaf / dirt blots.
+  DrawRoofMarkings(&canvas, &rng, mottle, k);
+  // Debris: pebbles blown onto the roof, dark leaf and dirt blots.
   for (int d = 0; d < static_cast<int>(700 * k * k); ++d) {
-    DrawStone(&canvas, &rng, rng.Uniform(0, size), rng.Uniform(0, size), rng.Uniform(1.5, 4.0) * k,
-              Rgb{0.7f, 0.67f, 0.62f} * rng.Uniform(0.7, 1.1));
+    DrawStone(&canvas, &rng, rng.Uniform(0, size), rng.Uniform(0, size),
+              rng.Uniform(1.5, 4.0) * k, Rgb{0.7f, 0.67f, 0.62f} * rng.Uniform(0.7, 1.1));
   }
-  Speckle(&canvas, &rng, static_cast<int>(700 * k * k), 1.2f * k, 3.5f * k, {0.1f, 0.09f, 0.07f},
-          {0.38f, 0.28f, 0.18f}, 0.6f);
+  Speckle(&canvas, &rng, static_cast<int>(700 * k * k), 1.2f * k, 3.5f * k,
+          {0.1f, 0.09f, 0.07f}, {0.38f, 0.28f, 0.18f}, 0.6f);
   Grain(&canvas, rng.Fork(), 0.05f);
   return canvas.ToTexture("roof_membrane");
 }
@@ -488,54 +719,48 @@ Texture MakeConcreteTexture(uint64_t seed, int size) {
   const Rgb base = Rgb{0.62f, 0.61f, 0.58f} * rng.Uniform(0.88, 1.08);
   const int panels = 2;  // formwork panels per side
   const float panel = static_cast<float>(size) / panels;
-  float panel_shade[panels * panels];
+  float panel_shade[panels * panels];  // each panel poured / cured a little differently
   for (float& s : panel_shade) s = rng.Uniform(0.92, 1.08);
   const Field mottle = Fbm(rng.Fork(), size, 8, 8, 5);
   const Field streaks = Fbm(rng.Fork(), size, 48, 3, 3);  // vertical run-off
   Canvas canvas(size, base);
   ForEachTexel(size, [&](int x, int y, int i) {
-    const float s = panel_shade[static_cast<int>(y / panel) * panels + static_cast<int>(x / panel)];
-    canvas[i] = base * (s * (1 + 0.08f * mottle[i] + 0.05f * streaks[i]));
+    const float s = panel_shade[(y * panels / size) * panels + x * panels / size];
+    canvas.Set(i, base * (s * (1 + 0.08f * mottle(x, y) + 0.05f * streaks(x, y))));
   });
   const int area = static_cast<int>(k * k);
   Speckle(&canvas, &rng, 5000 * area, 0.7f * k, 2.0f * k, base * 0.6f, base * 1.2f, 0.3f);
-  for (int b = 0; b < 450 * area; ++b) {  // bug holes: dark air voids with a lit lower lip
-    const float cx = rng.Uniform(0, size), cy = rng.Uniform(0, size), r = rng.Uniform(0.8, 3.0) * k;
-    ForEllipse(cx + 0.35f * r, cy + 0.35f * r, r, r, 0, 1,
-               [&](int x, int y, float cov, float, float) { canvas.Blend(x, y, kWhite, 0.4f * cov); });
-    ForEllipse(cx, cy, r, 0.8f * r, rng.Uniform(0, kPi), 1,
-               [&](int x, int y, float cov, float, float) { canvas.Blend(x, y, {0.16f, 0.15f, 0.14f}, 0.9f * cov); });
+  for (int b = 0; b < 450 * area; ++b) {  // bug holes: air voids with a lit lower lip
+    const float cx = rng.Uniform(0, size), cy = rng.Uniform(0, size);
+    const float r = rng.Uniform(0.8, 3.0) * k;
+    FillDisc(&canvas, cx + 0.35f * r, cy + 0.35f * r, r, kWhite, 0.4f);
+    FillDisc(&canvas, cx, cy, r, {0.16f, 0.15f, 0.14f}, 0.9f);
   }
-  for (int j = 0; j < panels; ++j) {  // formwork joints: a dark groove beside a light fin
-    const float p = j * panel;
-    auto groove = [&](int x, int y, float cov, float, float) { canvas.Scale(x, y, 1 - 0.45f * cov); };
-    auto fin = [&](int x, int y, float cov, float, float) { canvas.Blend(x, y, kWhite, 0.35f * cov); };
-    ForRect(p, 0, p + 1.5f * k, size, groove);
-    ForRect(p + 1.5f * k, 0, p + 2.5f * k, size, fin);
-    ForRect(0, p, size, p + 1.5f * k, groove);
-    ForRect(0, p + 1.5f * k, size, p + 2.5f * k, fin);
+  for (int j = 0; j < panels; ++j) {  // formwork joints: a dark groove, a light fin
+    const float p = j * panel, groove = 1.5f * k, fin = 2.5f * k;
+    ScaleRect(&canvas, p, 0, p + groove, size, 0.55f);
+    FillRect(&canvas, p + groove, 0, p + fin, size, kWhite, 0.35f);
+    ScaleRect(&canvas, 0, p, size, p + groove, 0.55f);
+    FillRect(&canvas, 0, p + groove, size, p + fin, kWhite, 0.35f);
   }
-  const Rgb rust{0.52f, 0.32f, 0.18f};
   for (int i = 0; i < 3 * panels; ++i) {  // tie holes: a cement plug in a dark hole
     for (int j = 0; j < 3 * panels; ++j) {
       const float cx = (i + 0.5f) * panel / 3, cy = (j + 0.5f) * panel / 3;
       if (rng.Uniform() < 0.4) {
-        const float len = rng.Uniform(30, 90) * k;
-        ForRect(cx - 2 * k, cy, cx + 2 * k, cy + len, [&](int x, int y, float cov, float, float py) {
-          canvas.Blend(x, y, rust, 0.4f * cov * (1 - (py - cy) / len));
-        });
+        DrawRunoff(&canvas, cx, cy, 2 * k, rng.Uniform(30, 90) * k, {0.52f, 0.32f, 0.18f},
+                   0.4f);
       }
-      ForEllipse(cx, cy, 6 * k, 6 * k, 0, 1,
-                 [&](int x, int y, float cov, float, float) { canvas.Blend(x, y, base * 1.15f, cov); });
-      ForEllipse(cx, cy, 3.5f * k, 3.5f * k, 0, 1,
-                 [&](int x, int y, float cov, float, float) { canvas.Blend(x, y, {0.14f, 0.13f, 0.12f}, cov); });
+      FillDisc(&canvas, cx, cy, 6 * k, base * 1.15f);
+      FillDisc(&canvas, cx, cy, 3.5f * k, {0.14f, 0.13f, 0.12f});
     }
   }
   for (int c = static_cast<int>(rng.UniformInt(2, 4)); c > 0; --c) {
-    DrawCrack(&canvas, &rng, rng.Uniform(0, size), rng.Uniform(0, size), rng.Uniform(0, 2 * kPi),
-              static_cast<int>(rng.UniformInt(40, 120)), rng.Uniform(0.5, 0.9) * k,
-              {0.2f, 0.19f, 0.18f});
+    DrawCrack(&canvas, &rng, rng.Uniform(0, size), rng.Uniform(0, size),
+              rng.Uniform(0, 2 * kPi), static_cast<int>(rng.UniformInt(40, 120)),
+              rng.Uniform(0.5, 0.9) * k, {0.2f, 0.19f, 0.18f});
   }
+  const int quarter = static_cast<int>(panel / 4);
+  canvas.Roll(quarter, quarter);  // no joint along the tile edge
   Grain(&canvas, rng.Fork(), 0.07f);
   return canvas.ToTexture("concrete");
 }
@@ -544,48 +769,59 @@ Texture MakeBrickTexture(uint64_t seed, int size) {
   CheckSize(size);
   const float k = size / 512.0f;
   Rng rng(HashCombine(seed, 0x627269636bULL));
-  const int courses = 24, per_course = 8;  // stretcher bond, even course count wraps
+  const int courses = 24, per_course = 8;  // stretcher bond; an even course count wraps
   const float course_h = static_cast<float>(size) / courses;
   const float brick_l = static_cast<float>(size) / per_course, half_joint = 1.3f * k;
-  const Rgb kBricks[3][2] = {{{0.58f, 0.26f, 0.18f}, {0.38f, 0.17f, 0.12f}},   // red
-                             {{0.50f, 0.32f, 0.22f}, {0.30f, 0.19f, 0.14f}},   // brown
-                             {{0.72f, 0.58f, 0.40f}, {0.48f, 0.36f, 0.25f}}};  // yellow stock
+  const Rgb kBricks[3][2] = {
+      {{0.58f, 0.26f, 0.18f}, {0.38f, 0.17f, 0.12f}},   // red
+      {{0.50f, 0.32f, 0.22f}, {0.30f, 0.19f, 0.14f}},   // brown
+      {{0.72f, 0.58f, 0.40f}, {0.48f, 0.36f, 0.25f}}};  // yellow stock
   const int style = Pick(rng.Uniform(), 3);
   const Rgb mortar = Rgb{0.66f, 0.64f, 0.6f} * rng.Uniform(0.6, 1.05);
-  const uint64_t brick_seed = rng.Fork();
+  std::vector<float> brick_rand(courses * per_course * 8);  // 8 uniforms per brick
+  for (float& u : brick_rand) u = rng.Uniform();
   const Field mottle = Fbm(rng.Fork(), size, 8, 8, 5);
   const Field soot = Fbm(rng.Fork(), size, 3, 2, 3);
-  const Field runs = Fbm(rng.Fork(), size, 32, 2, 3);  // vertical soot run-off
+  const Field runs = Fbm(rng.Fork(), size, 24, 2, 3);  // vertical soot run-off
   const Field bloom = Fbm(rng.Fork(), size, 6, 6, 4);  // efflorescence
   Canvas canvas(size, mortar);
   ForEachTexel(size, [&](int x, int y, int i) {
     const int course = static_cast<int>((y + 0.5f) / course_h);
     const float fy = y + 0.5f - course * course_h;
     const float xs = x + 0.5f + (course % 2) * brick_l / 2;
-    const int col = static_cast<int>(std::floor(xs / brick_l));
+    const int col = static_cast<int>(xs / brick_l);
     const float fx = xs - col * brick_l;
-    const uint64_t id = HashCombine(brick_seed, course * per_course + col % per_course);
-    auto unit = [&](int n) { return static_cast<float>(HashUniform(id, n)); };
+    const float* u = &brick_rand[(course * per_course + col % per_course) * 8];
     // Distance (texels) inside the brick's face, each edge jittered a little.
-    const float d = std::min(std::min(fx - half_joint - 0.8f * unit(0), brick_l - half_joint - 0.8f * unit(1) - fx),
-                             std::min(fy - half_joint - 0.6f * unit(2), course_h - half_joint - 0.6f * unit(3) - fy));
-    const Rgb tone = Lerp(kBricks[style][0], kBricks[style][1], unit(4) < 0.12f ? 1.0f : unit(5) * 0.6f);
-    float s = (0.8f + 0.4f * unit(6)) * (1 + 0.08f * mottle[i]) * (1 + 0.3f * (unit(7) - 0.5f) * (fx / brick_l - 0.5f));
-    if (d < 1.2f) s *= fy < course_h / 2 ? 1.1f : 0.82f;  // lit top arris, shaded bottom
-    const float under = fy < course_h / 2 ? 0.7f : 1.0f;  // joint shadowed by the brick above
-    Rgb c = Lerp(mortar * (under * (1 + 0.1f * mottle[i])), tone * s, Clamp01(d + 0.5f));
-    c = c * (1 - 0.45f * SmoothStep(0.6f, 2.2f, soot[i] + 0.7f * runs[i]));
-    canvas[i] = Lerp(c, {0.86f, 0.85f, 0.8f}, 0.35f * SmoothStep(1.3f, 2.3f, bloom[i]));
+    const float d = std::min(
+        std::min(fx - half_joint - 0.8f * u[0], brick_l - half_joint - 0.8f * u[1] - fx),
+        std::min(fy - half_joint - 0.6f * u[2],
+                 course_h - half_joint - 0.6f * u[3] - fy));
+    const Rgb tone =
+        Lerp(kBricks[style][0], kBricks[style][1], u[4] < 0.12f ? 1.0f : 0.6f * u[5]);
+    float s = (0.8f + 0.4f * u[6]) * (1 + 0.08f * mottle(x, y)) *
+              (1 + 0.3f * (u[7] - 0.5f) * (fx / brick_l - 0.5f));  // one end darker
+    const bool upper = fy < course_h / 2;
+    if (d < 1.2f) s *= upper ? 1.1f : 0.82f;  // lit top arris, shaded bottom one
+    const Rgb joint = mortar * ((upper ? 0.7f : 1.0f) * (1 + 0.1f * mottle(x, y)));
+    const Rgb c = Lerp(joint, tone * s, Clamp01(d + 0.5f)) *
+                  (1 - 0.45f * SmoothStep(0.6f, 2.2f, soot(x, y) + 0.5f * runs(x, y)));
+    canvas.Set(
+        i, Lerp(c, {0.86f, 0.85f, 0.8f}, 0.35f * SmoothStep(1.3f, 2.3f, bloom(x, y))));
   });
   for (int c = 0; c < static_cast<int>(60 * k * k); ++c) {  // chipped brick corners
     const int course = static_cast<int>(rng.UniformInt(0, courses - 1));
     const float cx = (rng.UniformInt(0, per_course - 1) - (course % 2) * 0.5f) * brick_l;
-    const float cy = (course + (rng.Uniform() < 0.5 ? 0 : 1)) * course_h, r = rng.Uniform(2, 4) * k;
+    const float cy = (course + (rng.Uniform() < 0.5 ? 0 : 1)) * course_h;
+    const float r = rng.Uniform(2, 4) * k;
     ForEllipse(cx, cy, r, 0.7f * r, rng.Uniform(0, kPi), 1,
-               [&](int x, int y, float cov, float, float) { canvas.Blend(x, y, mortar * 0.6f, cov); });
+               [&](int x, int y, float cov, float, float) {
+                 canvas.Blend(x, y, mortar * 0.6f, cov);
+               });
   }
-  Speckle(&canvas, &rng, static_cast<int>(1500 * k * k), 0.6f * k, 1.3f * k, {0.15f, 0.1f, 0.08f},
-          {0.75f, 0.7f, 0.62f}, 0.4f);
+  Speckle(&canvas, &rng, static_cast<int>(1500 * k * k), 0.6f * k, 1.3f * k,
+          {0.15f, 0.1f, 0.08f}, {0.75f, 0.7f, 0.62f}, 0.4f);
+  canvas.Roll(0, static_cast<int>(course_h / 2));  // no bed joint along the tile edge
   Grain(&canvas, rng.Fork(), 0.07f);
   return canvas.ToTexture("brick");
 }
@@ -594,90 +830,58 @@ Texture MakeFacadeTexture(uint64_t seed, int size) {
   CheckSize(size);
   const float k = size / 1024.0f;
   Rng rng(HashCombine(seed, 0x666163616465ULL));
-  const int kFloors[] = {6, 8, 8, 10, 12}, kBays[] = {6, 8, 10, 12, 16};
-  const int floors = kFloors[Pick(rng.Uniform(), 5)], bays = kBays[Pick(rng.Uniform(), 5)];
-  const float floor_h = static_cast<float>(size) / floors, bay_w = static_cast<float>(size) / bays;
-  const Rgb kWalls[] = {{0.78f, 0.74f, 0.66f}, {0.6f, 0.6f, 0.58f},  {0.55f, 0.33f, 0.26f},
-                        {0.85f, 0.85f, 0.82f}, {0.45f, 0.5f, 0.55f}, {0.7f, 0.6f, 0.45f}};
-  const Rgb kGlass[] = {{0.12f, 0.17f, 0.24f}, {0.14f, 0.22f, 0.2f}, {0.16f, 0.17f, 0.18f},
+  const FacadeLayout f = RandomFacadeLayout(&rng, size);
+  const Rgb kWalls[] = {{0.78f, 0.74f, 0.66f}, {0.6f, 0.6f, 0.58f},
+                        {0.55f, 0.33f, 0.26f}, {0.85f, 0.85f, 0.82f},
+                        {0.45f, 0.5f, 0.55f},  {0.7f, 0.6f, 0.45f}};
+  const Rgb kGlass[] = {{0.12f, 0.17f, 0.24f},
+                        {0.14f, 0.22f, 0.2f},
+                        {0.16f, 0.17f, 0.18f},
                         {0.22f, 0.18f, 0.14f}};
   const Rgb wall = kWalls[Pick(rng.Uniform(), 6)], glass = kGlass[Pick(rng.Uniform(), 4)];
-  const Rgb frame = rng.Uniform() < 0.5 ? Rgb{0.2f, 0.2f, 0.21f} : Rgb{0.82f, 0.82f, 0.8f};
-  // Window opening in floor / bay fractions: punched, ribbon or curtain wall.
-  const double style = rng.Uniform();
-  const float win_w = style < 0.6 ? rng.Uniform(0.45, 0.72) : style < 0.8 ? 0.96f : 0.9f;
-  const float win_top = style < 0.8 ? 0.22f : 0.06f;
-  const float win_h = style < 0.6 ? rng.Uniform(0.45, 0.62) : style < 0.8 ? 0.46f : 0.7f;
-  const int panes = static_cast<int>(rng.UniformInt(1, 3));
-  const float frame_w = 2.5f * k;
-  const float reflectivity = rng.Uniform(0.25, 0.6);
-  struct Pane {
-    float state, amount, shade;  // what is behind it, how far drawn, reflection tilt
-  };
-  std::vector<Pane> pane_of(floors * bays * panes);
-  for (Pane& p : pane_of) p = {float(rng.Uniform()), float(rng.Uniform()), float(rng.Uniform(0.8, 1.2))};
-  const Field sky = Fbm(rng.Fork(), size, 3, 2, 4);  // clouds reflected across the glass
+  // Light frames and stone sills on dark walls keep every window contrasty.
+  const bool dark_wall = 0.3f * wall.r + 0.59f * wall.g + 0.11f * wall.b < 0.5f;
+  const Rgb frame = !dark_wall && rng.Uniform() < 0.3 ? Rgb{0.2f, 0.2f, 0.21f}
+                                                      : Rgb{0.82f, 0.82f, 0.8f};
+  const Rgb sill = dark_wall ? Rgb{0.84f, 0.82f, 0.77f} : wall * 1.18f;
+  const float reflectivity = rng.Uniform(0.25, 0.6), frame_w = 2.5f * k;
+  const float win_w = f.win_w * f.bay_w, win_h = f.win_h * f.floor_h;  // texels
+  const float pane_w = win_w / f.panes;
+  std::vector<Pane> panes(f.floors * f.bays * f.panes);
+  for (Pane& p : panes) {
+    p = {float(rng.Uniform()), float(rng.Uniform()), float(rng.Uniform(0.8, 1.2))};
+  }
   const Field mottle = Fbm(rng.Fork(), size, 8, 8, 4);
   Canvas canvas(size, wall);
   ForEachTexel(size, [&](int x, int y, int i) {
-    const int fl = static_cast<int>(y / floor_h), bay = static_cast<int>(x / bay_w);
-    const float fx = (x + 0.5f) / bay_w - bay, fy = (y + 0.5f) / floor_h - fl;
-    const float wx = (fx - (1 - win_w) / 2) / win_w, wy = (fy - win_top) / win_h;  // in window
-    const float inside = std::min(std::min(wx, 1 - wx) * win_w * bay_w, std::min(wy, 1 - wy) * win_h * floor_h);
-    // Wall: slab band at the floor line, a lit sill and a dirt streak below each window.
-    float s = (1 + 0.06f * mottle[i]) * (fy > 0.92f ? 0.8f : 1.0f);
-    const bool under_win = wx > -0.05f && wx < 1.05f && wy > 1;
-    const float below = (wy - 1) * win_h * floor_h;  // texels under the window
-    if (under_win) s *= below < 3 * k ? 1.18f : below < 5 * k ? 0.7f : 1 - 0.15f * Clamp01(1 - below / (40 * k));
-    Rgb c = wall * s;
+    const int fl = static_cast<int>(y / f.floor_h), bay = static_cast<int>(x / f.bay_w);
+    const float fy = (y + 0.5f) / f.floor_h - fl;
+    const float wx = ((x + 0.5f) / f.bay_w - bay - (1 - f.win_w) / 2) / f.win_w;
+    const float wy = (fy - f.win_top) / f.win_h;  // (0, 0)..(1, 1) over the window
+    const float inside =
+        std::min(std::min(wx, 1 - wx) * win_w, std::min(wy, 1 - wy) * win_h);
+    // Wall: a slab band at the floor line; under each window a sill, its
+    // shadow and a dirt streak fading downwards.
+    float s = (1 + 0.06f * mottle(x, y)) * (fy > 0.92f ? 0.8f : 1.0f);
+    const float below = (wy - 1) * win_h;
+    const bool under = wx > -0.05f && wx < 1.05f && below > 0;
+    if (under) s *= below < 5 * k ? 0.7f : 1 - 0.15f * Clamp01(1 - below / (40 * k));
+    Rgb c = under && below < 3 * k ? sill : wall * s;
     if (inside > -0.5f) {
-      const int pane = std::min(panes - 1, static_cast<int>(wx * panes));
-      const float pane_x = (wx * panes - pane) * win_w * bay_w / panes;
-      const Pane& p = pane_of[(fl * bays + bay) * panes + pane];
-      const float reflect = reflectivity * p.shade * (0.6f + 0.3f * sky[i] + 0.4f * (1 - wy));
-      Rgb g = Lerp(glass, Rgb{0.62f, 0.68f, 0.76f}, Clamp01(reflect));  // sky reflected
-      if (p.state < 0.12f) {  // lit room
-        g = Rgb{0.8f, 0.68f, 0.45f} * (0.7f + 0.3f * p.amount);
-      } else if (p.state < 0.35f && wy < p.amount) {  // curtain with folds
-        g = Rgb{0.72f, 0.68f, 0.6f} * (0.85f + 0.15f * std::sin(x * 1.3f / k));
-      } else if (p.state < 0.5f && wy < p.amount) {  // blinds
-        g = Rgb{0.62f, 0.63f, 0.62f} * ((static_cast<int>(y / (2 * k)) & 1) ? 0.75f : 1.0f);
-      }
-      const bool on_frame = inside < frame_w || pane_x < frame_w / 2 || pane_x > win_w * bay_w / panes - frame_w / 2;
-      c = Lerp(c, on_frame ? frame : g, Clamp01(inside + 0.5f));
+      const int pane = std::min(f.panes - 1, static_cast<int>(wx * f.panes));
+      const float pane_x = wx * win_w - pane * pane_w;
+      const float reflect = reflectivity * (0.6f + 0.4f * (1 - wy));
+      const Pane& p = panes[(fl * f.bays + bay) * f.panes + pane];
+      const bool on_frame =
+          inside < frame_w || pane_x < frame_w / 2 || pane_x > pane_w - frame_w / 2;
+      c = Lerp(c, on_frame ? frame : PaneColor(p, glass, reflect, wy, x, y, k),
+               Clamp01(inside + 0.5f));
     }
-    canvas[i] = c;
+    canvas.Set(i, c);
   });
-  for (int fl = 0; fl < floors; ++fl) {  // AC units hung beside some windows
-    for (int bay = 0; bay < bays; ++bay) {
-      if (rng.Uniform() > 0.2) continue;
-      const float x0 = (bay + 0.5f + win_w / 2) * bay_w - 0.1f * bay_w;
-      const float y0 = (fl + win_top + win_h * 0.6f) * floor_h, w = 0.3f * bay_w, h = 0.16f * floor_h;
-      ForRect(x0 + 2 * k, y0 + 3 * k, x0 + w + 2 * k, y0 + h + 3 * k,
-              [&](int x, int y, float cov, float, float) { canvas.Scale(x, y, 1 - 0.4f * cov); });
-      ForRect(x0, y0, x0 + w, y0 + h, [&](int x, int y, float cov, float px, float py) {
-        const bool fin = std::fmod(py - y0, 3 * k) < 1.2f * k && px > x0 + 0.5f * w;
-        canvas.Blend(x, y, Rgb{0.8f, 0.8f, 0.78f} * (fin ? 0.7f : 1.0f), cov);
-      });
-      ForEllipse(x0 + 0.27f * w, y0 + h / 2, 0.35f * h, 0.35f * h, 0, 1,
-                 [&](int x, int y, float cov, float, float) { canvas.Blend(x, y, {0.25f, 0.25f, 0.25f}, cov); });
-    }
-  }
-  const Rgb kSigns[] = {{0.75f, 0.1f, 0.1f}, {0.1f, 0.25f, 0.6f}, {0.95f, 0.95f, 0.92f}, {0.1f, 0.45f, 0.2f}};
-  for (int n = static_cast<int>(rng.UniformInt(1, 3)); n > 0; --n) {  // shop and company signs
-    const float x0 = static_cast<int>(rng.UniformInt(0, bays - 1)) * bay_w + 0.1f * bay_w;
-    const float y0 = (static_cast<int>(rng.UniformInt(0, floors - 1)) + 0.02f) * floor_h;
-    const float w = rng.UniformInt(2, 4) * bay_w - 0.2f * bay_w, h = 0.17f * floor_h;
-    const Rgb back = kSigns[Pick(rng.Uniform(), 4)];
-    const Rgb ink = back.r + back.g > 1.5f ? Rgb{0.1f, 0.1f, 0.12f} : Rgb{0.95f, 0.95f, 0.9f};
-    ForRect(x0, y0, x0 + w, y0 + h, [&](int x, int y, float cov, float, float) { canvas.Blend(x, y, back, cov); });
-    for (float lx = x0 + 0.3f * h; lx < x0 + w - 0.6f * h;) {  // letters as blocks
-      const float lw = rng.Uniform(0.3, 0.8) * 0.6f * h;
-      ForRect(lx, y0 + 0.2f * h, lx + lw, y0 + 0.8f * h,
-              [&](int x, int y, float cov, float, float) { canvas.Blend(x, y, ink, cov); });
-      lx += lw + rng.Uniform(0.15, 0.6) * h;
-    }
-  }
+  DrawAcUnits(&canvas, &rng, f, k);
+  DrawSigns(&canvas, &rng, f);
+  canvas.Roll(0, static_cast<int>(f.floor_h / 2));  // no slab line along the tile edge
   Grain(&canvas, rng.Fork(), 0.04f);
   return canvas.ToTexture("facade");
 }
@@ -686,12 +890,11 @@ Texture MakeGrassTexture(uint64_t seed, int size) {
   CheckSize(size);
   const float k = size / 1024.0f;
   Rng rng(HashCombine(seed, 0x6772617373ULL));
-  const Rgb lush{0.24f, 0.37f, 0.13f}, dry{0.5f, 0.49f, 0.26f}, soil{0.44f, 0.35f, 0.25f};
+  const Rgb lush{0.24f, 0.37f, 0.13f}, dry{0.47f, 0.47f, 0.27f},
+      soil{0.44f, 0.35f, 0.25f};
   const Field dryness = Fbm(rng.Fork(), size, 6, 6, 5);
-  const Field bare = Fbm(rng.Fork(), size, 4, 4, 6, 0.55f);
-  const int tuft_cells = std::max(4, static_cast<int>(size / (16 * k)));
-  const CellNoise tufts(rng.Fork(), tuft_cells);
-  const uint64_t tuft_seed = rng.Fork();
+  const Field bare = Fbm(rng.Fork(), size, 4, 4, 5, 0.55f);
+  const CellNoise tufts(rng.Fork(), std::max(4, static_cast<int>(size / (16 * k))));
   // Two wheel ruts wandering across the tile (wrapping in x and y).
   const float rut_y = rng.Uniform(0, size), gauge = 70 * k, rut_w = 7 * k;
   const float amp1 = rng.Uniform(10, 60) * k, amp2 = rng.Uniform(5, 20) * k;
@@ -702,36 +905,46 @@ Texture MakeGrassTexture(uint64_t seed, int size) {
     rut_centre[x] = rut_y + amp1 * std::sin(t + phase) + amp2 * std::sin(2 * t);
   }
   auto rut_offset = [&](int x, float y) {  // texels below the first rut, wrapped
-    const float off = std::fmod(y - rut_centre[x & (size - 1)] + 4.0f * size, static_cast<float>(size));
-    return off > size / 2 ? off - size : off;
+    float off = y - rut_centre[x & (size - 1)];
+    while (off > size / 2) off -= size;
+    while (off < -size / 2) off += size;
+    return off;
   };
-  auto grass_at = [&](float x, float y) {
-    return Lerp(lush, dry, SmoothStep(-1.0f, 1.5f, Sample(dryness, size, x, y)));
+  auto in_rut = [&](float off) {
+    return std::min(std::fabs(off), std::fabs(off - gauge));
+  };
+  auto sward = [&](float dry_value) {
+    return Lerp(lush, dry, SmoothStep(-1.0f, 1.5f, dry_value));
   };
   Canvas canvas(size, lush);
-  ForEachTexel(size, [&](int x, int y, int i) {
-    const CellNoise::Hit h = tufts.At((x + 0.5f) * tuft_cells / size, (y + 0.5f) * tuft_cells / size);
-    const float jitter = static_cast<float>(HashUniform(tuft_seed, h.id)) - 0.5f;
-    const Rgb grass = grass_at(x, y) * (1.15f - 0.9f * h.f1 * h.f1 + 0.3f * jitter);
-    const Rgb clod = soil * ((0.95f + 0.3f * jitter) * (1.1f - 0.35f * h.f1));
-    const float off = rut_offset(x, y), dist = std::min(std::fabs(off), std::fabs(off - gauge));
-    const float rut = Clamp01(rut_w + 0.5f - dist) * Clamp01(0.75f + 0.5f * bare[i]);
-    const float tread = (static_cast<int>((x + 0.5f * std::fabs(off)) / (3 * k)) & 1) ? 0.8f : 1.0f;
-    const Rgb c = Lerp(grass, clod, SmoothStep(0.9f, 1.15f, bare[i] + 0.3f * jitter));
-    canvas[i] = Lerp(c, clod * (0.75f * tread), rut);
+  ForEachTexel(size, [&](int x, int y, int i) {  // tufts lit on top, dark between
+    const CellNoise::Hit h = tufts.At(x, y, size);
+    const float jitter = tufts.Value(h.id, 0) - 0.5f, d = dryness(x, y), b = bare(x, y);
+    const Rgb grass = sward(d) * (1.15f - 0.9f * h.f1 * h.f1 + 0.3f * jitter);
+    const Rgb clod =
+        soil * ((1.0f + 0.08f * jitter + 0.06f * d) * (1.08f - 0.25f * h.f1));
+    const float off = rut_offset(x, y);
+    const float rut = Clamp01(rut_w + 0.5f - in_rut(off)) * Clamp01(0.75f + 0.5f * b);
+    const float tread =
+        (static_cast<int>((x + 0.5f * std::fabs(off)) / (3 * k)) & 1) ? 0.8f : 1;
+    const Rgb c = Lerp(grass, clod, SmoothStep(0.9f, 1.15f, b + 0.3f * jitter));
+    canvas.Set(i, Lerp(c, clod * (0.75f * tread), rut));
   });
   // Blades, lighter or darker than the sward around them, except on bare soil.
   for (int b = 0; b < static_cast<int>(45000 * k * k); ++b) {
-    const float x = rng.Uniform(0, size), y = rng.Uniform(0, size), a = rng.Uniform(0, 2 * kPi);
+    const float x = rng.Uniform(0, size), y = rng.Uniform(0, size),
+                a = rng.Uniform(0, 2 * kPi);
     const float len = rng.Uniform(4, 14) * k, shade = rng.Uniform() < 0.5 ? 0.45f : 1.55f;
-    const float off = rut_offset(static_cast<int>(x), y);
-    if (Sample(bare, size, x, y) > 1.0f || std::min(std::fabs(off), std::fabs(off - gauge)) < rut_w) continue;
-    const Rgb c = grass_at(x, y) * (shade * rng.Uniform(0.85, 1.15));
+    if (bare.At(x, y) > 1.0f || in_rut(rut_offset(static_cast<int>(x), y)) < rut_w) {
+      continue;
+    }
+    const Rgb c = sward(dryness.At(x, y)) * (shade * rng.Uniform(0.85, 1.15));
     ForSegment(x, y, x + len * std::cos(a), y + len * std::sin(a), 0.45f * k,
                [&](int px, int py, float cov) { canvas.Blend(px, py, c, 0.75f * cov); });
   }
   for (int s = 0; s < static_cast<int>(400 * k * k); ++s) {
-    DrawStone(&canvas, &rng, rng.Uniform(0, size), rng.Uniform(0, size), rng.Uniform(1.5, 5.0) * k,
+    DrawStone(&canvas, &rng, rng.Uniform(0, size), rng.Uniform(0, size),
+              rng.Uniform(1.5, 5.0) * k,
               Rgb{0.68f, 0.66f, 0.62f} * rng.Uniform(0.8, 1.15));
   }
   Grain(&canvas, rng.Fork(), 0.06f);
@@ -742,37 +955,30 @@ Texture MakeGalvanisedSteelTexture(uint64_t seed, int size) {
   CheckSize(size);
   const float k = size / 256.0f;
   Rng rng(HashCombine(seed, 0x67616c76ULL));
-  const int cells = 9;  // spangle crystals ~28 texels across at the default size
-  const CellNoise spangle(rng.Fork(), cells);
-  const uint64_t crystal_seed = rng.Fork();
+  const CellNoise spangle(rng.Fork(), 9);  // crystals ~28 texels across at 256
   const Field patina = Fbm(rng.Fork(), size, 4, 4, 4);
   Canvas canvas(size, kWhite);
   ForEachTexel(size, [&](int x, int y, int i) {
-    const CellNoise::Hit h = spangle.At((x + 0.5f) * cells / size, (y + 0.5f) * cells / size);
-    const float a = 2 * kPi * HashUniform(crystal_seed, h.id, 1);
-    const float v = (0.84f + 0.14f * HashUniform(crystal_seed, h.id, 0)) *
+    const CellNoise::Hit h = spangle.At(x, y, size);
+    const float a = 2 * kPi * spangle.Value(h.id, 1);
+    const float v = (0.84f + 0.14f * spangle.Value(h.id, 0)) *
                         (1 - 0.05f * SmoothStep(0.06f, 0.0f, h.f2 - h.f1)) +
                     0.06f * (h.dx * std::cos(a) + h.dy * std::sin(a));  // crystal sheen
-    canvas[i] = Rgb{v, v, 1.01f * v} * (1 + 0.03f * patina[i]);
+    canvas.Set(i, Rgb{v, v, 1.01f * v} * (1 + 0.03f * patina(x, y)));
   });
   const Rgb rust{0.6f, 0.36f, 0.2f};
   for (int r = static_cast<int>(rng.UniformInt(5, 10)); r > 0; --r) {
-    const float cx = rng.Uniform(0, size), cy = rng.Uniform(0, size), rad = rng.Uniform(1.5, 4.5) * k;
-    if (rng.Uniform() < 0.4) {  // rust run-off below the spot
-      const float len = rng.Uniform(8, 30) * k;
-      ForRect(cx - 0.4f * rad, cy, cx + 0.4f * rad, cy + len, [&](int x, int y, float cov, float, float py) {
-        canvas.Blend(x, y, rust, 0.5f * cov * (1 - (py - cy) / len));
-      });
+    const float cx = rng.Uniform(0, size), cy = rng.Uniform(0, size);
+    const float rad = rng.Uniform(1.5, 4.5) * k;
+    if (rng.Uniform() < 0.4) {
+      DrawRunoff(&canvas, cx, cy, 0.4f * rad, rng.Uniform(8, 30) * k, rust, 0.5f);
     }
-    ForEllipse(cx, cy, rad, rad * rng.Uniform(0.6, 1.0), rng.Uniform(0, kPi), 1.5f,
-               [&](int x, int y, float cov, float, float) { canvas.Blend(x, y, rust, 0.8f * cov); });
+    FillDisc(&canvas, cx, cy, rad, rust, 0.8f, 1.5f);
   }
   for (int b = static_cast<int>(rng.UniformInt(4, 8)); b > 0; --b) {  // bolt heads
     const float cx = rng.Uniform(0, size), cy = rng.Uniform(0, size);
-    ForEllipse(cx, cy, 3 * k, 3 * k, 0, 1,
-               [&](int x, int y, float cov, float, float) { canvas.Blend(x, y, {0.3f, 0.3f, 0.31f}, cov); });
-    ForEllipse(cx - k, cy - k, k, k, 0, 1,
-               [&](int x, int y, float cov, float, float) { canvas.Blend(x, y, {0.9f, 0.9f, 0.9f}, cov); });
+    FillDisc(&canvas, cx, cy, 3 * k, {0.3f, 0.3f, 0.31f});
+    FillDisc(&canvas, cx - k, cy - k, k, {0.9f, 0.9f, 0.9f});
   }
   Grain(&canvas, rng.Fork(), 0.02f);
   return canvas.ToTexture("galvanised_steel");
@@ -785,11 +991,12 @@ Texture MakeGlazeTexture(uint64_t seed, int size) {
   const Field mottle = Fbm(rng.Fork(), size, 3, 3, 4);
   const Field fine = Fbm(rng.Fork(), size, 24, 24, 2);
   Canvas canvas(size, kWhite);
-  ForEachTexel(size, [&](int, int, int i) {
-    canvas[i] = Rgb{0.97f, 0.96f, 0.94f} * (1 + 0.025f * mottle[i] + 0.01f * fine[i]);
+  ForEachTexel(size, [&](int x, int y, int i) {
+    canvas.Set(
+        i, Rgb{0.97f, 0.96f, 0.94f} * (1 + 0.025f * mottle(x, y) + 0.01f * fine(x, y)));
   });
   Speckle(&canvas, &rng, static_cast<int>(rng.UniformInt(6, 12)), 0.7f * k, 1.5f * k,
-          {0.78f, 0.76f, 0.72f}, {0.8f, 0.79f, 0.76f}, 0.3f);
+          {0.78f, 0.76f, 0.72f}, {0.8f, 0.79f, 0.76f}, 0.3f);  // iron specks in the glaze
   Grain(&canvas, rng.Fork(), 0.01f);
   return canvas.ToTexture("glaze");
 }

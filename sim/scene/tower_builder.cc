@@ -27,7 +27,9 @@ struct Body {
     static const int sx[4] = {1, -1, -1, 1}, sy[4] = {1, 1, -1, -1};
     return V(sx[k] * h, sy[k] * h, z);
   }
-  double HalfWidth(double z) const { return base_half + (top_half - base_half) * (z / height); }
+  double HalfWidth(double z) const {
+    return base_half + (top_half - base_half) * (z / height);
+  }
 };
 
 // Legs, horizontal struts and X bracing on all four faces.
@@ -56,25 +58,28 @@ void AddBody(const TowerSpec& t, const Body& body, MeshBuilder* steel) {
 
 // A triangular lattice arm from the body face out to the tip at +-span.
 // Returns the tip (where a string hangs) for each side.
-std::vector<Vector3f> AddCrossarm(const TowerSpec& t, const Body& body, const CrossarmSpec& c,
-                                  MeshBuilder* steel) {
+std::vector<Vector3f> AddCrossarm(const TowerSpec& t, const Body& body,
+                                  const CrossarmSpec& c, MeshBuilder* steel) {
   std::vector<Vector3f> tips;
-  const float brace = static_cast<float>(t.brace_m), thick = static_cast<float>(t.thickness_m);
+  const float brace = static_cast<float>(t.brace_m),
+              thick = static_cast<float>(t.thickness_m);
   const float chord = static_cast<float>(0.5 * (t.leg_m + t.brace_m));
   const double z = c.height_m, half_depth = 0.5 * c.depth_m;
   const double rise = std::min(c.depth_m * 0.9, body.height - z + c.depth_m);
   for (int side : {-1, 1}) {
     const double root_x = side * body.HalfWidth(z);
     const Vector3f tip = V(side * c.span_m, 0.0, z);
-    const Vector3f root_front = V(root_x, -half_depth, z), root_back = V(root_x, half_depth, z);
-    const Vector3f root_top = V(side * body.HalfWidth(std::min(z + rise, body.height)), 0.0,
-                                std::min(z + rise, body.height));
+    const Vector3f root_front = V(root_x, -half_depth, z),
+                   root_back = V(root_x, half_depth, z);
+    const Vector3f root_top = V(side * body.HalfWidth(std::min(z + rise, body.height)),
+                                0.0, std::min(z + rise, body.height));
     const Vector3f down = V(0, 0, -1), up = V(0, 0, 1);
     steel->AddAngleMember(root_front, tip, chord, thick, down);
     steel->AddAngleMember(root_back, tip, chord, thick, down);
     steel->AddAngleMember(root_top, tip, chord, thick, up);
     // Web: verticals and diagonals every ~depth along the arm.
-    const int bays = std::max(2, static_cast<int>(std::round(std::abs(c.span_m - root_x) / (1.2 * c.depth_m))));
+    const int bays = std::max(
+        2, static_cast<int>(std::round(std::abs(c.span_m - root_x) / (1.2 * c.depth_m))));
     for (int i = 0; i <= bays; ++i) {
       const float s = static_cast<float>(i) / bays;
       const Vector3f f = root_front + s * (tip - root_front);
@@ -87,8 +92,10 @@ std::vector<Vector3f> AddCrossarm(const TowerSpec& t, const Body& body, const Cr
       }
       if (i > 0) {
         const float sp = static_cast<float>(i - 1) / bays;
-        steel->AddAngleMember(root_front + sp * (tip - root_front), u, brace, thick, V(0, -1, 0));
-        steel->AddAngleMember(root_back + sp * (tip - root_back), u, brace, thick, V(0, 1, 0));
+        steel->AddAngleMember(root_front + sp * (tip - root_front), u, brace, thick,
+                              V(0, -1, 0));
+        steel->AddAngleMember(root_back + sp * (tip - root_back), u, brace, thick,
+                              V(0, 1, 0));
       }
     }
     tips.push_back(tip);
@@ -99,9 +106,11 @@ std::vector<Vector3f> AddCrossarm(const TowerSpec& t, const Body& body, const Cr
 // Square pyramid from the body top to the apex (ground-wire peak).
 void AddPeak(const TowerSpec& t, const Body& body, MeshBuilder* steel) {
   const Vector3f apex = V(0, 0, t.peak_height_m);
-  const float leg = static_cast<float>(t.leg_m), thick = static_cast<float>(t.thickness_m);
+  const float leg = static_cast<float>(t.leg_m),
+              thick = static_cast<float>(t.thickness_m);
   for (int k = 0; k < 4; ++k) {
-    const Vector3f a = body.Corner(k, body.height), b = body.Corner((k + 1) % 4, body.height);
+    const Vector3f a = body.Corner(k, body.height),
+                   b = body.Corner((k + 1) % 4, body.height);
     steel->AddAngleMember(a, apex, leg, thick, V(a.x(), a.y(), 0).normalized());
     steel->AddAngleMember(a, 0.5f * (b + apex), static_cast<float>(t.brace_m), thick,
                           (0.5f * (a + b)).cwiseProduct(V(1, 1, 0)).normalized());
@@ -129,40 +138,48 @@ struct StringEnd {
 // A suspension string hanging from `top` along `axis` (unit, downward):
 // link fitting, discs with caps and pins, suspension clamp.
 StringEnd AddInsulatorString(const std::string& name, const InsulatorSpec& ins,
-                             const Vector3f& top, const Vector3f& axis, SceneAssembler* a) {
+                             const Vector3f& top, const Vector3f& axis,
+                             SceneAssembler* a) {
   const float pitch = static_cast<float>(ins.pitch_m);
   const float d = static_cast<float>(ins.disc_diameter_m);
   const float link = ins.fittings ? 0.09f * pitch / 0.146f : 0.0f;
   if (ins.fittings) {
-    MeshBuilder fitting = a->NewMesh(name + "_link", a->NewInstance(), ObjectClass::kFitting,
-                                     "fitting_steel");
+    MeshBuilder fitting = a->NewMesh(name + "_link", a->NewInstance(),
+                                     ObjectClass::kFitting, "fitting_steel");
     fitting.AddCylinder(top, top + link * axis, 0.012f, 10);
     fitting.AddCylinder(top + 0.3f * link * axis - 0.025f * AnyPerpendicular(axis),
-                        top + 0.3f * link * axis + 0.025f * AnyPerpendicular(axis), 0.01f, 8);
+                        top + 0.3f * link * axis + 0.025f * AnyPerpendicular(axis), 0.01f,
+                        8);
   }
   const uint32_t id = a->NewInstance();
   MeshBuilder shed = a->NewMesh(name, id, ObjectClass::kInsulator, ins.material);
-  MeshBuilder metal = a->NewMesh(name + "_caps", id, ObjectClass::kInsulator, "fitting_steel");
+  MeshBuilder metal =
+      a->NewMesh(name + "_caps", id, ObjectClass::kInsulator, "fitting_steel");
   const std::vector<Vector2f> profile = ShedProfile(d, pitch);
   const float s = pitch / 0.146f;
-  const std::vector<Vector2f> cap = {{0.0f, 0.0f},          {0.030f * s, 0.0f},
-                                     {0.042f * s, 0.012f * s}, {0.048f * s, 0.048f * s},
-                                     {0.044f * s, 0.056f * s}, {0.0f, 0.056f * s}};
+  const std::vector<Vector2f> cap = {{0.0f, 0.0f},
+                                     {0.030f * s, 0.0f},
+                                     {0.042f * s, 0.012f * s},
+                                     {0.048f * s, 0.048f * s},
+                                     {0.044f * s, 0.056f * s},
+                                     {0.0f, 0.056f * s}};
   Vector3f disc_top = top + link * axis;
   for (int i = 0; i < ins.discs; ++i) {
     shed.AddLathe(disc_top, axis, profile, 36);
     metal.AddLathe(disc_top, axis, cap, 16);
-    metal.AddCylinder(disc_top + 0.11f * s * axis, disc_top + pitch * axis, 0.009f * s, 8, false);
+    metal.AddCylinder(disc_top + 0.11f * s * axis, disc_top + pitch * axis, 0.009f * s, 8,
+                      false);
     disc_top += pitch * axis;
   }
   Vector3f bottom = disc_top + 0.02f * s * axis;
   if (ins.fittings) {
-    MeshBuilder clamp = a->NewMesh(name + "_clamp", a->NewInstance(), ObjectClass::kFitting,
-                                   "fitting_steel");
+    MeshBuilder clamp = a->NewMesh(name + "_clamp", a->NewInstance(),
+                                   ObjectClass::kFitting, "fitting_steel");
     const Vector3f across = V(0, 1, 0);
     clamp.AddCylinder(disc_top, bottom + 0.03f * s * axis, 0.012f * s, 8);
     bottom += 0.05f * s * axis;
-    clamp.AddCylinder(bottom - 0.09f * s * across, bottom + 0.09f * s * across, 0.03f * s, 12);
+    clamp.AddCylinder(bottom - 0.09f * s * across, bottom + 0.09f * s * across, 0.03f * s,
+                      12);
   }
   return {bottom, axis};
 }
@@ -172,7 +189,8 @@ Vector3f TiltedDown(double tilt_deg) {
   return V(0.0, std::sin(t), -std::cos(t));  // swings along the conductor (y)
 }
 
-void AddConductor(const ConductorSpec& c, const StringEnd& end, int index, SceneAssembler* a) {
+void AddConductor(const ConductorSpec& c, const StringEnd& end, int index,
+                  SceneAssembler* a) {
   MeshBuilder wire = a->NewMesh("conductor_" + std::to_string(index), a->NewInstance(),
                                 ObjectClass::kConductor, "aluminium");
   for (int dir : {-1, 1}) {
@@ -181,9 +199,11 @@ void AddConductor(const ConductorSpec& c, const StringEnd& end, int index, Scene
                  static_cast<float>(c.radius_m), 8);
     if (c.dampers) {
       // Stockbridge damper: clamp on the wire, messenger cable, two weights.
-      MeshBuilder damper = a->NewMesh("damper_" + std::to_string(index) + (dir < 0 ? "a" : "b"),
-                                      a->NewInstance(), ObjectClass::kFitting, "fitting_steel");
-      const Vector3f at = end.bottom + V(0.0, dir * std::min(1.2, 0.15 * c.length_m), 0.0);
+      MeshBuilder damper =
+          a->NewMesh("damper_" + std::to_string(index) + (dir < 0 ? "a" : "b"),
+                     a->NewInstance(), ObjectClass::kFitting, "fitting_steel");
+      const Vector3f at =
+          end.bottom + V(0.0, dir * std::min(1.2, 0.15 * c.length_m), 0.0);
       const float w = static_cast<float>(std::max(0.08, 20 * c.radius_m));
       damper.AddCylinder(at, at - V(0, 0, 0.6 * w), 0.15f * w, 8);
       const Vector3f m = at - V(0, 0, 0.6 * w);
@@ -204,8 +224,8 @@ void AddStand(const StandSpec& st, const InsulatorSpec& ins, SceneAssembler* a) 
   steel.AddBox(base + V(-0.18, -0.18, 0), base + V(0.18, 0.18, 0.03));  // foot plate
   for (int k = 0; k < 4; ++k) {
     const float sx = (k == 0 || k == 3) ? 1.0f : -1.0f, sy = (k < 2) ? 1.0f : -1.0f;
-    steel.AddAngleMember(base + V(sx * 0.12, sy * 0.12, 0.03), top + V(sx * w, sy * w, 0), 0.025f,
-                         0.003f, V(sx, sy, 0).normalized());
+    steel.AddAngleMember(base + V(sx * 0.12, sy * 0.12, 0.03), top + V(sx * w, sy * w, 0),
+                         0.025f, 0.003f, V(sx, sy, 0).normalized());
   }
   const Vector3f arm_end = top + static_cast<float>(st.arm_m) * dir;
   steel.AddAngleMember(top, arm_end, 0.03f, 0.003f, V(0, 0, 1));
@@ -231,14 +251,15 @@ void AddTower(const SceneSpec& spec, SceneAssembler* a) {
     // A short arm off the peak carries the third phase (T-type top string).
     const double z = t.body_height_m + 0.5 * (t.peak_height_m - t.body_height_m);
     const Vector3f root = V(0, 0, z), tip = V(0.0, -0.6 * t.crossarms.front().span_m, z);
-    steel.AddAngleMember(root, tip, static_cast<float>(t.leg_m), static_cast<float>(t.thickness_m),
-                         V(0, 0, 1));
+    steel.AddAngleMember(root, tip, static_cast<float>(t.leg_m),
+                         static_cast<float>(t.thickness_m), V(0, 0, 1));
     hang_points.push_back(tip);
   }
   int index = 0;
   for (const Vector3f& p : hang_points) {
     const std::string name = "insulator_" + std::to_string(index);
-    const StringEnd end = AddInsulatorString(name, t.insulator, p, TiltedDown(t.insulator.tilt_deg), a);
+    const StringEnd end =
+        AddInsulatorString(name, t.insulator, p, TiltedDown(t.insulator.tilt_deg), a);
     if (spec.conductors.enabled) AddConductor(spec.conductors, end, index, a);
     ++index;
   }

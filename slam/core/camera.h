@@ -11,12 +11,12 @@
 namespace ptisim::slam {
 
 struct Camera {
-  int width = 640;    // pixels
-  int height = 480;   // pixels
-  double fx = 500.0;  // focal length, pixels
-  double fy = 500.0;  // focal length, pixels
-  double cx = 319.5;  // principal point, pixels
-  double cy = 239.5;  // principal point, pixels
+  int width = 640;                                          // pixels
+  int height = 480;                                         // pixels
+  double fx = 500.0;                                        // focal length, pixels
+  double fy = 500.0;                                        // focal length, pixels
+  double cx = 319.5;                                        // principal point, pixels
+  double cy = 239.5;                                        // principal point, pixels
   double k1 = 0.0, k2 = 0.0, p1 = 0.0, p2 = 0.0, k3 = 0.0;  // OpenCV distortion
 
   // A camera of the given size and horizontal field of view, principal point
@@ -25,7 +25,9 @@ struct Camera {
 
   // True when sizes and focal lengths are positive and finite.
   bool Check() const;
-  bool HasDistortion() const { return k1 != 0 || k2 != 0 || p1 != 0 || p2 != 0 || k3 != 0; }
+  bool HasDistortion() const {
+    return k1 != 0 || k2 != 0 || p1 != 0 || p2 != 0 || k3 != 0;
+  }
 
   // Applies distortion to a point on the normalised image plane (z = 1).
   Eigen::Vector2d Distort(const Eigen::Vector2d& normalized) const;

@@ -31,7 +31,9 @@ struct Voidify {
 
 }  // namespace ptisim::slam::internal
 
-#define PTISIM_CHECK(condition)                     \
-  (condition) ? (void)0                             \
-              : ::ptisim::slam::internal::Voidify() & \
-                    ::ptisim::slam::internal::CheckFailure(#condition, __FILE__, __LINE__).stream()
+#define PTISIM_CHECK(condition)                                                    \
+  (condition)                                                                      \
+      ? (void)0                                                                    \
+      : ::ptisim::slam::internal::Voidify() &                                      \
+            ::ptisim::slam::internal::CheckFailure(#condition, __FILE__, __LINE__) \
+                .stream()

@@ -22,15 +22,15 @@ EnuFrame& EnuFrame::operator=(const EnuFrame& other) {
 
 Wgs84 EnuFrame::ToWgs84(const Eigen::Vector3d& enu) const {
   Wgs84 out;
-  impl_->projection.Reverse(enu.x(), enu.y(), enu.z(), out.latitude_deg, out.longitude_deg,
-                            out.altitude_m);
+  impl_->projection.Reverse(enu.x(), enu.y(), enu.z(), out.latitude_deg,
+                            out.longitude_deg, out.altitude_m);
   return out;
 }
 
 Eigen::Vector3d EnuFrame::FromWgs84(const Wgs84& p) const {
   Eigen::Vector3d enu;
-  impl_->projection.Forward(p.latitude_deg, p.longitude_deg, p.altitude_m, enu.x(), enu.y(),
-                            enu.z());
+  impl_->projection.Forward(p.latitude_deg, p.longitude_deg, p.altitude_m, enu.x(),
+                            enu.y(), enu.z());
   return enu;
 }
 

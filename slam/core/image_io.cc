@@ -98,14 +98,16 @@ void WriteWithOiio(const std::string& format_path, const std::string& file,
     spec.attribute("compression", "zip");  // lossless
   }
   if (!out->open(file, spec)) {
-    throw InputError(At(format_path), "cannot create the file: " + OiioErrors(out->geterror()));
+    throw InputError(At(format_path),
+                     "cannot create the file: " + OiioErrors(out->geterror()));
   }
-  const bool written =
-      out->write_image(spec.format, image.data, static_cast<OIIO::stride_t>(image.elemSize()),
-                       static_cast<OIIO::stride_t>(image.step[0]));
+  const bool written = out->write_image(spec.format, image.data,
+                                        static_cast<OIIO::stride_t>(image.elemSize()),
+                                        static_cast<OIIO::stride_t>(image.step[0]));
   const bool closed = out->close();
   if (!written || !closed) {
-    throw InputError(At(format_path), "cannot write the image: " + OiioErrors(out->geterror()));
+    throw InputError(At(format_path),
+                     "cannot write the image: " + OiioErrors(out->geterror()));
   }
 }
 
@@ -137,14 +139,16 @@ void WriteImage(const std::string& path, const cv::Mat& image) {
   fs::rename(temporary, path, error);
   if (error) {
     fs::remove(temporary, ignored);
-    throw InputError(At(path), "cannot move the written file into place: " + error.message());
+    throw InputError(At(path),
+                     "cannot move the written file into place: " + error.message());
   }
 }
 
 cv::Mat ReadImage(const std::string& path, ReadMode mode) {
   std::error_code error;
   if (!fs::exists(path, error)) throw InputError(At(path), "no such image file");
-  if (fs::is_directory(path, error)) throw InputError(At(path), "is a folder, not an image");
+  if (fs::is_directory(path, error))
+    throw InputError(At(path), "is a folder, not an image");
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw InputError(At(path), "cannot read the image: " + OiioErrors(""));
   const OIIO::ImageSpec& spec = in->spec();
@@ -191,7 +195,8 @@ void WriteDepthPng16(const std::string& path, const cv::Mat& depth_m, double sca
     uint16_t* v = value.ptr<uint16_t>(y);
     for (int x = 0; x < depth_m.cols; ++x) {
       const double scaled = d[x] * scale;  // NaN fails both comparisons
-      v[x] = scaled > 0.0 && scaled < 65535.5 ? static_cast<uint16_t>(std::lround(scaled)) : 0;
+      v[x] = scaled > 0.0 && scaled < 65535.5 ? static_cast<uint16_t>(std::lround(scaled))
+                                              : 0;
     }
   }
   WriteImage(path, value);
@@ -211,7 +216,8 @@ cv::Mat ReadDepthPng16(const std::string& path, double scale) {
     const uint16_t* v = value.ptr<uint16_t>(y);
     float* d = depth_m.ptr<float>(y);
     for (int x = 0; x < value.cols; ++x) {
-      d[x] = v[x] == 0 ? std::numeric_limits<float>::infinity() : static_cast<float>(v[x] / scale);
+      d[x] = v[x] == 0 ? std::numeric_limits<float>::infinity()
+                       : static_cast<float>(v[x] / scale);
     }
   }
   return depth_m;

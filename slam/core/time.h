@@ -11,6 +11,8 @@ using TimestampNs = int64_t;
 constexpr TimestampNs kNsPerSecond = 1'000'000'000;
 
 inline double NsToSeconds(TimestampNs t_ns) { return static_cast<double>(t_ns) * 1e-9; }
-inline TimestampNs SecondsToNs(double t_s) { return static_cast<TimestampNs>(std::llround(t_s * 1e9)); }
+inline TimestampNs SecondsToNs(double t_s) {
+  return static_cast<TimestampNs>(std::llround(t_s * 1e9));
+}
 
 }  // namespace ptisim::slam

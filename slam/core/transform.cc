@@ -14,7 +14,7 @@ Rigid3d Interpolate(const Rigid3d& a, const Rigid3d& b, double alpha) {
 Rigid3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
                const Eigen::Vector3d& up) {
   const Eigen::Vector3d z = (target - eye).normalized();  // optical axis
-  Eigen::Vector3d x = z.cross(up);                         // image right
+  Eigen::Vector3d x = z.cross(up);                        // image right
   PTISIM_CHECK(x.norm() > 1e-9) << "LookAt: view direction parallel to up";
   x.normalize();
   const Eigen::Vector3d y = z.cross(x);  // image down

@@ -55,7 +55,8 @@ YamlOverride ParseOverride(const std::string& text) {
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
-YamlMap::YamlMap(YAML::Node node, std::shared_ptr<const std::string> file, std::string path)
+YamlMap::YamlMap(YAML::Node node, std::shared_ptr<const std::string> file,
+                 std::string path)
     : node_(std::move(node)),
       file_(std::move(file)),
       path_(std::move(path)),
@@ -97,9 +98,9 @@ std::string YamlMap::FieldPath(const std::string& key) const {
 }
 
 InputLocation YamlMap::Where(const std::string& key) const {
-  YAML::Node at = node_;
-  if (!key.empty() && node_.IsMap() && node_[key].IsDefined()) at = node_[key];
-  const YAML::Mark mark = at.Mark();
+  // Never assign one YAML::Node handle to another: that overwrites content.
+  const bool has_key = !key.empty() && node_.IsMap() && node_[key].IsDefined();
+  const YAML::Mark mark = has_key ? node_[key].Mark() : node_.Mark();
   const int line = mark.line >= 0 ? mark.line + 1 : 0;  // overrides have no mark
   return InputLocation{*file_, line, 0, key.empty() ? path_ : FieldPath(key)};
 }
@@ -131,7 +132,8 @@ double YamlMap::Number(const std::string& key, double min, double max) const {
   return v;
 }
 
-double YamlMap::Number(const std::string& key, double fallback, double min, double max) const {
+double YamlMap::Number(const std::string& key, double fallback, double min,
+                       double max) const {
   read_keys_->insert(key);
   return Has(key) ? Number(key, min, max) : fallback;
 }
@@ -178,7 +180,8 @@ std::vector<double> YamlMap::Numbers(const std::string& key) const {
   std::vector<double> out;
   for (const YAML::Node& item : n) {
     double v = 0;
-    if (!item.IsScalar() || !YAML::convert<double>::decode(item, v) || !std::isfinite(v)) {
+    if (!item.IsScalar() || !YAML::convert<double>::decode(item, v) ||
+        !std::isfinite(v)) {
       Fail(key, "expected a list of numbers, e.g. [1, 2, 3]");
     }
     out.push_back(v);
@@ -192,7 +195,8 @@ Eigen::Vector3d YamlMap::Vector3(const std::string& key) const {
   return {v[0], v[1], v[2]};
 }
 
-Eigen::Vector3d YamlMap::Vector3(const std::string& key, const Eigen::Vector3d& fallback) const {
+Eigen::Vector3d YamlMap::Vector3(const std::string& key,
+                                 const Eigen::Vector3d& fallback) const {
   read_keys_->insert(key);
   return Has(key) ? Vector3(key) : fallback;
 }

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Core>
 
 #include "slam/core/error.h"
 
@@ -31,7 +31,8 @@ class YamlMap {
   // Loads `path`, applies overrides whose key starts with `override_prefix`
   // (the prefix is stripped: "plan." for a flight plan), and returns the root
   // mapping. Throws InputError on a missing file or a syntax error.
-  static YamlMap Load(const std::string& path, const std::vector<YamlOverride>& overrides = {},
+  static YamlMap Load(const std::string& path,
+                      const std::vector<YamlOverride>& overrides = {},
                       const std::string& override_prefix = "");
   // Parses text (for tests and built-in defaults); `name` stands for the file.
   static YamlMap Parse(const std::string& text, const std::string& name,

@@ -16,7 +16,8 @@ void AddExportGltfCommand(CLI::App* app) {
     bool force = false;
   };
   auto options = std::make_shared<Options>();
-  CLI::App* cmd = app->add_subcommand("export-gltf", "Write a scene as binary glTF 2.0 (.glb)");
+  CLI::App* cmd =
+      app->add_subcommand("export-gltf", "Write a scene as binary glTF 2.0 (.glb)");
   options->scene.AddTo(cmd);
   cmd->add_option("--out", options->out, "output .glb file")->required();
   cmd->add_flag("--force", options->force, "replace an existing file");

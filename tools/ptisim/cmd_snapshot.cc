@@ -33,8 +33,9 @@ slam::Rigid3d CameraPose(const SnapshotOptions& o) {
   const Eigen::Vector3d eye(f[0], f[1], f[2]), target(t[0], t[1], t[2]);
   const Eigen::Vector3d d = target - eye;
   if (d.norm() < 1e-6 || d.normalized().cross(Eigen::Vector3d::UnitZ()).norm() < 1e-6) {
-    throw slam::InputError(slam::InputLocation{"--look-at", 0, 0, ""},
-                           "target must differ from --from and not be straight above or below it");
+    throw slam::InputError(
+        slam::InputLocation{"--look-at", 0, 0, ""},
+        "target must differ from --from and not be straight above or below it");
   }
   return slam::LookAt(eye, target);
 }
@@ -57,8 +58,8 @@ void Run(const SnapshotOptions& o) {
   const Eigen::Quaterniond& q = pose.rotation;
   pose_file << "# timestamp tx ty tz qx qy qz qw (world_from_cam, ENU metres)\n"
             << std::setprecision(9) << 0.0 << " " << pose.translation.x() << " "
-            << pose.translation.y() << " " << pose.translation.z() << " " << q.x() << " " << q.y()
-            << " " << q.z() << " " << q.w() << "\n";
+            << pose.translation.y() << " " << pose.translation.z() << " " << q.x() << " "
+            << q.y() << " " << q.z() << " " << q.w() << "\n";
   out.Commit();
   std::printf("wrote %s (%dx%d)\n", o.out.c_str(), camera.width, camera.height);
 }
@@ -67,14 +68,18 @@ void Run(const SnapshotOptions& o) {
 
 void AddSnapshotCommand(CLI::App* app) {
   auto options = std::make_shared<SnapshotOptions>();
-  CLI::App* cmd = app->add_subcommand("snapshot", "Render one view of a scene with all ground truth");
+  CLI::App* cmd =
+      app->add_subcommand("snapshot", "Render one view of a scene with all ground truth");
   options->scene.AddTo(cmd);
   options->render.AddTo(cmd);
-  auto* from = cmd->add_option("--from", options->from, "camera position \"x y z\", ENU metres");
-  auto* look = cmd->add_option("--look-at", options->look_at, "target \"x y z\", ENU metres");
-  auto* cam = cmd->add_option("--camera", options->camera,
-                              "\"x y z yaw pitch roll\": position (m) and angles (deg; yaw from east, "
-                              "counter-clockwise; pitch up positive)");
+  auto* from =
+      cmd->add_option("--from", options->from, "camera position \"x y z\", ENU metres");
+  auto* look =
+      cmd->add_option("--look-at", options->look_at, "target \"x y z\", ENU metres");
+  auto* cam = cmd->add_option(
+      "--camera", options->camera,
+      "\"x y z yaw pitch roll\": position (m) and angles (deg; yaw from east, "
+      "counter-clockwise; pitch up positive)");
   from->needs(look);
   look->needs(from);
   cam->excludes(from)->excludes(look);

@@ -27,21 +27,26 @@ std::string ResolveDataPath(const std::string& path) {
   return fs::exists(built_in) ? built_in.string() : path;
 }
 
-std::string DefaultScenePath() { return ResolveDataPath("scenes/miniature_t_tower.yaml"); }
+std::string DefaultScenePath() {
+  return ResolveDataPath("scenes/miniature_t_tower.yaml");
+}
 
-void ParseSize(const std::string& text, const std::string& option, int* width, int* height) {
+void ParseSize(const std::string& text, const std::string& option, int* width,
+               int* height) {
   int w = 0, h = 0;
   char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
-      w < 16 || h < 16 || w > 16384 || h > 16384) {
-    throw slam::InputError(slam::InputLocation{option, 0, 0, ""},
-                           "expected WIDTHxHEIGHT between 16 and 16384, e.g. 640x480, got '" + text + "'");
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 ||
+      (x != 'x' && x != 'X') || w < 16 || h < 16 || w > 16384 || h > 16384) {
+    throw slam::InputError(
+        slam::InputLocation{option, 0, 0, ""},
+        "expected WIDTHxHEIGHT between 16 and 16384, e.g. 640x480, got '" + text + "'");
   }
   *width = w;
   *height = h;
 }
 
-std::vector<double> ParseNumbers(const std::string& text, const std::string& option, size_t n) {
+std::vector<double> ParseNumbers(const std::string& text, const std::string& option,
+                                 size_t n) {
   std::string s = text;
   for (char& c : s) {
     if (c == ',') c = ' ';
@@ -51,8 +56,9 @@ std::vector<double> ParseNumbers(const std::string& text, const std::string& opt
   double v = 0;
   while (in >> v) values.push_back(v);
   if (!in.eof() || values.size() != n) {
-    throw slam::InputError(slam::InputLocation{option, 0, 0, ""},
-                           "expected " + std::to_string(n) + " numbers, got '" + text + "'");
+    throw slam::InputError(
+        slam::InputLocation{option, 0, 0, ""},
+        "expected " + std::to_string(n) + " numbers, got '" + text + "'");
   }
   return values;
 }
@@ -67,16 +73,19 @@ void SceneOptions::AddTo(CLI::App* app) {
   scene = DefaultScenePath();
   app->add_option("--scene", scene, "scene YAML file (built-in: scenes/*.yaml)")
       ->capture_default_str();
-  app->add_option("--seed", seed, "the run's seed: textures, clutter, noise")->capture_default_str();
-  app->add_option("--set", sets,
-                  "override a YAML field, e.g. --set scene.tower.body_height_m=2.5 (repeatable)");
+  app->add_option("--seed", seed, "the run's seed: textures, clutter, noise")
+      ->capture_default_str();
+  app->add_option(
+      "--set", sets,
+      "override a YAML field, e.g. --set scene.tower.body_height_m=2.5 (repeatable)");
 }
 
 sim::Scene LoadScene(const SceneOptions& options) {
   const sim::SceneSpec spec =
       sim::LoadSceneSpec(ResolveDataPath(options.scene), ParseOverrides(options.sets));
   sim::Scene scene = sim::BuildScene(spec, options.seed);
-  std::fprintf(stderr, "scene %s: %zu meshes, %zu triangles, %zu components, %zu textures\n",
+  std::fprintf(stderr,
+               "scene %s: %zu meshes, %zu triangles, %zu components, %zu textures\n",
                scene.name.c_str(), scene.meshes.size(), scene.TriangleCount(),
                scene.components.size(), scene.textures.size());
   return scene;
@@ -94,7 +103,8 @@ void RenderCliOptions::AddTo(CLI::App* app) {
   app->add_option("--bounces", specular_bounces, "specular bounces (0 or 1)")
       ->check(CLI::Range(0, 1))
       ->capture_default_str();
-  app->add_option("--sun", sun, "sun azimuth and elevation, degrees: \"AZ EL\"")->capture_default_str();
+  app->add_option("--sun", sun, "sun azimuth and elevation, degrees: \"AZ EL\"")
+      ->capture_default_str();
 }
 
 slam::Camera RenderCliOptions::MakeCamera() const {
@@ -115,7 +125,8 @@ sim::Renderer::Options MakeRendererOptions(const RenderCliOptions& cli, uint64_t
 sim::SunSky MakeSunSky(const RenderCliOptions& cli) {
   const std::vector<double> az_el = ParseNumbers(cli.sun, "--sun", 2);
   if (az_el[1] < -10.0 || az_el[1] > 90.0) {
-    throw slam::InputError(slam::InputLocation{"--sun", 0, 0, ""}, "elevation must be in [-10, 90] degrees");
+    throw slam::InputError(slam::InputLocation{"--sun", 0, 0, ""},
+                           "elevation must be in [-10, 90] degrees");
   }
   sim::SunSky sky;
   sky.sun_direction = sim::SunDirectionFromAzEl(az_el[0], az_el[1]);
@@ -134,8 +145,11 @@ cv::Vec3b ClassColour(uint8_t c) {
 
 }  // namespace
 
-void WriteFrameLayers(const sim::RenderedFrame& f, const std::string& dir, const std::string& stem) {
-  const auto p = [&](const std::string& name) { return (fs::path(dir) / (stem + name)).string(); };
+void WriteFrameLayers(const sim::RenderedFrame& f, const std::string& dir,
+                      const std::string& stem) {
+  const auto p = [&](const std::string& name) {
+    return (fs::path(dir) / (stem + name)).string();
+  };
   slam::WriteImage(p("rgb.png"), f.rgb);
   slam::WriteImage(p("gray.png"), f.gray);
   slam::WriteImage(p("depth.exr"), f.depth);
@@ -149,7 +163,8 @@ void WriteFrameLayers(const sim::RenderedFrame& f, const std::string& dir, const
     for (int x = 0; x < overlay.cols; ++x) {
       const uint8_t c = f.object_class.at<uint8_t>(y, x);
       if (c == 0 || c == 5 || c == 6) continue;  // sky, ground, background stay as imaged
-      overlay.at<cv::Vec3b>(y, x) = 0.4 * overlay.at<cv::Vec3b>(y, x) + 0.6 * ClassColour(c);
+      overlay.at<cv::Vec3b>(y, x) =
+          0.4 * overlay.at<cv::Vec3b>(y, x) + 0.6 * ClassColour(c);
     }
   }
   slam::WriteImage(p("class_overlay.png"), overlay);
@@ -164,9 +179,10 @@ void WriteCameraYaml(const slam::Camera& c, double fps, const std::string& path)
       << "Camera.fx: " << c.fx << "\nCamera.fy: " << c.fy << "\nCamera.cx: " << c.cx
       << "\nCamera.cy: " << c.cy << "\nCamera.k1: " << c.k1 << "\nCamera.k2: " << c.k2
       << "\nCamera.p1: " << c.p1 << "\nCamera.p2: " << c.p2 << "\nCamera.k3: " << c.k3
-      << "\nCamera.width: " << c.width << "\nCamera.height: " << c.height << "\nCamera.fps: " << fps
-      << "\nCamera.RGB: 1\n";
-  if (!out) throw slam::InputError(slam::InputLocation{path, 0, 0, ""}, "cannot write file");
+      << "\nCamera.width: " << c.width << "\nCamera.height: " << c.height
+      << "\nCamera.fps: " << fps << "\nCamera.RGB: 1\n";
+  if (!out)
+    throw slam::InputError(slam::InputLocation{path, 0, 0, ""}, "cannot write file");
 }
 
 }  // namespace ptisim::tools

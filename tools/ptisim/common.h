@@ -23,27 +23,29 @@ std::string ResolveDataPath(const std::string& path);
 std::string DefaultScenePath();
 
 // Parses "WxH" (e.g. 640x480); throws InputError naming `option`.
-void ParseSize(const std::string& text, const std::string& option, int* width, int* height);
+void ParseSize(const std::string& text, const std::string& option, int* width,
+               int* height);
 // Parses N whitespace- or comma-separated numbers; throws naming `option`.
-std::vector<double> ParseNumbers(const std::string& text, const std::string& option, size_t n);
+std::vector<double> ParseNumbers(const std::string& text, const std::string& option,
+                                 size_t n);
 // Parses all --set options.
 std::vector<slam::YamlOverride> ParseOverrides(const std::vector<std::string>& sets);
 
 // Options shared by commands that load a scene.
 struct SceneOptions {
-  std::string scene;            // scene YAML path
-  uint64_t seed = 1;            // the run's one seed
+  std::string scene;              // scene YAML path
+  uint64_t seed = 1;              // the run's one seed
   std::vector<std::string> sets;  // --set key=value
   void AddTo(CLI::App* app);
 };
 // Options shared by commands that render: image size, optics, quality, sun.
 struct RenderCliOptions {
-  std::string size = "640x480";   // WxH
-  double hfov_deg = 78.0;         // horizontal field of view
-  int samples_per_pixel = 1;      // anti-aliasing samples
+  std::string size = "640x480";  // WxH
+  double hfov_deg = 78.0;        // horizontal field of view
+  int samples_per_pixel = 1;     // anti-aliasing samples
   bool no_shadows = false;
   int specular_bounces = 1;
-  std::string sun = "135 45";     // azimuth (clockwise from north) and elevation, degrees
+  std::string sun = "135 45";  // azimuth (clockwise from north) and elevation, degrees
   void AddTo(CLI::App* app);
   slam::Camera MakeCamera() const;
 };
@@ -54,7 +56,8 @@ sim::Scene LoadScene(const SceneOptions& options);
 // Writes every layer of a rendered frame into `dir` with prefix `stem`:
 // rgb.png, gray.png, depth.exr, depth.png (TUM 16-bit, 5000/m), instance.png
 // (16-bit), class.png, saturated.png, glint.png, and a colour class overlay.
-void WriteFrameLayers(const sim::RenderedFrame& frame, const std::string& dir, const std::string& stem);
+void WriteFrameLayers(const sim::RenderedFrame& frame, const std::string& dir,
+                      const std::string& stem);
 // Writes the camera intrinsics in the ORB-SLAM2/3 settings layout.
 void WriteCameraYaml(const slam::Camera& camera, double fps, const std::string& path);
 

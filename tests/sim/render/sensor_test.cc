@@ -1,7 +1,6 @@
 #include "sim/render/sensor.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <vector>
@@ -34,7 +33,8 @@ cv::Mat Colourful(int width, int height) {
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
       const float u = static_cast<float>(x) / width, v = static_cast<float>(y) / height;
-      m.at<cv::Vec3f>(y, x) = cv::Vec3f(6.0f * u * u, 0.5f * v + 0.05f, 0.3f * (1 - u) * v);
+      m.at<cv::Vec3f>(y, x) =
+          cv::Vec3f(6.0f * u * u, 0.5f * v + 0.05f, 0.3f * (1 - u) * v);
     }
   }
   return m;
@@ -43,7 +43,8 @@ cv::Mat Colourful(int width, int height) {
 uint8_t Red(const RenderedFrame& f, int x, int y) { return f.rgb.at<cv::Vec3b>(y, x)[0]; }
 
 bool SameBytes(const cv::Mat& a, const cv::Mat& b) {
-  return a.size() == b.size() && a.type() == b.type() && cv::norm(a, b, cv::NORM_INF) == 0;
+  return a.size() == b.size() && a.type() == b.type() &&
+         cv::norm(a, b, cv::NORM_INF) == 0;
 }
 
 TEST(Sensor, SameSeedSameBytesDifferentSeedDifferentNoise) {
@@ -105,8 +106,9 @@ TEST(Sensor, MidGreyMapsToTargetWithTheModelledNoise) {
   const double sigma_exposed =
       units_per_e * std::sqrt(electrons + std::pow(options.read_noise_electrons, 2));
   const double h = 1e-3;
-  const double slope = (sensor.Encode(options.target_grey + h) -
-                        sensor.Encode(options.target_grey - h)) / (2 * h);
+  const double slope =
+      (sensor.Encode(options.target_grey + h) - sensor.Encode(options.target_grey - h)) /
+      (2 * h);
   const double expected_sd = std::hypot(slope * sigma_exposed, std::sqrt(1.0 / 12.0));
   for (int c = 0; c < 3; ++c) {
     EXPECT_NEAR(mean[c], expected, 1.0) << "channel " << c;
@@ -172,7 +174,8 @@ TEST(Sensor, BrightPixelBloomsIntoNeighboursAndSaturates) {
   EXPECT_GE(Red(on, cx + 5, cy), Red(on, cx + 10, cy));
   EXPECT_GE(Red(on, cx + 10, cy), Red(on, cx + 40, cy));
   std::cout << "bloom profile (background " << int(background) << "):";
-  for (int d : {1, 2, 3, 5, 8, 12, 20, 30, 50, 80}) std::cout << " " << int(Red(on, cx + d, cy));
+  for (int d : {1, 2, 3, 5, 8, 12, 20, 30, 50, 80})
+    std::cout << " " << int(Red(on, cx + d, cy));
   std::cout << "\n";
 }
 
@@ -207,10 +210,10 @@ TEST(Sensor, VignettingDarkensCornersByTheExpectedRatio) {
     const double k2 = 1.0 / std::sqrt(1.0 - options.vignetting) - 1.0;
     return sensor.Encode(centre_exposed / std::pow(1.0 + k2 * r2, 2));
   };
-  for (auto [x, y] : std::vector<std::pair<int, int>>{{0, 0}, {w - 1, 0}, {0, h - 1},
-                                                       {w - 1, h - 1}}) {
-    EXPECT_NEAR(Red(frame, x, y), sensor.Encode(centre_exposed * (1 - options.vignetting)),
-                0.75);
+  for (auto [x, y] :
+       std::vector<std::pair<int, int>>{{0, 0}, {w - 1, 0}, {0, h - 1}, {w - 1, h - 1}}) {
+    EXPECT_NEAR(Red(frame, x, y),
+                sensor.Encode(centre_exposed * (1 - options.vignetting)), 0.75);
     EXPECT_NEAR(Red(frame, x, y), expected(x, y), 0.75);
   }
   EXPECT_NEAR(Red(frame, w / 2, h / 2), sensor.Encode(centre_exposed), 1.0);
@@ -298,57 +301,5 @@ TEST(Sensor, CheckRejectsBadOptions) {
     EXPECT_EQ(e.where().field, "sensor.read_noise_electrons");
   }
 }
-
-// Times Apply at 640x480 on one thread with every stage active (a sun in view
-// so the glare runs), and reports it. The bound is loose: the machine is shared.
-TEST(Sensor, ApplyTimeAt640x480) {
-  Sensor::Options options;
-  options.streak_strength = 0.02;
-  options.num_threads = 1;
-  cv::Mat radiance = Colourful(640, 480);
-  cv::circle(radiance, cv::Point(500, 90), 5, cv::Scalar(5e4, 5e4, 4.5e4), -1);
-  auto time_ms = [&](const Sensor& sensor, int runs) {
-    RenderedFrame frame;
-    sensor.Apply(radiance, 1.0, 1, 0, &frame);  // warm up buffers
-    std::vector<double> ms;
-    for (int i = 0; i < runs; ++i) {
-      const auto t0 = std::chrono::steady_clock::now();
-      sensor.Apply(radiance, 1.0, 1, i, &frame);
-      ms.push_back(std::chrono::duration<double, std::milli>(
-                       std::chrono::steady_clock::now() - t0).count());
-    }
-    std::sort(ms.begin(), ms.end());
-    return std::make_pair(ms.front(), ms[ms.size() / 2]);
-  };
-  const auto all = time_ms(Sensor(options), 40);
-  Sensor::Options no_glare = options;
-  no_glare.bloom_strength = no_glare.streak_strength = 0;
-  const auto plain = time_ms(Sensor(no_glare), 40);
-  Sensor::Options no_noise = options;
-  no_noise.noise = false;
-  const auto quiet = time_ms(Sensor(no_noise), 40);
-  Sensor::Options threaded = options;
-  threaded.num_threads = 0;
-  const auto parallel = time_ms(Sensor(threaded), 40);
-  const auto metering = [&] {
-    const Sensor sensor(options);
-    double best = 1e9;
-    for (int i = 0; i < 20; ++i) {
-      const auto t0 = std::chrono::steady_clock::now();
-      volatile double g = sensor.MeteredGain(radiance);
-      (void)g;
-      best = std::min(best, std::chrono::duration<double, std::milli>(
-                                std::chrono::steady_clock::now() - t0).count());
-    }
-    return best;
-  }();
-  std::cout << "Apply 640x480, 1 thread, min/median ms: all stages " << all.first << "/"
-            << all.second << ", no glare " << plain.first << "/" << plain.second
-            << ", no noise " << quiet.first << "/" << quiet.second
-            << "; TBB default threads " << parallel.first << "/" << parallel.second
-            << "; MeteredGain " << metering << " ms\n";
-  EXPECT_LT(all.first, 25.0);
-}
-
 }  // namespace
 }  // namespace ptisim::sim

@@ -168,6 +168,14 @@ TEST(GltfIo, ExportThenImportIsIdentity) {
   EXPECT_EQ(back.materials.size(), 2u);
   EXPECT_EQ(back.textures.size(), 1u);
   EXPECT_EQ(back.TriangleCount(), scene.TriangleCount());
+
+  // The ptisim root marker is undone whatever y_up says.
+  Scene z_up;
+  GltfImportOptions options;
+  options.y_up = false;
+  ImportGltf(path, options, &z_up);
+  ASSERT_EQ(z_up.meshes.size(), scene.meshes.size());
+  ExpectSameMesh(scene, scene.meshes[2], z_up, z_up.meshes[2]);
 }
 
 TEST(GltfIo, ImportAppendsToAnExistingScene) {

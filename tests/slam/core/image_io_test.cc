@@ -53,7 +53,8 @@ cv::Mat RandomImage(int type, uint64_t seed) {
   if (m.depth() == CV_32F) {
     float* p = m.ptr<float>();
     for (size_t i = 0; i < m.total() * m.channels(); ++i) {
-      p[i] = static_cast<float>((rng.Uniform() - 0.3) * std::pow(10.0, rng.Uniform(-6, 6)));
+      p[i] =
+          static_cast<float>((rng.Uniform() - 0.3) * std::pow(10.0, rng.Uniform(-6, 6)));
     }
   } else {
     uint8_t* p = m.ptr<uint8_t>();
@@ -78,10 +79,10 @@ TEST_F(ImageIo, RoundTripsEveryTypeBitExactly) {
     const char* name;
   };
   const std::vector<Case> cases = {
-      {CV_8UC1, "a.png"},   {CV_8UC3, "b.png"},   {CV_16UC1, "c.png"},
-      {CV_8UC1, "d.tif"},   {CV_8UC3, "e.tiff"},  {CV_16UC1, "f.tif"},
-      {CV_32FC1, "g.tif"},  {CV_32FC3, "h.tif"},  {CV_32FC1, "i.exr"},
-      {CV_32FC3, "j.exr"},  {CV_8UC3, "UPPER.PNG"},
+      {CV_8UC1, "a.png"},  {CV_8UC3, "b.png"},     {CV_16UC1, "c.png"},
+      {CV_8UC1, "d.tif"},  {CV_8UC3, "e.tiff"},    {CV_16UC1, "f.tif"},
+      {CV_32FC1, "g.tif"}, {CV_32FC3, "h.tif"},    {CV_32FC1, "i.exr"},
+      {CV_32FC3, "j.exr"}, {CV_8UC3, "UPPER.PNG"},
   };
   uint64_t seed = 1;
   for (const Case& c : cases) {
@@ -99,7 +100,8 @@ TEST_F(ImageIo, KeepsRgbChannelOrder) {
   WriteImage(Path("red.png"), red);
   const cv::Vec3b px = ReadImage(Path("red.png")).at<cv::Vec3b>(3, 3);
   EXPECT_EQ(px, cv::Vec3b(255, 0, 0));
-  EXPECT_EQ(ReadImage(Path("red.png"), ReadMode::kRgb8).at<cv::Vec3b>(0, 0), cv::Vec3b(255, 0, 0));
+  EXPECT_EQ(ReadImage(Path("red.png"), ReadMode::kRgb8).at<cv::Vec3b>(0, 0),
+            cv::Vec3b(255, 0, 0));
   // Rec.601 luma of pure red: 0.299 * 255.
   EXPECT_EQ(ReadImage(Path("red.png"), ReadMode::kGray8).at<uint8_t>(0, 0), 76);
 }
@@ -155,7 +157,8 @@ TEST_F(ImageIo, DepthPng16RoundTripsWithinOneStep) {
   double worst = 0.0;
   for (int y = 1; y < depth.rows; ++y) {
     for (int x = 0; x < depth.cols; ++x) {
-      worst = std::max(worst, std::abs(double(back.at<float>(y, x)) - depth.at<float>(y, x)));
+      worst =
+          std::max(worst, std::abs(double(back.at<float>(y, x)) - depth.at<float>(y, x)));
     }
   }
   EXPECT_LE(worst, 0.5 / scale + 1e-6);
@@ -163,16 +166,19 @@ TEST_F(ImageIo, DepthPng16RoundTripsWithinOneStep) {
   // Millimetres reach the distances of a tower inspection.
   cv::Mat far(2, 2, CV_32FC1, cv::Scalar(42.123f));
   WriteDepthPng16(Path("far.png"), far, 1000.0);
-  EXPECT_NEAR(ReadDepthPng16(Path("far.png"), 1000.0).at<float>(1, 1), 42.123, 0.5e-3 + 1e-6);
+  EXPECT_NEAR(ReadDepthPng16(Path("far.png"), 1000.0).at<float>(1, 1), 42.123,
+              0.5e-3 + 1e-6);
 }
 
 TEST_F(ImageIo, RejectsTypesTheExtensionCannotHold) {
   const cv::Mat f(4, 4, CV_32FC1, cv::Scalar(0.5));
   EXPECT_THROW(WriteImage(Path("f.png"), f), InputError);
-  EXPECT_THROW(WriteImage(Path("u8.exr"), cv::Mat(4, 4, CV_8UC1, cv::Scalar(1))), InputError);
+  EXPECT_THROW(WriteImage(Path("u8.exr"), cv::Mat(4, 4, CV_8UC1, cv::Scalar(1))),
+               InputError);
   EXPECT_THROW(WriteImage(Path("f.jpg"), f), InputError);
   EXPECT_THROW(WriteImage(Path("noext"), f), InputError);
-  EXPECT_THROW(WriteImage(Path("d.tif"), cv::Mat(4, 4, CV_64FC1, cv::Scalar(1))), InputError);
+  EXPECT_THROW(WriteImage(Path("d.tif"), cv::Mat(4, 4, CV_64FC1, cv::Scalar(1))),
+               InputError);
   EXPECT_THROW(WriteImage(Path("e.png"), cv::Mat()), InputError);
   EXPECT_THROW(WriteDepthPng16(Path("d.exr"), f), InputError);
   EXPECT_THROW(WriteDepthPng16(Path("d.png"), cv::Mat(4, 4, CV_16UC1)), InputError);

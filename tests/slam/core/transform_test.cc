@@ -8,15 +8,17 @@ namespace ptisim::slam {
 namespace {
 
 TEST(Rigid3d, InverseComposesToIdentity) {
-  const Rigid3d a(Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())),
-                  Eigen::Vector3d(1, -2, 0.5));
+  const Rigid3d a(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())),
+      Eigen::Vector3d(1, -2, 0.5));
   const Rigid3d id = a * a.Inverse();
   EXPECT_NEAR(id.translation.norm(), 0.0, 1e-12);
   EXPECT_NEAR(id.rotation.angularDistance(Eigen::Quaterniond::Identity()), 0.0, 1e-12);
 }
 
 TEST(Sim3d, InverseAndComposition) {
-  const Sim3d s(2.5, Eigen::Quaterniond(Eigen::AngleAxisd(-1.1, Eigen::Vector3d::UnitY())),
+  const Sim3d s(2.5,
+                Eigen::Quaterniond(Eigen::AngleAxisd(-1.1, Eigen::Vector3d::UnitY())),
                 Eigen::Vector3d(0.3, 4, -1));
   const Eigen::Vector3d p(1, 2, 3);
   EXPECT_NEAR((s.Inverse() * (s * p) - p).norm(), 0.0, 1e-12);
@@ -40,7 +42,8 @@ TEST(FromYawPitchRoll, ZeroLooksEastPositivePitchLooksUp) {
   const Rigid3d east = FromYawPitchRoll(Eigen::Vector3d::Zero(), 0, 0, 0);
   EXPECT_NEAR((east.RotationMatrix().col(2) - Eigen::Vector3d::UnitX()).norm(), 0, 1e-12);
   const Rigid3d north = FromYawPitchRoll(Eigen::Vector3d::Zero(), 90, 0, 0);
-  EXPECT_NEAR((north.RotationMatrix().col(2) - Eigen::Vector3d::UnitY()).norm(), 0, 1e-12);
+  EXPECT_NEAR((north.RotationMatrix().col(2) - Eigen::Vector3d::UnitY()).norm(), 0,
+              1e-12);
   const Rigid3d up = FromYawPitchRoll(Eigen::Vector3d::Zero(), 0, 30, 0);
   EXPECT_GT(up.RotationMatrix().col(2).z(), 0.49);
 }
