@@ -3,3 +3,4 @@ ptisim_add_library(ptisim_testing
   PUBLIC_LINK sim_scene)
 add_subdirectory(slam)
 add_subdirectory(sim)
+add_subdirectory(tools)

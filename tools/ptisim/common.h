@@ -70,5 +70,6 @@ sim::SunSky MakeSunSky(const RenderCliOptions& cli);
 void AddSnapshotCommand(CLI::App* app);
 void AddViewsCommand(CLI::App* app);
 void AddExportGltfCommand(CLI::App* app);
+void AddObjectsCommand(CLI::App* app);
 
 }  // namespace ptisim::tools

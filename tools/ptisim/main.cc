@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   ptisim::tools::AddSnapshotCommand(&app);
   ptisim::tools::AddViewsCommand(&app);
   ptisim::tools::AddExportGltfCommand(&app);
+  ptisim::tools::AddObjectsCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# End-to-end checks of the ptisim command line: help, bad input (exit code 2
+# with file, line and field named, no partial output), output safety.
+# Usage: ptisim_cli_test.sh PATH_TO_PTISIM
+set -u
+ptisim="$1"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+passed=0
+failed=0
+
+check() {  # check NAME CONDITION...
+  local name="$1"; shift
+  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $name"; fi
+}
+
+run() {  # run EXPECTED_CODE ARGS... ; output in $tmp/out
+  local expected="$1"; shift
+  "$ptisim" "$@" >"$tmp/out" 2>&1
+  local code=$?
+  if [ "$code" -ne "$expected" ]; then
+    echo "exit code $code, expected $expected, for: ptisim $*"; cat "$tmp/out"; return 1
+  fi
+}
+
+contains() { grep -q -- "$1" "$tmp/out" || { echo "output lacks '$1':"; cat "$tmp/out"; return 1; }; }
+
+# Help for the tool and every subcommand.
+check "help" run 0 --help
+for cmd in snapshot views export-gltf objects; do
+  check "help $cmd" run 0 "$cmd" --help
+  check "help $cmd mentions --out" contains "--out"
+done
+
+# A malformed scene: file, line and field named, exit 2, nothing written.
+printf 'name: bad\ntower:\n  body_height_m: 2.0\n  panels: lots\n' >"$tmp/bad.yaml"
+check "malformed scene exits 2" run 2 snapshot --scene "$tmp/bad.yaml" --from "3 0 1.5" --look-at "0 0 1" --out "$tmp/o1"
+check "malformed scene names file:line" contains "bad.yaml:4"
+check "malformed scene names field" contains "tower.panels"
+check "no partial output" test ! -e "$tmp/o1"
+
+printf 'tower: {body_height_m: 2.0\n' >"$tmp/syntax.yaml"
+check "YAML syntax error exits 2" run 2 export-gltf --scene "$tmp/syntax.yaml" --out "$tmp/x.glb"
+check "YAML syntax error names file" contains "syntax.yaml"
+
+check "missing scene exits 2" run 2 export-gltf --scene "$tmp/none.yaml" --out "$tmp/x.glb"
+check "bad option exits 2" run 2 snapshot --size 640by480 --from "3 0 1.5" --look-at "0 0 1" --out "$tmp/o2"
+check "bad option named" contains "--size"
+check "unknown flag exits 2" run 2 snapshot --frobnicate
+check "bad --set exits 2" run 2 snapshot --set scene.tower.panels=0 --from "3 0 1.5" --look-at "0 0 1" --out "$tmp/o3"
+check "bad --set names field" contains "tower.panels"
+
+# Output safety: a non-empty folder is refused without --force.
+mkdir -p "$tmp/busy" && echo keep >"$tmp/busy/file.txt"
+check "non-empty output refused" run 2 snapshot --from "3 0 1.5" --look-at "0 0 1" --size 64x48 --out "$tmp/busy"
+check "user file kept" test -f "$tmp/busy/file.txt"
+
+# A real snapshot writes every layer.
+check "snapshot runs" run 0 snapshot --from "3 0 1.5" --look-at "0 0 1" --size 80x60 --out "$tmp/snap"
+for f in rgb.png gray.png depth.exr depth.png instance.png class.png saturated.png glint.png camera.yaml pose.txt; do
+  check "snapshot wrote $f" test -s "$tmp/snap/$f"
+done
+check "no staging folder left" bash -c "! ls -a '$tmp' | grep -q partial"
+check "forced snapshot replaces" run 0 snapshot --camera "3 0 1.5 180 -10 0" --size 80x60 --out "$tmp/snap" --force
+
+check "export-gltf runs" run 0 export-gltf --out "$tmp/scene.glb"
+check "glb written" test -s "$tmp/scene.glb"
+check "existing glb refused" run 2 export-gltf --out "$tmp/scene.glb"
+
+check "objects CSV" run 0 objects --out "$tmp/objects.csv"
+check "objects CSV has the insulators" bash -c "[ \$(grep -c ',insulator,' '$tmp/objects.csv') -eq 7 ]"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
