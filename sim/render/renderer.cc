@@ -7,11 +7,13 @@
 #include <mutex>
 #include <vector>
 
+#include <tbb/blocked_range.h>
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "sim/render/embree_scene.h"
+#include "sim/render/ray_packets.h"
 #include "sim/render/shading.h"
 #include "sim/scene/mesh_builder.h"
 #include "slam/core/check.h"
@@ -43,10 +45,10 @@ struct FrameContext {
   std::vector<Vector3f> camera_centre;                   // per sample
   std::vector<Eigen::Vector2f> pixel_offset;             // per sample, pixels
   std::shared_ptr<const std::vector<Vector3f>>
-      ray_grid;             // normalised-plane (x, y, 1) per pixel centre
-  float pixel_angle;        // radians per pixel at the centre
-  Vector3f sun_t1, sun_t2;  // tangents of the solar disc
-  Vector3f veil;            // uniform lens veil radiance
+      ray_grid;                       // normalised-plane (x, y, 1) per pixel centre
+  float pixel_angle;                  // radians per pixel at the centre
+  std::vector<Vector3f> sun_samples;  // unit directions spread over the solar disc
+  Vector3f veil;                      // uniform lens veil radiance
 };
 
 // Fixed, evenly spread points in the unit disc (a sunflower spiral), for
@@ -86,6 +88,19 @@ void InitRay(RTCRayHit* rh, const Vector3f& org, const Vector3f& dir, float tnea
   rh->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
 }
 
+// Runs body(y) for every row, on TBB's threads unless num_threads == 1.
+template <typename Body>
+void ParallelRows(int rows, int num_threads, const Body& body) {
+  if (num_threads == 1) {
+    for (int y = 0; y < rows; ++y) body(y);
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<int>(0, rows, 16),
+                    [&](const tbb::blocked_range<int>& r) {
+                      for (int y = r.begin(); y < r.end(); ++y) body(y);
+                    });
+}
+
 // Buffers one thread reuses for every tile it traces.
 struct TileScratch {
   std::vector<RTCRayHit> primary, mirror;
@@ -95,6 +110,7 @@ struct TileScratch {
   std::vector<Rgb> accum, spec_accum, reflected;
   std::vector<float> visibility, mirror_vis;
   std::vector<uint8_t> traced;
+  std::vector<int> pixel_x, pixel_y;  // pixel of each ray slot
   void Reset(int n) {
     primary.resize(n);
     hits.resize(n);
@@ -122,12 +138,7 @@ struct Renderer::Impl {
                   int x0, int y0, int x1, int y1, RenderedFrame* out,
                   cv::Mat* specular) const;
   void Occluded(std::vector<RTCRay>* rays) const {
-    if (rays->empty()) return;
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-    rtcOccluded1M(bvh.handle(), &context, rays->data(),
-                  static_cast<unsigned>(rays->size()), sizeof(RTCRay));
+    OccludedPackets16(bvh.handle(), rays);
   }
   void Intersect(std::vector<RTCRayHit>* rays, bool coherent) const {
     if (rays->empty()) return;
@@ -170,7 +181,7 @@ SurfaceHit Renderer::Impl::Resolve(const Scene& scene, const RTCRayHit& rh,
   const Eigen::Vector3i& tri = mesh.triangles[rh.hit.primID];
   const float u = rh.hit.u, v = rh.hit.v, w = 1.0f - u - v;
   const Vector3f dir(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
-  hit.view = -dir.normalized();
+  hit.view = -dir;  // every ray direction is unit
   hit.position = Vector3f(rh.ray.org_x, rh.ray.org_y, rh.ray.org_z) + rh.ray.tfar * dir;
   hit.geometric_normal = Vector3f(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z).normalized();
   hit.normal = mesh.normals.empty()
@@ -263,6 +274,21 @@ void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
   // steady state).
   thread_local TileScratch scratch;
   scratch.Reset(n);
+  // Pixels in 4x4 blocks, so each packet of 16 camera rays is coherent.
+  std::vector<int>& px = scratch.pixel_x;
+  std::vector<int>& py = scratch.pixel_y;
+  px.clear();
+  py.clear();
+  for (int by = y0; by < y1; by += 4) {
+    for (int bx = x0; bx < x1; bx += 4) {
+      for (int y = by; y < std::min(by + 4, y1); ++y) {
+        for (int x = bx; x < std::min(bx + 4, x1); ++x) {
+          px.push_back(x);
+          py.push_back(y);
+        }
+      }
+    }
+  }
   std::vector<RTCRayHit>& primary = scratch.primary;
   std::vector<RTCRayHit>& mirror = scratch.mirror;
   std::vector<RTCRay>& shadow = scratch.shadow;
@@ -278,27 +304,24 @@ void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
   std::vector<float>& mirror_vis = scratch.mirror_vis;
   std::vector<Rgb>& reflected = scratch.reflected;
   std::vector<uint8_t>& traced = scratch.traced;
-  const float sun_cone = frame.sky.sun_radius_rad;
 
   // A jittered direction towards the solar disc (soft shadows). The jitter
   // is anchored to the surface point, on a grid as fine as the pixel
   // footprint, so penumbrae dither the same way frame after frame instead of
   // flickering (which would breed unstable features for SLAM).
-  const auto sun_sample = [&](const SurfaceHit& h, int sample) {
+  const auto sun_sample = [&](const SurfaceHit& h, int sample) -> const Vector3f& {
     const float footprint = std::max(h.distance * frame.pixel_angle, 1e-4f);
-    const int level = static_cast<int>(std::floor(std::log2(footprint)));
-    const float cell = std::ldexp(1.0f, level);
-    uint64_t key =
-        slam::HashCombine(seed, static_cast<uint64_t>(level + 64) * 131 + sample);
-    for (int k = 0; k < 3; ++k) {
-      key = slam::HashCombine(
-          key,
-          static_cast<uint64_t>(static_cast<int64_t>(std::floor(h.position[k] / cell))));
-    }
-    const Eigen::Vector2f& disc = DiscSamples()[key & (kDiscSamples - 1)];
-    return (frame.sky.sun_dir +
-            sun_cone * (disc.x() * frame.sun_t1 + disc.y() * frame.sun_t2))
-        .normalized();
+    const int level = std::ilogb(footprint);  // floor(log2): cells of 2^level metres
+    const float inv_cell = std::ldexp(1.0f, -level);
+    const auto cell = [&](int k) {
+      return static_cast<uint64_t>(
+          static_cast<int64_t>(std::floor(h.position[k] * inv_cell)));
+    };
+    const uint64_t key = slam::Mix64(seed ^ (cell(0) * 0x9E3779B97F4A7C15ULL) ^
+                                     (cell(1) * 0xC2B2AE3D27D4EB4FULL) ^
+                                     (cell(2) * 0x165667B19E3779F9ULL) ^
+                                     (static_cast<uint64_t>(level + 128) << 8) ^ sample);
+    return frame.sun_samples[key & (kDiscSamples - 1)];
   };
 
   for (int s = 0; s < spp; ++s) {
@@ -306,7 +329,7 @@ void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
     const Vector3f& centre = frame.camera_centre[s];
     // Primary rays through the shared camera model.
     for (int i = 0; i < n; ++i) {
-      const int x = x0 + i % w, y = y0 + i / w;
+      const int x = px[i], y = py[i];
       Vector3f d_cam;
       if (spp == 1) {
         d_cam = (*frame.ray_grid)[static_cast<size_t>(y) * req.camera.width + x];
@@ -319,9 +342,12 @@ void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
                                     y + frame.pixel_offset[s].y() + (jy - 0.5) / spp);
         d_cam = req.camera.CamFromImg(pixel).cast<float>();
       }
-      InitRay(&primary[i], centre, (rot * d_cam).normalized(), 0.0f, kInf);
+      // Grid rays are unit already; jittered ones are normalised here.
+      InitRay(&primary[i], centre,
+              spp == 1 ? Vector3f(rot * d_cam) : Vector3f((rot * d_cam).normalized()),
+              0.0f, kInf);
     }
-    Intersect(&primary, true);
+    IntersectPackets16(bvh.handle(), &primary);
 
     // Resolve hits; queue shadow rays and mirror rays.
     shadow.clear();
@@ -415,7 +441,7 @@ void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
     // Ground truth from the first (centre, mid-exposure) sample.
     if (s != 0) continue;
     for (int i = 0; i < n; ++i) {
-      const int x = x0 + i % w, y = y0 + i / w;
+      const int x = px[i], y = py[i];
       const SurfaceHit& h = hits[i];
       if (!h.valid) {
         out->depth.at<float>(y, x) = kInf;
@@ -438,7 +464,7 @@ void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
   }
   const float inv = 1.0f / spp;
   for (int i = 0; i < n; ++i) {
-    const int x = x0 + i % w, y = y0 + i / w;
+    const int x = px[i], y = py[i];
     const Rgb c = accum[i] * inv + frame.veil;
     out->radiance.at<cv::Vec3f>(y, x) = cv::Vec3f(c.x(), c.y(), c.z());
     const Rgb sp = spec_accum[i] * inv;
@@ -466,7 +492,7 @@ std::shared_ptr<const std::vector<Vector3f>> Renderer::Impl::RayGrid(
     for (int y = 0; y < cam.height; ++y) {
       for (int x = 0; x < cam.width; ++x) {
         grid[static_cast<size_t>(y) * cam.width + x] =
-            cam.CamFromImg(Eigen::Vector2d(x, y)).cast<float>();
+            cam.CamFromImg(Eigen::Vector2d(x, y)).normalized().cast<float>();
       }
     }
     ray_grid = std::make_shared<const std::vector<Vector3f>>(std::move(grid));
@@ -480,11 +506,18 @@ void Renderer::Render(const RenderRequest& req, RenderedFrame* out_frame) const 
   const slam::Camera& cam = req.camera;
   PTISIM_CHECK(cam.Check()) << "invalid camera";
   const int spp = options_.samples_per_pixel;
-  FrameContext frame{&req, SkyModel(req.sun_sky), {}, {}, {}, nullptr, 0.0f, {},
+  FrameContext frame{&req, SkyModel(req.sun_sky), {}, {}, {}, nullptr, 0.0f,
                      {},   Vector3f::Zero()};
   frame.pixel_angle = static_cast<float>(1.0 / std::max(cam.fx, cam.fy));
-  frame.sun_t1 = AnyPerpendicular(frame.sky.sun_dir);
-  frame.sun_t2 = frame.sky.sun_dir.cross(frame.sun_t1);
+  {
+    const Vector3f t1 = AnyPerpendicular(frame.sky.sun_dir);
+    const Vector3f t2 = frame.sky.sun_dir.cross(t1);
+    for (const Eigen::Vector2f& d : DiscSamples()) {
+      frame.sun_samples.push_back(
+          (frame.sky.sun_dir + frame.sky.sun_radius_rad * (d.x() * t1 + d.y() * t2))
+              .normalized());
+    }
+  }
 
   // Sample times spread over the exposure; stratified pixel offsets (AA).
   for (int s = 0; s < spp; ++s) {
@@ -560,15 +593,16 @@ void Renderer::Render(const RenderRequest& req, RenderedFrame* out_frame) const 
       req.exposure_gain > 0.0 ? req.exposure_gain : sensor_.MeteredGain(out.radiance);
   sensor_.Apply(out.radiance, gain, options_.seed, req.frame_index, &out);
   // Glints: a specular highlight brighter than the threshold that dominates.
-  for (int y = 0; y < cam.height; ++y) {
+  const float threshold = options_.glint_threshold / static_cast<float>(gain);
+  ParallelRows(cam.height, options_.num_threads, [&](int y) {
     const float* sp = specular.ptr<float>(y);
     const cv::Vec3f* rad = out.radiance.ptr<cv::Vec3f>(y);
     uint8_t* g = out.glint.ptr<uint8_t>(y);
     for (int x = 0; x < cam.width; ++x) {
-      const float total = (rad[x][0] + rad[x][1] + rad[x][2]) / 3.0f;
-      g[x] = (sp[x] * gain > options_.glint_threshold && sp[x] > 0.5f * total) ? 255 : 0;
+      const float total = (rad[x][0] + rad[x][1] + rad[x][2]) * (1.0f / 3.0f);
+      g[x] = (sp[x] > threshold && sp[x] > 0.5f * total) ? 255 : 0;
     }
-  }
+  });
 }
 
 std::optional<double> Renderer::CastRay(const Eigen::Vector3d& origin,

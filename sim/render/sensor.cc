@@ -36,7 +36,6 @@ constexpr int kLumaShift = 15;
 constexpr float kMaxGlareSource = 1e20f;
 
 // 1 / standard deviation of the sum of four uniform 16-bit integers.
-constexpr float kInvIrwinHallSigma = 1.0f / 37837.23f;
 
 // First option out of range as "field: reason"; empty when all are fine.
 std::string FirstProblem(const Sensor::Options& o) {
@@ -150,15 +149,16 @@ float Max(const float* x, int n, float floor) {
   return m;
 }
 
-// Approximately standard normal from 64 random bits: the Irwin-Hall sum of
-// four 16-bit uniforms, standardised. Mean and variance are exact, tails stop
-// at 3.46 sigma; a Box-Muller log/sqrt/cos per channel would cost ~10x more.
-inline float NormalFromBits(uint64_t h) {
-  constexpr uint64_t kMask = 0x0000FFFF0000FFFFULL;
-  const uint64_t pairs = (h & kMask) + ((h >> 16) & kMask);
-  const uint32_t sum =
-      static_cast<uint32_t>(pairs & 0xFFFFFFFFULL) + static_cast<uint32_t>(pairs >> 32);
-  return (static_cast<float>(sum) - 131070.0f) * kInvIrwinHallSigma;
+// Approximately standard normal from the low 42 bits: the Irwin-Hall sum of
+// three 14-bit uniforms, standardised (mean and variance exact, tails stop at
+// 3 sigma). Two hash mixes feed all three channels of a pixel.
+inline float NormalFrom42Bits(uint64_t h) {
+  constexpr uint64_t kMask = 0x3FFF;
+  const float sum =
+      static_cast<float>((h & kMask) + ((h >> 14) & kMask) + ((h >> 28) & kMask));
+  constexpr float kMean = 1.5f * 16383.0f;
+  constexpr float kInvSigma = 1.0f / 8191.99997f;  // sqrt(3 (2^28 - 1) / 12)
+  return (sum - kMean) * kInvSigma;
 }
 
 // Two-sided exponential blur a^|i| along rows (horizontal) or columns,
@@ -244,7 +244,6 @@ struct RowContext {
   float lut_scale, white, gain;
   float noise_a, noise_b;  // exposed-unit variance = a * signal + b
   uint64_t frame_key;
-  uint64_t channel_key[3];
   RenderedFrame* out;
 };
 
@@ -293,16 +292,16 @@ void ApplyRow(const RowContext& ctx, int y, RowBuffers* buf) {
     float* sigma = buf->sigma.data();
     float* normal = buf->normal.data();
     NoiseSigma(exposed, n, ctx.noise_a, ctx.noise_b, sigma);
-    // The hash chain of HashUniform(seed, frame_index, pixel_index, channel).
+    // Counter-based: 128 bits per pixel from (seed, frame_index, pixel_index)
+    // by two mixes, 42 of them per channel.
     const uint64_t frame_key = ctx.frame_key;
-    const uint64_t k0 = ctx.channel_key[0], k1 = ctx.channel_key[1],
-                   k2 = ctx.channel_key[2];
     const uint64_t first_pixel = static_cast<uint64_t>(y) * width;
     for (int x = 0; x < width; ++x) {
-      const uint64_t pixel_key = slam::HashCombine(frame_key, first_pixel + x);
-      normal[3 * x] = NormalFromBits(slam::Mix64(pixel_key ^ k0));
-      normal[3 * x + 1] = NormalFromBits(slam::Mix64(pixel_key ^ k1));
-      normal[3 * x + 2] = NormalFromBits(slam::Mix64(pixel_key ^ k2));
+      const uint64_t a = slam::Mix64(frame_key ^ (first_pixel + x));
+      const uint64_t b = slam::Mix64(a);
+      normal[3 * x] = NormalFrom42Bits(a);
+      normal[3 * x + 1] = NormalFrom42Bits(b);
+      normal[3 * x + 2] = NormalFrom42Bits((a >> 42) | (b << 22));
     }
     for (int i = 0; i < n; ++i) exposed[i] += sigma[i] * normal[i];
   }
@@ -578,7 +577,6 @@ void Sensor::Apply(const cv::Mat& radiance, double exposure_gain, uint64_t seed,
   ctx.noise_b =
       static_cast<float>(std::pow(options_.read_noise_electrons * units_per_electron, 2));
   ctx.frame_key = slam::HashCombine(seed, frame_index);
-  for (int c = 0; c < 3; ++c) ctx.channel_key[c] = slam::Mix64(c);
   ctx.out = out;
 
   auto* row_fn =

@@ -13,12 +13,13 @@ Rgb Bilinear(const Texture::Level& level, float u, float v) {
   const float x = u * level.width - 0.5f, y = v * level.height - 0.5f;
   const float fx = std::floor(x), fy = std::floor(y);
   const float tx = x - fx, ty = y - fy;
-  const auto wrap = [](int i, int n) {
-    const int r = i % n;
-    return r < 0 ? r + n : r;
-  };
-  const int x0 = wrap(static_cast<int>(fx), level.width), x1 = (x0 + 1) % level.width;
-  const int y0 = wrap(static_cast<int>(fy), level.height), y1 = (y0 + 1) % level.height;
+  // u, v are in [0, 1), so the left/top texel is in [-1, size - 1]: wrap
+  // by comparison, not division.
+  const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+  const int x0 = ix < 0 ? level.width - 1 : std::min(ix, level.width - 1);
+  const int y0 = iy < 0 ? level.height - 1 : std::min(iy, level.height - 1);
+  const int x1 = x0 + 1 == level.width ? 0 : x0 + 1;
+  const int y1 = y0 + 1 == level.height ? 0 : y0 + 1;
   const float* to_linear = SrgbToLinearTable();
   const auto texel = [&](int xi, int yi) {
     const uint8_t* p = &level.srgb[(static_cast<size_t>(yi) * level.width + xi) * 3];

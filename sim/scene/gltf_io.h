@@ -1,5 +1,6 @@
 #pragma once
-// glTF 2.0 import and export of the Scene. tinygltf stays in gltf_io.cc.
+// glTF 2.0 import and export of the Scene. tinygltf stays in
+// gltf_export.cc and gltf_import.cc.
 //
 // ExportGlb writes one node and one mesh per Scene::Mesh under a root node
 // that rotates ENU z-up into glTF y-up and carries the extras marker

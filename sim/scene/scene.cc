@@ -43,15 +43,21 @@ const float* SrgbToLinearTable() {
 }
 
 uint8_t LinearToSrgbByte(float linear) {
-  const float* table = SrgbToLinearTable();
-  // The byte whose decoded value is nearest: binary search, then the closer
-  // of the two neighbours.
-  int lo = 0, hi = 255;
-  while (hi - lo > 1) {
-    const int mid = (lo + hi) / 2;
-    (table[mid] <= linear ? lo : hi) = mid;
-  }
-  return static_cast<uint8_t>(linear - table[lo] <= table[hi] - linear ? lo : hi);
+  // A 16-bit-indexed table of nearest bytes; linear steps of 1.5e-5 resolve
+  // even the darkest sRGB codes (byte 1 is 3e-4).
+  static const auto* table = [] {
+    const float* to_linear = SrgbToLinearTable();
+    auto* t = new uint8_t[65536];
+    int byte = 0;
+    for (int i = 0; i < 65536; ++i) {
+      const float v = i / 65535.0f;
+      while (byte < 255 && to_linear[byte + 1] - v < v - to_linear[byte]) ++byte;
+      t[i] = static_cast<uint8_t>(byte);
+    }
+    return t;
+  }();
+  const float clamped = std::clamp(linear, 0.0f, 1.0f);
+  return table[static_cast<int>(clamped * 65535.0f + 0.5f)];
 }
 
 void Texture::BuildMips() {

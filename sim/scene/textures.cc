@@ -5,464 +5,45 @@
 #include <stdexcept>
 #include <utility>
 
+#include "sim/scene/texture_paint.h"
 #include "slam/core/check.h"
 #include "slam/core/random.h"
 
 namespace ptisim::sim {
 namespace {
 
+using paint::Canvas;
+using paint::CellNoise;
+using paint::Clamp01;
+using paint::DrawCrack;
+using paint::DrawDrain;
+using paint::DrawLap;
+using paint::DrawRunoff;
+using paint::DrawStone;
+using paint::Fbm;
+using paint::Field;
+using paint::FillDisc;
+using paint::FillRect;
+using paint::ForEachTexel;
+using paint::ForEllipse;
+using paint::ForRect;
+using paint::ForSegment;
+using paint::Grain;
+using paint::kPi;
+using paint::kWhite;
+using paint::Lerp;
+using paint::Rgb;
+using paint::ScaleRect;
+using paint::SmoothStep;
+using paint::Speckle;
 using slam::HashCombine;
-using slam::HashUniform;
 using slam::Rng;
 
-constexpr float kPi = 3.14159265358979f;
-
-// A display-referred (sRGB-encoded) colour, components in [0, 1].
-struct Rgb {
-  float r = 0.0f, g = 0.0f, b = 0.0f;
-};
-Rgb operator*(Rgb c, float s) { return {c.r * s, c.g * s, c.b * s}; }
-Rgb operator+(Rgb a, Rgb b) { return {a.r + b.r, a.g + b.g, a.b + b.b}; }
-Rgb operator-(Rgb a, Rgb b) { return {a.r - b.r, a.g - b.g, a.b - b.b}; }
-Rgb Lerp(Rgb a, Rgb b, float t) { return a + (b - a) * t; }
-constexpr Rgb kWhite{1.0f, 1.0f, 1.0f};
-
-float Clamp01(float v) { return std::min(1.0f, std::max(0.0f, v)); }
-float SmoothStep(float e0, float e1, float x) {
-  const float t = Clamp01((x - e0) / (e1 - e0));
-  return t * t * (3.0f - 2.0f * t);
-}
 // Picks one of `n` entries from a uniform draw in [0, 1).
 int Pick(double u, int n) { return std::min(n - 1, static_cast<int>(u * n)); }
 
 void CheckSize(int size) {
   PTISIM_CHECK(size >= 64 && (size & (size - 1)) == 0) << "texture size " << size;
-}
-
-// Calls fn(x, y, i) for every texel of a size x size tile, i = y * size + x.
-template <typename Fn>
-void ForEachTexel(int size, Fn&& fn) {
-  for (int y = 0, i = 0; y < size; ++y) {
-    for (int x = 0; x < size; ++x, ++i) fn(x, y, i);
-  }
-}
-
-// A square tile of 8-bit sRGB colours that wraps at its edges, so shapes drawn
-// across an edge continue on the opposite side and the texture tiles
-// seamlessly. It holds the texture's own bytes: little memory is touched
-// besides the mips (page faults dominate otherwise).
-class Canvas {
- public:
-  Canvas(int size, Rgb fill)
-      : size_(size), mask_(size - 1), srgb_(static_cast<size_t>(size) * size * 3) {
-    for (size_t i = 0; i < srgb_.size() / 3; ++i) Set(i, fill);
-  }
-  int size() const { return size_; }
-  Rgb Get(size_t i) const {
-    const uint8_t* p = &srgb_[3 * i];
-    return Rgb{float(p[0]), float(p[1]), float(p[2])} * (1.0f / 255.0f);
-  }
-  void Set(size_t i, Rgb c) {
-    uint8_t* p = &srgb_[3 * i];
-    p[0] = ToByte(c.r), p[1] = ToByte(c.g), p[2] = ToByte(c.b);
-  }
-  void Blend(int x, int y, Rgb c, float alpha) {
-    const size_t i = Index(x, y);
-    Set(i, alpha >= 1.0f ? c : Lerp(Get(i), c, alpha));
-  }
-  void Scale(int x, int y, float s) {
-    const size_t i = Index(x, y);
-    Set(i, Get(i) * s);
-  }
-  // Shifts the picture cyclically by (dx, dy) texels (the tile stays
-  // seamless), e.g. so that no joint or slab line runs along the tile's edge.
-  void Roll(int dx, int dy) {
-    const size_t row = static_cast<size_t>(size_) * 3;
-    std::rotate(srgb_.begin(), srgb_.end() - (dy & mask_) * row, srgb_.end());
-    for (auto it = srgb_.begin(); it != srgb_.end(); it += row) {
-      std::rotate(it, it + row - (dx & mask_) * 3, it + row);
-    }
-  }
-  // Moves the bytes into a texture and builds its mip chain; empties the canvas.
-  Texture ToTexture(const char* name) {
-    Texture t;
-    t.name = name;
-    t.width = t.height = size_;
-    t.srgb = std::move(srgb_);
-    t.BuildMips();
-    return t;
-  }
-
- private:
-  static uint8_t ToByte(float v) {
-    return static_cast<uint8_t>(Clamp01(v) * 255.0f + 0.5f);
-  }
-  size_t Index(int x, int y) const {
-    return static_cast<size_t>(y & mask_) * size_ + (x & mask_);
-  }
-  int size_, mask_;
-  std::vector<uint8_t> srgb_;  // size_ * size_ * 3, row-major
-};
-
-// A smooth scalar field over a square tile, stored on a wrapping grid of
-// grid x grid samples (coarser than the tile where the field is smooth: less
-// memory to touch) and read bilinearly.
-class Field {
- public:
-  Field(int size, int grid)
-      : grid_(grid),
-        scale_(static_cast<float>(grid) / size),
-        v_(static_cast<size_t>(grid) * grid, 0.0f) {}
-  int grid() const { return grid_; }
-  float* row(int y) { return &v_[static_cast<size_t>(y) * grid_]; }
-  std::vector<float>& values() { return v_; }
-  // Value at texel coordinates (px, py), wrapping; texel (x, y) has its centre
-  // at (x + 0.5, y + 0.5).
-  float At(float px, float py) const {
-    const float gx = px * scale_ - 0.5f, gy = py * scale_ - 0.5f;
-    const float fx = std::floor(gx), fy = std::floor(gy), tx = gx - fx, ty = gy - fy;
-    const int m = grid_ - 1, x0 = static_cast<int>(fx) & m, y0 = static_cast<int>(fy) & m;
-    const float* r0 = &v_[static_cast<size_t>(y0) * grid_];
-    const float* r1 = &v_[static_cast<size_t>((y0 + 1) & m) * grid_];
-    const float a = r0[x0] + (r0[(x0 + 1) & m] - r0[x0]) * tx;
-    const float b = r1[x0] + (r1[(x0 + 1) & m] - r1[x0]) * tx;
-    return a + (b - a) * ty;
-  }
-  // Value at the centre of texel (x, y).
-  float operator()(int x, int y) const { return At(x + 0.5f, y + 0.5f); }
-
- private:
-  int grid_;
-  float scale_;
-  std::vector<float> v_;  // grid_ * grid_, row-major
-};
-
-// Lattice cell and smoothstep weight of each sample along one axis, `cells`
-// lattice cells across `n` samples, wrapping.
-void LatticeAxis(int n, int cells, std::vector<int>* i0, std::vector<int>* i1,
-                 std::vector<float>* t) {
-  for (int x = 0; x < n; ++x) {
-    const float f = (x + 0.5f) * cells / n - 0.5f;
-    const int c = static_cast<int>(std::floor(f));
-    const float w = f - c;
-    (*i0)[x] = (c + cells) % cells;
-    (*i1)[x] = (c + 1 + cells) % cells;
-    (*t)[x] = w * w * (3.0f - 2.0f * w);
-  }
-}
-
-// Tileable fractal value noise over a size x size tile: `octaves` layers, the
-// first with cells_x by cells_y lattice cells across the tile, each next one
-// twice as fine and `gain` times as strong. Standardised to mean 0, standard
-// deviation 1; stored with at least 4 samples across the finest cell.
-Field Fbm(uint64_t seed, int size, int cells_x, int cells_y, int octaves,
-          float gain = 0.5f) {
-  int n = 16;
-  while (n < size && n < 4 * (std::max(cells_x, cells_y) << (octaves - 1))) n *= 2;
-  Field out(size, n);
-  std::vector<int> x0(n), x1(n), y0(n), y1(n);
-  std::vector<float> tx(n), ty(n), lattice, rows;
-  float amp = 1.0f;
-  for (int o = 0; o < octaves; ++o, amp *= gain) {
-    const int lx = std::min(cells_x << o, n), ly = std::min(cells_y << o, n);
-    LatticeAxis(n, lx, &x0, &x1, &tx);
-    LatticeAxis(n, ly, &y0, &y1, &ty);
-    // Separable: each lattice row interpolated along x once, then rows blended.
-    lattice.resize(lx);
-    rows.resize(static_cast<size_t>(ly) * n);
-    for (int j = 0; j < ly; ++j) {
-      for (int i = 0; i < lx; ++i) lattice[i] = HashUniform(seed, o, i, j);
-      float* row = &rows[static_cast<size_t>(j) * n];
-      for (int x = 0; x < n; ++x) {
-        row[x] = lattice[x0[x]] + (lattice[x1[x]] - lattice[x0[x]]) * tx[x];
-      }
-    }
-    for (int y = 0; y < n; ++y) {
-      const float* a = &rows[static_cast<size_t>(y0[y]) * n];
-      const float* b = &rows[static_cast<size_t>(y1[y]) * n];
-      float* dst = out.row(y);
-      for (int x = 0; x < n; ++x) dst[x] += amp * (a[x] + (b[x] - a[x]) * ty[y]);
-    }
-  }
-  std::vector<float>& v = out.values();
-  double sum = 0.0, sum2 = 0.0;
-  for (float f : v) sum += f, sum2 += static_cast<double>(f) * f;
-  const double mean = sum / v.size();
-  const double sigma = std::sqrt(std::max(1e-12, sum2 / v.size() - mean * mean));
-  for (float& f : v) f = static_cast<float>((f - mean) / sigma);
-  return out;
-}
-
-// Tileable cellular (Worley) noise: one jittered feature point per lattice
-// cell, `cells` cells across the tile.
-class CellNoise {
- public:
-  // Distances (cell units) to the nearest and second-nearest points, the
-  // offset (cell units) from the nearest one, and its cell id.
-  struct Hit {
-    float f1, f2, dx, dy;
-    int id;
-  };
-  CellNoise(uint64_t seed, int cells)
-      : cells_(cells), px_(cells * cells), py_(cells * cells), value_(2 * cells * cells) {
-    for (int i = 0; i < cells * cells; ++i) {
-      px_[i] = HashUniform(seed, i, 0);
-      py_[i] = HashUniform(seed, i, 1);
-      value_[2 * i] = HashUniform(seed, i, 2);
-      value_[2 * i + 1] = HashUniform(seed, i, 3);
-    }
-  }
-  // Two uniform [0, 1) values (n = 0, 1) attached to cell `id`.
-  float Value(int id, int n) const { return value_[2 * id + n]; }
-  // Evaluates at texel (x, y) of a `size` tile.
-  Hit At(int x, int y, int size) const {
-    const float u = (x + 0.5f) * cells_ / size, v = (y + 0.5f) * cells_ / size;
-    const int cu = static_cast<int>(u), cv = static_cast<int>(v);
-    float d1 = 1e9f, d2 = 1e9f, bx = 0.0f, by = 0.0f;
-    int best = 0;
-    for (int j = cv - 1; j <= cv + 1; ++j) {
-      const int row = (j < 0 ? j + cells_ : j >= cells_ ? j - cells_ : j) * cells_;
-      for (int i = cu - 1; i <= cu + 1; ++i) {
-        const int id = row + (i < 0 ? i + cells_ : i >= cells_ ? i - cells_ : i);
-        const float dx = u - (i + px_[id]), dy = v - (j + py_[id]), d = dx * dx + dy * dy;
-        if (d < d1) {
-          d2 = d1, d1 = d, bx = dx, by = dy, best = id;
-        } else if (d < d2) {
-          d2 = d;
-        }
-      }
-    }
-    return {std::sqrt(d1), std::sqrt(d2), bx, by, best};
-  }
-
- private:
-  int cells_;
-  std::vector<float> px_, py_, value_;
-};
-
-// Calls fn(x, y, px, py) for every texel whose centre (px, py) lies in the box
-// [x0, x1] x [y0, y1] (texels; it may cross the tile edge, the canvas wraps).
-template <typename Fn>
-void ForBox(float x0, float y0, float x1, float y1, Fn&& fn) {
-  const int ix0 = static_cast<int>(std::floor(x0)), ix1 = static_cast<int>(std::ceil(x1));
-  const int iy0 = static_cast<int>(std::floor(y0)), iy1 = static_cast<int>(std::ceil(y1));
-  for (int y = iy0; y <= iy1; ++y) {
-    for (int x = ix0; x <= ix1; ++x) fn(x, y, x + 0.5f, y + 0.5f);
-  }
-}
-
-// Calls fn(x, y, coverage, px, py) over the axis-aligned rectangle
-// [x0, x1) x [y0, y1) with anti-aliased edges.
-template <typename Fn>
-void ForRect(float x0, float y0, float x1, float y1, Fn&& fn) {
-  ForBox(x0 - 1.0f, y0 - 1.0f, x1 + 1.0f, y1 + 1.0f,
-         [&](int x, int y, float px, float py) {
-           const float cov = Clamp01(std::min(px - x0, x1 - px) + 0.5f) *
-                             Clamp01(std::min(py - y0, y1 - py) + 0.5f);
-           if (cov > 0.0f) fn(x, y, cov, px, py);
-         });
-}
-
-// Calls fn(x, y, coverage, u, v) over an ellipse with radii (rx, ry) texels
-// rotated by `angle` (radians); its edge fades over `soft` texels and (u, v)
-// are ellipse coordinates, u^2 + v^2 = 1 on the rim.
-template <typename Fn>
-void ForEllipse(float cx, float cy, float rx, float ry, float angle, float soft,
-                Fn&& fn) {
-  const float c = std::cos(angle), s = std::sin(angle), r_min = std::min(rx, ry);
-  const float q_max = 1.0f + 0.5f * soft / r_min, reach = std::max(rx, ry) * q_max;
-  ForBox(cx - reach, cy - reach, cx + reach, cy + reach,
-         [&](int x, int y, float px, float py) {
-           const float u = (c * (px - cx) + s * (py - cy)) / rx;
-           const float v = (-s * (px - cx) + c * (py - cy)) / ry;
-           const float q2 = u * u + v * v;
-           if (q2 >= q_max * q_max) return;
-           fn(x, y, Clamp01(0.5f - (std::sqrt(q2) - 1.0f) * r_min / soft), u, v);
-         });
-}
-
-// Calls fn(x, y, coverage) over a thick line (capsule) from a to b.
-template <typename Fn>
-void ForSegment(float ax, float ay, float bx, float by, float half_width, Fn&& fn) {
-  const float reach = half_width + 1.0f, ex = bx - ax, ey = by - ay;
-  const float len2 = std::max(1e-6f, ex * ex + ey * ey);
-  // Walk along the major axis and, across it, only the band the line covers.
-  const bool steep = std::fabs(ey) > std::fabs(ex);
-  const float a0 = steep ? ay : ax, a1 = steep ? by : bx, b0 = steep ? ax : ay;
-  const float slope = steep ? ex / ey : ey / (ex + 1e-9f);
-  const float band = reach * std::sqrt(1.0f + slope * slope);
-  const float lo = std::min(a0, a1), hi = std::max(a0, a1);
-  for (int m = static_cast<int>(std::floor(lo - reach));
-       m <= static_cast<int>(hi + reach); ++m) {
-    const float centre = b0 + slope * (std::min(hi, std::max(lo, m + 0.5f)) - a0);
-    const int n1 = static_cast<int>(centre + band);
-    for (int n = static_cast<int>(std::floor(centre - band)); n <= n1; ++n) {
-      const int x = steep ? n : m, y = steep ? m : n;
-      const float t = Clamp01(((x + 0.5f - ax) * ex + (y + 0.5f - ay) * ey) / len2);
-      const float dx = x + 0.5f - ax - t * ex, dy = y + 0.5f - ay - t * ey;
-      const float cov = Clamp01(half_width + 0.5f - std::sqrt(dx * dx + dy * dy));
-      if (cov > 0.0f) fn(x, y, cov);
-    }
-  }
-}
-
-// Blends colour c at opacity `alpha` over a rectangle.
-void FillRect(Canvas* canvas, float x0, float y0, float x1, float y1, Rgb c,
-              float alpha = 1.0f) {
-  ForRect(x0, y0, x1, y1, [&](int x, int y, float cov, float, float) {
-    canvas->Blend(x, y, c, alpha * cov);
-  });
-}
-
-// Multiplies a rectangle by s (shadows, laps, grooves).
-void ScaleRect(Canvas* canvas, float x0, float y0, float x1, float y1, float s) {
-  ForRect(x0, y0, x1, y1, [&](int x, int y, float cov, float, float) {
-    canvas->Scale(x, y, 1.0f + (s - 1.0f) * cov);
-  });
-}
-
-// Blends colour c at opacity `alpha` over a disc of radius r texels.
-void FillDisc(Canvas* canvas, float cx, float cy, float r, Rgb c, float alpha = 1.0f,
-              float soft = 1.0f) {
-  ForEllipse(cx, cy, r, r, 0.0f, soft, [&](int x, int y, float cov, float, float) {
-    canvas->Blend(x, y, c, alpha * cov);
-  });
-}
-
-// A streak fading out downwards from (cx, y0) over `len` texels (rust, dirt).
-void DrawRunoff(Canvas* canvas, float cx, float y0, float half_width, float len, Rgb c,
-                float alpha) {
-  ForRect(cx - half_width, y0, cx + half_width, y0 + len,
-          [&](int x, int y, float cov, float, float py) {
-            canvas->Blend(x, y, c, alpha * cov * (1 - (py - y0) / len));
-          });
-}
-
-// Multiplies every texel by 1 +- amount of per-texel white noise.
-void Grain(Canvas* canvas, uint64_t seed, float amount) {
-  const size_t texels = static_cast<size_t>(canvas->size()) * canvas->size();
-  for (size_t i = 0; i < texels; i += 4) {  // one hash gives 16 bits for each of 4 texels
-    const uint64_t h = slam::Mix64(seed + i);
-    for (size_t j = 0; j < 4; ++j) {
-      const float u = ((h >> (16 * j)) & 0xffff) * (2.0f / 65536.0f) - 1.0f;
-      canvas->Set(i + j, canvas->Get(i + j) * (1.0f + amount * u));
-    }
-  }
-}
-
-// Scatters `count` small specks (radius r_min..r_max texels), half dark and
-// half light, each at a random opacity in [alpha_min, 1].
-void Speckle(Canvas* canvas, Rng* rng, int count, float r_min, float r_max, Rgb dark,
-             Rgb light, float alpha_min) {
-  for (int i = 0; i < count; ++i) {
-    const float cx = rng->Uniform(0, canvas->size()),
-                cy = rng->Uniform(0, canvas->size());
-    const float r = rng->Uniform(r_min, r_max), a = rng->Uniform(alpha_min, 1.0);
-    const Rgb c = rng->Uniform() < 0.5 ? dark : light;
-    ForEllipse(
-        cx, cy, r, r * rng->Uniform(0.6, 1.0), rng->Uniform(0, kPi), 1.0f,
-        [&](int x, int y, float cov, float, float) { canvas->Blend(x, y, c, a * cov); });
-  }
-}
-
-// Draws one stone seen from above and lit from the upper left: a convex
-// faceted rock (crushed ballast) or a rounded pebble, with a contact shadow.
-void DrawStone(Canvas* canvas, Rng* rng, float cx, float cy, float radius, Rgb color) {
-  const float rx = radius, ry = radius * rng->Uniform(0.6, 1.0),
-              angle = rng->Uniform(0, kPi);
-  if (radius > 2.5f) {
-    ForEllipse(cx + 0.3f * rx, cy + 0.35f * rx, 1.1f * rx, 1.1f * ry, angle,
-               0.4f * rx + 1, [&](int x, int y, float cov, float, float) {
-                 canvas->Scale(x, y, 1 - 0.5f * cov);
-               });
-  }
-  const int facets = rng->Uniform() < 0.7 ? static_cast<int>(rng->UniformInt(5, 8)) : 0;
-  float nx[8], ny[8];  // outward facet normals in ellipse coordinates
-  const float phase = rng->Uniform(0, 2 * kPi);
-  for (int f = 0; f < facets; ++f) {
-    const float a = phase + 2 * kPi * f / facets + rng->Uniform(-0.3, 0.3);
-    nx[f] = std::cos(a), ny[f] = std::sin(a);
-  }
-  const float tilt = rng->Uniform(0.45, 0.8), top = rng->Uniform(0.3, 0.6);
-  const float c = std::cos(angle), s = std::sin(angle), d_max = 1.0f + 0.5f / ry;
-  // Light from the upper left, (-0.5, -0.6, 0.62) in texture space, turned
-  // into the stone's ellipse frame.
-  const float lu = -0.5f * c - 0.6f * s, lv = 0.5f * s - 0.6f * c, lz = 0.62f;
-  auto lit = [&](float nu, float nv, float nz) {
-    return 0.4f + 0.75f * std::max(0.0f, nu * lu + nv * lv + nz * lz);
-  };
-  float facet_lit[8];
-  const float side_z = std::sqrt(1 - tilt * tilt), top_lit = lit(0, 0, 1);
-  for (int f = 0; f < facets; ++f) facet_lit[f] = lit(tilt * nx[f], tilt * ny[f], side_z);
-  ForBox(cx - rx - 1, cy - rx - 1, cx + rx + 1, cy + rx + 1,
-         [&](int x, int y, float px, float py) {
-           const float u = (c * (px - cx) + s * (py - cy)) / rx;
-           const float v = (-s * (px - cx) + c * (py - cy)) / ry;
-           float d, shade;    // d: rim distance, 1 on the rim
-           if (facets > 0) {  // the facet plane furthest out bounds the rock
-             int best = 0;
-             d = u * nx[0] + v * ny[0];
-             for (int f = 1; f < facets; ++f) {
-               const float proj = u * nx[f] + v * ny[f];
-               if (proj > d) d = proj, best = f;
-             }
-             if (d >= d_max) return;
-             shade = d < top ? top_lit : facet_lit[best];
-           } else {  // a dome
-             const float q2 = u * u + v * v;
-             if (q2 >= d_max * d_max) return;
-             d = std::sqrt(q2);
-             shade = lit(u, v, std::sqrt(std::max(0.0f, 1.0f - q2)));
-           }
-           shade *= 0.7f + 0.3f * SmoothStep(1.0f, 0.7f, d);  // darker towards the rim
-           canvas->Blend(x, y, color * shade, Clamp01(0.5f - (d - 1.0f) * ry));
-         });
-}
-
-// A crack: a random walk of short segments that now and then forks.
-void DrawCrack(Canvas* canvas, Rng* rng, float x, float y, float heading, int steps,
-               float half_width, Rgb color) {
-  for (int i = 0; i < steps; ++i) {
-    heading += rng->Normal(0.0, 0.25);
-    const float len = rng->Uniform(2.5, 5.0);
-    const float nx = x + len * std::cos(heading), ny = y + len * std::sin(heading);
-    ForSegment(x, y, nx, ny, half_width, [&](int px, int py, float cov) {
-      canvas->Blend(px, py, color, 0.85f * cov);
-    });
-    if (steps > 24 && rng->Uniform() < 0.02) {
-      const float turn = (rng->Uniform() < 0.5 ? -1.0f : 1.0f) * rng->Uniform(0.5, 1.2);
-      DrawCrack(canvas, rng, nx, ny, heading + turn, steps / 3, 0.7f * half_width, color);
-    }
-    x = nx, y = ny;
-  }
-}
-
-// A lapped membrane seam: the overlapping band [x0, x1) x [y0, y1), and along
-// its far edge (bottom or right) a bright sealant bead and the lap's shadow.
-void DrawLap(Canvas* canvas, float x0, float y0, float x1, float y1, float k) {
-  ScaleRect(canvas, x0, y0, x1, y1, 1.05f);
-  if (x1 - x0 > y1 - y0) {
-    FillRect(canvas, x0, y1 - 1.2f * k, x1, y1, kWhite, 0.35f);
-    ScaleRect(canvas, x0, y1, x1, y1 + 1.6f * k, 0.6f);
-  } else {
-    FillRect(canvas, x1 - 1.2f * k, y0, x1, y1, kWhite, 0.35f);
-    ScaleRect(canvas, x1, y0, x1 + 1.6f * k, y1, 0.6f);
-  }
-}
-
-// A roof drain seen from above: a stained sump, a metal ring and a dark bowl
-// under a grate of radial and ring slots.
-void DrawDrain(Canvas* canvas, float cx, float cy, float r) {
-  ForEllipse(cx, cy, 3 * r, 3 * r, 0, 2 * r, [&](int x, int y, float cov, float, float) {
-    canvas->Scale(x, y, 1.0f - 0.3f * cov);
-  });
-  FillDisc(canvas, cx, cy, 1.4f * r, {0.66f, 0.66f, 0.63f});
-  ForEllipse(cx, cy, r, r, 0, 1, [&](int x, int y, float cov, float u, float v) {
-    const float q = std::sqrt(u * u + v * v);
-    const float spoke = std::fmod(std::atan2(v, u) * 8 / kPi + 16.0f, 2.0f);
-    const bool slot = (q > 0.62f && spoke < 0.9f) || (q > 0.3f && q < 0.45f) || q < 0.12f;
-    canvas->Blend(x, y, slot ? Rgb{0.05f, 0.05f, 0.05f} : Rgb{0.42f, 0.42f, 0.4f}, cov);
-  });
 }
 
 // Membrane sheets: one roll every `roll_w` texels down the tile, each lapped
@@ -647,8 +228,9 @@ Texture MakeGravelTexture(uint64_t seed, int size) {
   const float block = static_cast<float>(size) / blocks;
   std::vector<int> order(blocks * blocks);
   for (int i = 0; i < blocks * blocks; ++i) order[i] = i;
-  for (int i = blocks * blocks - 1; i > 0; --i)
+  for (int i = blocks * blocks - 1; i > 0; --i) {
     std::swap(order[i], order[rng.UniformInt(0, i)]);
+  }
   for (int b : order) {
     for (float area = 0.0f; area < 1.5f * block * block;) {
       const float cx = (b % blocks + rng.Uniform()) * block;
@@ -728,9 +310,10 @@ Texture MakeConcreteTexture(uint64_t seed, int size) {
     const float s = panel_shade[(y * panels / size) * panels + x * panels / size];
     canvas.Set(i, base * (s * (1 + 0.08f * mottle(x, y) + 0.05f * streaks(x, y))));
   });
-  const int area = static_cast<int>(k * k);
-  Speckle(&canvas, &rng, 5000 * area, 0.7f * k, 2.0f * k, base * 0.6f, base * 1.2f, 0.3f);
-  for (int b = 0; b < 450 * area; ++b) {  // bug holes: air voids with a lit lower lip
+  Speckle(&canvas, &rng, static_cast<int>(5000 * k * k), 0.7f * k, 2.0f * k, base * 0.6f,
+          base * 1.2f, 0.3f);
+  for (int b = 0; b < static_cast<int>(450 * k * k);
+       ++b) {  // bug holes: air voids with a lit lower lip
     const float cx = rng.Uniform(0, size), cy = rng.Uniform(0, size);
     const float r = rng.Uniform(0.8, 3.0) * k;
     FillDisc(&canvas, cx + 0.35f * r, cy + 0.35f * r, r, kWhite, 0.4f);

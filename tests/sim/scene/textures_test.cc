@@ -148,6 +148,18 @@ TEST(Textures, TilesWithoutSeam) {
   }
 }
 
+TEST(Textures, SeamCheckWouldCatchUnrelatedEdges) {
+  // Columns half a tile apart are unrelated: were they the tile's edges, the
+  // check above would flag the seam.
+  for (const std::string name : {"gravel", "grass"}) {
+    const Texture& t = Built(name);
+    double interior = 0.0;
+    for (int i = 0; i + 1 < t.width; ++i) interior += LineDifference(t, i, i + 1, false);
+    interior /= t.width - 1;
+    EXPECT_GT(LineDifference(t, t.width / 2, 0, false), 1.5 * interior + 1.0) << name;
+  }
+}
+
 TEST(Textures, OrbFindsManyWellSpreadCornersAtADistance) {
   for (const std::string& name : kTrackedKinds) {
     const OrbStats stats = RunOrb(DistantView(Built(name)));
