@@ -69,7 +69,7 @@ EmbreeScene::EmbreeScene(const Scene& scene) : source_(scene) {
   rtcSetDeviceErrorFunction(device_, ErrorCallback, nullptr);
   scene_ = rtcNewScene(device_);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
-  uv_per_m_.resize(scene.meshes.size());
+  triangles_.resize(scene.meshes.size());
   for (unsigned id = 0; id < scene.meshes.size(); ++id) {
     const Mesh& mesh = scene.meshes[id];
     RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -86,8 +86,8 @@ EmbreeScene::EmbreeScene(const Scene& scene) : source_(scene) {
     auto* indices = static_cast<unsigned*>(
         rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                 3 * sizeof(unsigned), mesh.triangles.size()));
-    std::vector<float>& uv_scale = uv_per_m_[id];
-    uv_scale.resize(mesh.triangles.size(), 0.0f);
+    std::vector<TriangleInfo>& info = triangles_[id];
+    info.resize(mesh.triangles.size());
     for (size_t t = 0; t < mesh.triangles.size(); ++t) {
       const Eigen::Vector3i& tri = mesh.triangles[t];
       for (int k = 0; k < 3; ++k) indices[3 * t + k] = static_cast<unsigned>(tri[k]);
@@ -99,7 +99,20 @@ EmbreeScene::EmbreeScene(const Scene& scene) : source_(scene) {
         const Eigen::Vector2f e1 = mesh.uvs[tri[1]] - mesh.uvs[tri[0]];
         const Eigen::Vector2f e2 = mesh.uvs[tri[2]] - mesh.uvs[tri[0]];
         const float uv_area = 0.5f * std::abs(e1.x() * e2.y() - e1.y() * e2.x());
-        uv_scale[t] = std::sqrt(uv_area / area);
+        info[t].uv_per_m = std::sqrt(uv_area / area);
+      }
+      if (!mesh.normals.empty() && area > 0) {
+        const Eigen::Vector3f face =
+            (mesh.positions[tri[1]] - mesh.positions[tri[0]])
+                .cross(mesh.positions[tri[2]] - mesh.positions[tri[0]])
+                .normalized();
+        bool flat = true;
+        for (int k = 0; k < 3; ++k) {
+          const Eigen::Vector3f& n = mesh.normals[tri[k]];
+          flat = flat && std::abs(n.dot(face)) > 1.0f - 1e-6f &&
+                 std::abs(n.norm() - 1.0f) < 1e-5f;
+        }
+        info[t].flat = flat;
       }
     }
     rtcCommitGeometry(geom);

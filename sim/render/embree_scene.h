@@ -20,7 +20,12 @@ class EmbreeScene {
   RTCScene handle() const { return scene_; }
   // Texture-coordinate units per metre on triangle `prim` of mesh `geom`
   // (square root of the uv-to-world area ratio), for mip selection.
-  float UvPerMetre(unsigned geom, unsigned prim) const { return uv_per_m_[geom][prim]; }
+  float UvPerMetre(unsigned geom, unsigned prim) const {
+    return triangles_[geom][prim].uv_per_m;
+  }
+  // True when the triangle's three vertex normals equal its face normal
+  // (planar faces): shading can use the vertex normal as it is.
+  bool IsFlat(unsigned geom, unsigned prim) const { return triangles_[geom][prim].flat; }
   // Distance from `p` to the nearest triangle, at most `max_distance`.
   float DistanceToGeometry(const Eigen::Vector3f& p, float max_distance) const;
 
@@ -28,7 +33,11 @@ class EmbreeScene {
   const Scene& source_;
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
-  std::vector<std::vector<float>> uv_per_m_;
+  struct TriangleInfo {
+    float uv_per_m = 0.0f;
+    bool flat = false;
+  };
+  std::vector<std::vector<TriangleInfo>> triangles_;  // per mesh, per triangle
 };
 
 // Closest point to p on triangle (a, b, c).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -50,6 +51,19 @@ struct FrameContext {
   std::vector<Vector3f> sun_samples;  // unit directions spread over the solar disc
   Vector3f veil;                      // uniform lens veil radiance
 };
+
+// log2 to within 0.01 (plenty for a mip level): the float's exponent plus a
+// quadratic in its mantissa through log2 at 0.5, 0.75 and 1.
+inline float FastLog2(float x) {
+  // x = m 2^e with m in [0.5, 1), read from the bits (x > 0 and normal).
+  uint32_t bits = 0;
+  std::memcpy(&bits, &x, sizeof(bits));
+  const int exponent = static_cast<int>((bits >> 23) & 0xFF) - 126;
+  bits = (bits & 0x807FFFFFu) | (126u << 23);
+  float m = 0.0f;
+  std::memcpy(&m, &bits, sizeof(m));
+  return static_cast<float>(exponent) - 2.67968f + m * (4.03904f - 1.35936f * m);
+}
 
 // Fixed, evenly spread points in the unit disc (a sunflower spiral), for
 // soft-shadow directions without per-ray trigonometry.
@@ -183,12 +197,17 @@ SurfaceHit Renderer::Impl::Resolve(const Scene& scene, const RTCRayHit& rh,
   const Vector3f dir(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
   hit.view = -dir;  // every ray direction is unit
   hit.position = Vector3f(rh.ray.org_x, rh.ray.org_y, rh.ray.org_z) + rh.ray.tfar * dir;
-  hit.geometric_normal = Vector3f(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z).normalized();
-  hit.normal = mesh.normals.empty()
-                   ? hit.geometric_normal
-                   : (w * mesh.normals[tri[0]] + u * mesh.normals[tri[1]] +
-                      v * mesh.normals[tri[2]])
-                         .normalized();
+  if (bvh.IsFlat(rh.hit.geomID, rh.hit.primID)) {
+    // Planar face: the stored unit vertex normal is the face normal.
+    hit.normal = hit.geometric_normal = mesh.normals[tri[0]];
+  } else {
+    hit.geometric_normal = Vector3f(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z).normalized();
+    hit.normal = mesh.normals.empty()
+                     ? hit.geometric_normal
+                     : (w * mesh.normals[tri[0]] + u * mesh.normals[tri[1]] +
+                        v * mesh.normals[tri[2]])
+                           .normalized();
+  }
   // Two-sided surfaces: both normals face the viewer.
   if (hit.geometric_normal.dot(hit.view) < 0)
     hit.geometric_normal = -hit.geometric_normal;
@@ -207,7 +226,7 @@ SurfaceHit Renderer::Impl::Resolve(const Scene& scene, const RTCRayHit& rh,
     const float footprint_m = hit.distance * pixel_angle / std::sqrt(cos_view);
     const float texels =
         footprint_m * bvh.UvPerMetre(hit.geom, rh.hit.primID) * texture->width;
-    lod = std::log2(std::max(texels, 1e-6f)) + lod_bias;
+    lod = FastLog2(std::max(texels, 1e-6f)) + lod_bias;
   }
   hit.surface = EvaluateMaterial(material, texture, uv, lod);
   if (hit.surface.alpha < 0.1f && !mesh.normals.empty()) {
@@ -367,7 +386,7 @@ void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
         shadow_owner.push_back(i);
       }
       if (options.specular_bounces > 0 &&
-          std::sqrt(h.surface.alpha) < options.mirror_roughness) {
+          h.surface.alpha < options.mirror_roughness * options.mirror_roughness) {
         const Vector3f r = (2.0f * h.normal.dot(h.view) * h.normal - h.view).normalized();
         RTCRayHit tmp;
         InitRay(&tmp, origin, r, 0.0f, kInf);

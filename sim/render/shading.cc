@@ -37,12 +37,17 @@ Rgb SampleTexture(const Texture& texture, const Eigen::Vector2f& uv, float lod) 
   lod = std::clamp(lod, 0.0f, max_level);
   const int l0 = static_cast<int>(lod);
   const int l1 = std::min(l0 + 1, static_cast<int>(max_level));
-  const float t = lod - l0;
+  // Blend two levels only away from a level: within 0.15 of one the other
+  // contributes too little to see, and skipping it halves the lookups.
+  float t = lod - l0;
+  if (t < 0.15f) t = 0.0f;
+  if (t > 0.85f) t = 1.0f;
   // Keep uv small before scaling: large repeats lose float precision.
   const float u = uv.x() - std::floor(uv.x()), v = uv.y() - std::floor(uv.y());
-  const Rgb a = Bilinear(texture.mips[l0], u, v);
-  if (t < 1e-3f || l0 == l1) return a;
-  return (1 - t) * a + t * Bilinear(texture.mips[l1], u, v);
+  if (t == 0.0f || l0 == l1) return Bilinear(texture.mips[l0], u, v);
+  if (t == 1.0f) return Bilinear(texture.mips[l1], u, v);
+  return (1 - t) * Bilinear(texture.mips[l0], u, v) +
+         t * Bilinear(texture.mips[l1], u, v);
 }
 
 SurfaceSample EvaluateMaterial(const Material& m, const Texture* texture,
@@ -64,10 +69,11 @@ float GgxD(float n_dot_h, float alpha) {
 }
 
 float SmithVisibility(float n_dot_l, float n_dot_v, float alpha) {
-  const float a2 = alpha * alpha;
-  const float gv = n_dot_l * std::sqrt(n_dot_v * n_dot_v * (1.0f - a2) + a2);
-  const float gl = n_dot_v * std::sqrt(n_dot_l * n_dot_l * (1.0f - a2) + a2);
-  return 0.5f / std::max(gv + gl, 1e-7f);
+  // Hammon's (GDC 2017) fit of the height-correlated Smith term: within a
+  // few percent, without the two square roots.
+  const float denom =
+      2.0f * n_dot_l * n_dot_v * (1.0f - alpha) + (n_dot_l + n_dot_v) * alpha;
+  return 0.5f / std::max(denom, 1e-7f);
 }
 
 Rgb SpecularTimesCos(const SurfaceSample& s, const Eigen::Vector3f& n,

@@ -36,7 +36,7 @@ inline Rgb FresnelSchlick(const Rgb& f0, float cos_theta) {
 
 // GGX normal distribution D(h) for cos(n, h) and alpha.
 float GgxD(float n_dot_h, float alpha);
-// Height-correlated Smith visibility V = G / (4 n.l n.v).
+// Height-correlated Smith visibility V = G / (4 n.l n.v) (Hammon's fit).
 float SmithVisibility(float n_dot_l, float n_dot_v, float alpha);
 
 // Specular BRDF times cos(n, l): the radiance per unit irradiance reflected
