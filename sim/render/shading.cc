@@ -120,7 +120,11 @@ Rgb SkyModel::Radiance(const Eigen::Vector3f& d, bool with_sun_disc) const {
 
 Rgb SkyModel::AmbientOverPi(const Eigen::Vector3f& n) const {
   const float up = 0.5f + 0.5f * n.z();
-  const Rgb sky_mean = 0.5f * (zenith + horizon) + horizon * (0.25f * aureole);
+  // The bright sky around the sun lights surfaces that face it: backlit
+  // sides stay darker, as they do under a real sky.
+  const float towards_sun = 0.5f + 0.5f * n.dot(sun_dir);
+  const Rgb sky_mean =
+      0.5f * (zenith + horizon) + horizon * (0.5f * aureole * towards_sun * towards_sun);
   return up * sky_mean + (1.0f - up) * ground;
 }
 

@@ -35,12 +35,12 @@ constexpr ViewSpec kViews[] = {
     {"flash", 225.0, 0.0, 47.0},
 };
 
-// Insulator pixels marked as specular glints.
-int InsulatorGlints(const sim::RenderedFrame& f) {
+// Insulator pixels marked as specular glints (and also saturated, if asked).
+int InsulatorGlints(const sim::RenderedFrame& f, bool saturated_only = false) {
   int n = 0;
   for (int y = 0; y < f.glint.rows; ++y) {
     for (int x = 0; x < f.glint.cols; ++x) {
-      n += f.glint.at<uint8_t>(y, x) != 0 &&
+      n += f.glint.at<uint8_t>(y, x) != 0 && (!saturated_only || f.saturated.at<uint8_t>(y, x) != 0) &&
            f.object_class.at<uint8_t>(y, x) ==
                static_cast<uint8_t>(sim::ObjectClass::kInsulator);
     }
@@ -49,7 +49,7 @@ int InsulatorGlints(const sim::RenderedFrame& f) {
 }
 
 // The sun direction (over a coarse azimuth/elevation grid, at low
-// resolution) that makes the most insulator pixels flash for this view.
+// resolution) that makes the most insulator pixels flash to saturation.
 Eigen::Vector3d FindFlashSun(const sim::Renderer& renderer, const slam::Camera& camera,
                              sim::RenderRequest request) {
   request.camera = camera.Scaled(0.25);
@@ -58,7 +58,7 @@ Eigen::Vector3d FindFlashSun(const sim::Renderer& renderer, const slam::Camera& 
   for (double az = 0.0; az < 360.0; az += 15.0) {
     for (double el = 10.0; el <= 70.0; el += 7.5) {
       request.sun_sky.sun_direction = sim::SunDirectionFromAzEl(az, el);
-      const int count = InsulatorGlints(renderer.Render(request));
+      const int count = InsulatorGlints(renderer.Render(request), true);
       if (count > best_count) {
         best_count = count;
         best = request.sun_sky.sun_direction;
