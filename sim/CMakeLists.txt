@@ -1,2 +1,6 @@
 add_subdirectory(scene)
 add_subdirectory(render)
+add_subdirectory(segmenter)
+add_subdirectory(lighting)
+add_subdirectory(flight)
+add_subdirectory(dataset)

@@ -397,8 +397,11 @@ void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
     Occluded(&shadow);
     visibility.assign(n, options.shadows ? 0.0f : 1.0f);
     for (size_t k = 0; k < shadow.size(); ++k) {
-      visibility[shadow_owner[k]] =
-          shadow[k].tfar < 0.0f ? 0.0f : 1.0f;  // -inf marks occluded
+      // -inf marks occluded; clouds dim what the geometry lets through.
+      const int owner = shadow_owner[k];
+      visibility[owner] = shadow[k].tfar < 0.0f
+                              ? 0.0f
+                              : frame.sky.CloudTransmittance(hits[owner].position);
     }
 
     // One specular bounce: shade what the mirror rays see (with its own
@@ -431,7 +434,11 @@ void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
       Occluded(&mirror_shadow);
       mirror_vis.assign(mirror.size(), options.shadows ? 0.0f : 1.0f);
       for (size_t k = 0; k < mirror_shadow.size(); ++k) {
-        mirror_vis[mirror_shadow_owner[k]] = mirror_shadow[k].tfar < 0.0f ? 0.0f : 1.0f;
+        const int owner = mirror_shadow_owner[k];
+        mirror_vis[owner] =
+            mirror_shadow[k].tfar < 0.0f
+                ? 0.0f
+                : frame.sky.CloudTransmittance(mirror_hits[owner].position);
       }
       for (size_t k = 0; k < mirror.size(); ++k) {
         const int owner = mirror_owner[k];
@@ -527,6 +534,7 @@ void Renderer::Render(const RenderRequest& req, RenderedFrame* out_frame) const 
   const int spp = options_.samples_per_pixel;
   FrameContext frame{&req, SkyModel(req.sun_sky), {}, {}, {}, nullptr, 0.0f,
                      {},   Vector3f::Zero()};
+  frame.sky.cloud_seed = slam::Mix64(options_.seed ^ 0xC10D5ULL);
   frame.pixel_angle = static_cast<float>(1.0 / std::max(cam.fx, cam.fy));
   {
     const Vector3f t1 = AnyPerpendicular(frame.sky.sun_dir);

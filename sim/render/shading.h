@@ -61,6 +61,12 @@ struct SkyModel {
   Rgb sun_disc_radiance;  // irradiance / solid angle of the disc
   Rgb zenith, horizon, ground;
   float aureole;
+  // Cloud shadow field (see SunSky); the renderer sets the seed.
+  float cloud_coverage, cloud_scale_m, cloud_opacity;
+  Eigen::Vector2f cloud_offset_m;
+  uint64_t cloud_seed = 0;
+  // Fraction of sunlight reaching world point p through the clouds, [0, 1].
+  float CloudTransmittance(const Eigen::Vector3f& p) const;
 };
 
 }  // namespace ptisim::sim

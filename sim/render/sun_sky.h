@@ -17,8 +17,15 @@ struct SunSky {
   Eigen::Vector3f sky_horizon{0.38f, 0.43f, 0.50f};    // sky radiance at the horizon
   Eigen::Vector3f ground_bounce{0.12f, 0.11f, 0.10f};  // radiance from below the horizon
   float aureole = 0.6f;  // brightness of the glow around the sun (x horizon radiance)
-  float veiling_glare =
-      0.02f;  // lens veil when the sun is near the view (x sun irradiance)
+  // Lens veil when the sun is near the view (x sun irradiance).
+  float veiling_glare = 0.02f;
+  // Cloud shadows drifting over the ground: sunlight is multiplied by a
+  // noise field over ENU x-y (seeded by the renderer's seed) that has moved
+  // by +cloud_offset_m.
+  float cloud_coverage = 0.0f;  // fraction of ground in cloud shadow, [0, 1]
+  float cloud_scale_m = 40.0f;  // typical cloud size on the ground, metres
+  Eigen::Vector2f cloud_offset_m{0.0f, 0.0f};  // drift of the field (wind x time), metres
+  float cloud_opacity = 0.8f;                  // fraction of sunlight a cloud blocks
 
   // Elevation of the sun above the horizon, degrees.
   double SunElevationDeg() const;

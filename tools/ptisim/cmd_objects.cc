@@ -5,9 +5,9 @@
 #include <fstream>
 #include <memory>
 
+#include "sim/dataset/objects_csv.h"
 #include "sim/scene/scene.h"
 #include "slam/core/error.h"
-#include "slam/core/geodetic.h"
 #include "slam/core/output_dir.h"
 #include "tools/ptisim/common.h"
 
@@ -21,26 +21,15 @@ void AddObjectsCommand(CLI::App* app) {
   };
   auto options = std::make_shared<Options>();
   CLI::App* cmd = app->add_subcommand(
-      "objects", "List a scene's components with ground-truth positions in ENU and WGS84");
+      "objects",
+      "List a scene's components with ground-truth positions in ENU and WGS84");
   options->scene.AddTo(cmd);
   cmd->add_option("--out", options->out, "write CSV here instead of printing a table");
   cmd->add_flag("--force", options->force, "replace an existing file");
   cmd->callback([options] {
     if (!options->out.empty()) slam::CheckWritableFile(options->out, options->force);
     const sim::Scene scene = LoadScene(options->scene);
-    const slam::EnuFrame enu({scene.anchor.latitude_deg, scene.anchor.longitude_deg, scene.anchor.altitude_m});
-    std::string text =
-        "instance,name,class,east_m,north_m,up_m,axis_e,axis_n,axis_u,length_m,latitude_deg,"
-        "longitude_deg,altitude_m\n";
-    for (const sim::Component& c : scene.components) {
-      const slam::Wgs84 g = enu.ToWgs84(c.centroid_enu);
-      char line[512];
-      std::snprintf(line, sizeof(line), "%u,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.9f,%.9f,%.4f\n",
-                    c.instance_id, c.name.c_str(), sim::ObjectClassName(c.object_class),
-                    c.centroid_enu.x(), c.centroid_enu.y(), c.centroid_enu.z(), c.axis.x(), c.axis.y(),
-                    c.axis.z(), c.length_m, g.latitude_deg, g.longitude_deg, g.altitude_m);
-      text += line;
-    }
+    const std::string text = sim::ObjectsCsv(scene);
     if (options->out.empty()) {
       std::fputs(text.c_str(), stdout);
       return;
@@ -48,9 +37,11 @@ void AddObjectsCommand(CLI::App* app) {
     const std::string tmp = options->out + ".tmp";
     std::ofstream(tmp) << text;
     if (std::rename(tmp.c_str(), options->out.c_str()) != 0) {
-      throw slam::InputError(slam::InputLocation{options->out, 0, 0, "--out"}, "cannot write file");
+      throw slam::InputError(slam::InputLocation{options->out, 0, 0, "--out"},
+                             "cannot write file");
     }
-    std::printf("wrote %s (%zu components)\n", options->out.c_str(), scene.components.size());
+    std::printf("wrote %s (%zu components)\n", options->out.c_str(),
+                scene.components.size());
   });
 }
 

@@ -9,6 +9,7 @@
 #include "sim/render/renderer.h"
 #include "slam/core/error.h"
 #include "slam/core/output_dir.h"
+#include "slam/core/sequence.h"
 #include "slam/core/transform.h"
 #include "tools/ptisim/common.h"
 
@@ -53,13 +54,9 @@ void Run(const SnapshotOptions& o) {
   request.sun_sky = sun_sky;
   const sim::RenderedFrame frame = renderer.Render(request);
   WriteFrameLayers(frame, out.staging(), "");
-  WriteCameraYaml(camera, 20.0, out.Path("camera.yaml"));
-  std::ofstream pose_file(out.Path("pose.txt"));
-  const Eigen::Quaterniond& q = pose.rotation;
-  pose_file << "# timestamp tx ty tz qx qy qz qw (world_from_cam, ENU metres)\n"
-            << std::setprecision(9) << 0.0 << " " << pose.translation.x() << " "
-            << pose.translation.y() << " " << pose.translation.z() << " " << q.x() << " "
-            << q.y() << " " << q.z() << " " << q.w() << "\n";
+  slam::WriteOrbSlamCameraYaml(out.Path("camera.yaml"), camera, 20.0);
+  slam::WriteTumTrajectory(out.Path("pose.txt"), {{0, pose}},
+                           "timestamp tx ty tz qx qy qz qw (world_from_cam, ENU metres)");
   out.Commit();
   std::printf("wrote %s (%dx%d)\n", o.out.c_str(), camera.width, camera.height);
 }

@@ -12,6 +12,7 @@
 #include "sim/render/renderer.h"
 #include "slam/core/image_io.h"
 #include "slam/core/output_dir.h"
+#include "slam/core/sequence.h"
 #include "slam/core/transform.h"
 #include "tools/ptisim/common.h"
 
@@ -40,7 +41,8 @@ int InsulatorGlints(const sim::RenderedFrame& f, bool saturated_only = false) {
   int n = 0;
   for (int y = 0; y < f.glint.rows; ++y) {
     for (int x = 0; x < f.glint.cols; ++x) {
-      n += f.glint.at<uint8_t>(y, x) != 0 && (!saturated_only || f.saturated.at<uint8_t>(y, x) != 0) &&
+      n += f.glint.at<uint8_t>(y, x) != 0 &&
+           (!saturated_only || f.saturated.at<uint8_t>(y, x) != 0) &&
            f.object_class.at<uint8_t>(y, x) ==
                static_cast<uint8_t>(sim::ObjectClass::kInsulator);
     }
@@ -118,7 +120,7 @@ void Run(const ViewsOptions& o) {
   cv::Mat sheet;
   cv::hconcat(thumbs, sheet);
   slam::WriteImage(out.Path("contact_sheet.png"), sheet);
-  WriteCameraYaml(camera, 20.0, out.Path("camera.yaml"));
+  slam::WriteOrbSlamCameraYaml(out.Path("camera.yaml"), camera, 20.0);
   out.Commit();
   std::printf("wrote %s\n", o.out.c_str());
 }

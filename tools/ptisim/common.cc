@@ -170,19 +170,4 @@ void WriteFrameLayers(const sim::RenderedFrame& f, const std::string& dir,
   slam::WriteImage(p("class_overlay.png"), overlay);
 }
 
-void WriteCameraYaml(const slam::Camera& c, double fps, const std::string& path) {
-  std::ofstream out(path);
-  out << std::setprecision(12);
-  out << "%YAML:1.0\n"
-      << "# Written by ptisim: pinhole + OpenCV radial-tangential distortion.\n"
-      << "Camera.type: \"PinHole\"\n"
-      << "Camera.fx: " << c.fx << "\nCamera.fy: " << c.fy << "\nCamera.cx: " << c.cx
-      << "\nCamera.cy: " << c.cy << "\nCamera.k1: " << c.k1 << "\nCamera.k2: " << c.k2
-      << "\nCamera.p1: " << c.p1 << "\nCamera.p2: " << c.p2 << "\nCamera.k3: " << c.k3
-      << "\nCamera.width: " << c.width << "\nCamera.height: " << c.height
-      << "\nCamera.fps: " << fps << "\nCamera.RGB: 1\n";
-  if (!out)
-    throw slam::InputError(slam::InputLocation{path, 0, 0, ""}, "cannot write file");
-}
-
 }  // namespace ptisim::tools

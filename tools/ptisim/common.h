@@ -58,8 +58,6 @@ sim::Scene LoadScene(const SceneOptions& options);
 // (16-bit), class.png, saturated.png, glint.png, and a colour class overlay.
 void WriteFrameLayers(const sim::RenderedFrame& frame, const std::string& dir,
                       const std::string& stem);
-// Writes the camera intrinsics in the ORB-SLAM2/3 settings layout.
-void WriteCameraYaml(const slam::Camera& camera, double fps, const std::string& path);
 
 // Renderer options from the command line; the seed is the run's seed.
 sim::Renderer::Options MakeRendererOptions(const RenderCliOptions& cli, uint64_t seed);

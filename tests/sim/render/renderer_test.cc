@@ -161,6 +161,35 @@ TEST(Renderer, ShadowedGroundIsDarker) {
   EXPECT_LT(lit.gray.at<uint8_t>(y, x) + 20, unshadowed.gray.at<uint8_t>(y, x));
 }
 
+TEST(Renderer, CloudShadowsCoverAboutTheirCoverage) {
+  Scene scene = testing::MakePlaneScene(5.0);
+  // Turn the plane into ground seen from above: rotate it to z = 0.
+  for (Eigen::Vector3f& p : scene.meshes[0].positions)
+    p = Eigen::Vector3f(p.y(), p.z(), p.x() - 5.0f);
+  for (Eigen::Vector3f& n : scene.meshes[0].normals)
+    n = Eigen::Vector3f(n.y(), n.z(), n.x());
+  Renderer::Options options;
+  options.sensor.noise = false;
+  const Renderer renderer(scene, options);
+  RenderRequest request;
+  request.camera = slam::Camera::FromFov(160, 120, 60);
+  request.world_from_cam = slam::LookAt({0, -0.01, 30}, {0, 0, 0});
+  request.sun_sky.sun_direction = Eigen::Vector3d(0.2, 0.1, 1.0).normalized();
+  request.exposure_gain = 0.3;
+  const RenderedFrame clear = renderer.Render(request);
+  request.sun_sky.cloud_coverage = 0.5f;
+  request.sun_sky.cloud_scale_m = 4.0f;
+  const RenderedFrame cloudy = renderer.Render(request);
+  const int darker = cv::countNonZero(cloudy.gray + 15 < clear.gray);
+  const double fraction = darker / static_cast<double>(clear.gray.total());
+  EXPECT_GT(fraction, 0.25);
+  EXPECT_LT(fraction, 0.75);
+  // Drift moves the shadows.
+  request.sun_sky.cloud_offset_m = Eigen::Vector2f(3.0f, 1.0f);
+  const RenderedFrame drifted = renderer.Render(request);
+  EXPECT_GT(cv::norm(drifted.gray, cloudy.gray, cv::NORM_L1), 0.0);
+}
+
 TEST(Renderer, DistanceToGeometryAndCastRay) {
   const Scene scene = testing::MakePlaneScene(5.0);
   const Renderer renderer(scene, Renderer::Options{});

@@ -5,6 +5,7 @@
 #include "sim/scene/scene_builder.h"
 #include "sim/scene/scene_spec.h"
 #include "slam/core/error.h"
+#include "tests/testing/expect_input_error.h"
 
 namespace ptisim::sim {
 namespace {
@@ -16,17 +17,7 @@ tower:
     - {height_m: 1.8, span_m: 0.9}
 )";
 
-// Runs `f`, expecting an InputError whose message contains every `parts`.
-template <typename F>
-void ExpectInputError(F f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    FAIL() << "no InputError thrown";
-  } catch (const slam::InputError& e) {
-    for (const std::string& p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
-  }
-}
+using testing::ExpectInputError;
 
 TEST(SceneSpec, ParsesMinimalFileWithDefaults) {
   const SceneSpec s = ParseSceneSpec(kMinimal, "mini.yaml");

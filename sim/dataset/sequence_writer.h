@@ -1,0 +1,82 @@
+#pragma once
+// Writes a rendered sequence with its ground truth in layouts that other
+// SLAM systems and evaluators read unchanged: TUM RGB-D and/or EuRoC/ASL,
+// plus PTI-Sim's own files (masks, segmentation, objects, survey, lighting,
+// manifest). Everything goes into a staging folder that Commit() renames into
+// place, so an interrupted run leaves no half-dataset under the final name.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "sim/render/frame.h"
+#include "sim/scene/scene.h"
+#include "slam/core/camera.h"
+#include "slam/core/output_dir.h"
+#include "slam/core/sequence.h"
+
+namespace ptisim::sim {
+
+// Per-frame lighting facts for lighting.csv.
+struct LightingRecord {
+  double sun_azimuth_deg = 0.0;    // clockwise from north
+  double sun_elevation_deg = 0.0;  // above the horizon
+  double sun_to_axis_deg = 0.0;    // angle between the sun and the optical axis
+  double irradiance = 0.0;         // sun irradiance (mean of RGB, relative units)
+  double cloud_coverage = 0.0;     // fraction of ground in cloud shadow
+};
+
+// Per-frame motion facts for the EuRoC ground truth (velocity) and
+// trajectory files.
+struct FrameTruth {
+  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();            // world frame
+  Eigen::Vector3d angular_velocity_radps = Eigen::Vector3d::Zero();  // world frame
+};
+
+class SequenceWriter {
+ public:
+  struct Options {
+    bool tum =
+        true;  // TUM RGB-D layout (rgb/, depth/, rgb.txt, depth.txt, groundtruth.txt)
+    bool euroc = true;  // EuRoC/ASL layout (mav0/cam0, mav0/state_groundtruth_estimate0)
+    double fps = 20.0;  // camera rate, written to camera.yaml and sensor.yaml
+    double survey_sigma_m = 0.02;  // survey error (per axis, metres) of survey.csv
+    uint64_t seed = 1;             // survey error draw
+  };
+
+  // Refuses a non-empty `out_dir` unless `force` (slam::InputError).
+  SequenceWriter(const std::string& out_dir, bool force, const Options& options,
+                 const slam::Camera& camera);
+
+  // Writes one frame: images, depth, masks, segmentation (empty Mat: none),
+  // and remembers its pose, motion and lighting for the index files.
+  void AddFrame(const RenderedFrame& frame, const cv::Mat& segmentation,
+                const FrameTruth& truth, const LightingRecord& lighting);
+  // Writes the index files, objects.csv, survey.csv, lighting.csv and
+  // manifest.json (with `manifest_json`, the resolved configuration as JSON
+  // text), then moves the folder into place.
+  void Commit(const Scene& scene, const std::string& manifest_json);
+
+  int frames_written() const { return static_cast<int>(poses_.size()); }
+  // Where files go now (the staging folder).
+  std::string staging() const { return dir_.staging(); }
+
+ private:
+  std::string FrameName(slam::TimestampNs t_ns) const;
+  void WriteIndexFiles() const;
+  void WriteObjects(const Scene& scene) const;
+
+  Options options_;
+  slam::Camera camera_;
+  slam::StagedOutputDir dir_;
+  std::vector<slam::StampedPose> poses_;
+  std::vector<FrameTruth> truths_;
+  std::vector<LightingRecord> lighting_;
+  std::vector<double> exposure_gain_;
+  std::vector<double> saturated_fraction_, glint_fraction_;
+};
+
+}  // namespace ptisim::sim

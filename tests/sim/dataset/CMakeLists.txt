@@ -1,0 +1,2 @@
+ptisim_add_test(sim_dataset_sequence_writer_test SRCS sequence_writer_test.cc
+  LINK sim_dataset sim_render ptisim_testing)

@@ -1,0 +1,8 @@
+ptisim_add_test(sim_lighting_solar_position_test SRCS solar_position_test.cc
+  LINK sim_lighting)
+ptisim_add_test(sim_lighting_exposure_controller_test SRCS exposure_controller_test.cc
+  LINK sim_lighting)
+ptisim_add_test(sim_lighting_lighting_test SRCS lighting_test.cc LINK sim_lighting)
+ptisim_add_test(sim_lighting_lighting_io_test SRCS lighting_io_test.cc LINK sim_lighting)
+ptisim_add_test(sim_lighting_presets_render_test SRCS presets_render_test.cc
+  LINK sim_lighting ptisim_testing LABELS integration)

@@ -1,0 +1,7 @@
+ptisim_add_test(sim_segmenter_noise_field_test SRCS noise_field_test.cc LINK sim_segmenter)
+ptisim_add_test(sim_segmenter_segmentation_metrics_test SRCS segmentation_metrics_test.cc
+  LINK sim_segmenter)
+ptisim_add_test(sim_segmenter_segmenter_test SRCS segmenter_test.cc LINK sim_segmenter)
+ptisim_add_test(sim_segmenter_segmenter_io_test SRCS segmenter_io_test.cc LINK sim_segmenter)
+ptisim_add_test(sim_segmenter_calibration_test SRCS segmenter_calibration_test.cc
+  LINK sim_segmenter sim_render LABELS integration)
