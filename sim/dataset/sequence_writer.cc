@@ -77,7 +77,6 @@ void SequenceWriter::AddFrame(const RenderedFrame& frame, const cv::Mat& segment
   poses_.push_back({frame.t_ns, frame.world_from_cam});
   truths_.push_back(truth);
   lighting_.push_back(lighting);
-  exposure_gain_.push_back(frame.exposure_gain);
   saturated_fraction_.push_back(Fraction(frame.saturated));
   glint_fraction_.push_back(Fraction(frame.glint));
 }
@@ -129,18 +128,11 @@ void SequenceWriter::WriteIndexFiles() const {
     slam::WriteEurocSensorYaml(dir_.Path("mav0/cam0/sensor.yaml"), camera_, options_.fps);
     WriteText(dir_.Path("mav0/state_groundtruth_estimate0/data.csv"), gt);
   }
-  std::string csv =
-      "timestamp,sun_azimuth_deg,sun_elevation_deg,sun_to_axis_deg,irradiance,cloud_"
-      "coverage,"
-      "exposure_gain,saturated_fraction,glint_fraction\n";
-  char line[256];
-  for (size_t i = 0; i < poses_.size(); ++i) {
-    const LightingRecord& l = lighting_[i];
-    std::snprintf(line, sizeof(line), "%.6f,%.3f,%.3f,%.3f,%.5f,%.4f,%.6f,%.6f,%.6f\n",
-                  slam::NsToSeconds(poses_[i].t_ns), l.sun_azimuth_deg,
-                  l.sun_elevation_deg, l.sun_to_axis_deg, l.irradiance, l.cloud_coverage,
-                  exposure_gain_[i], saturated_fraction_[i], glint_fraction_[i]);
-    csv += line;
+  std::string csv = LightingRecord::CsvHeader() + ",saturated_fraction,glint_fraction\n";
+  char line[64];
+  for (size_t i = 0; i < lighting_.size(); ++i) {
+    std::snprintf(line, sizeof(line), ",%.6f,%.6f\n", saturated_fraction_[i], glint_fraction_[i]);
+    csv += lighting_[i].CsvRow() + line;
   }
   WriteText(dir_.Path("lighting.csv"), csv);
 }

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "sim/lighting/lighting_record.h"
 #include "sim/render/frame.h"
 #include "sim/scene/scene.h"
 #include "slam/core/camera.h"
@@ -19,15 +20,6 @@
 #include "slam/core/sequence.h"
 
 namespace ptisim::sim {
-
-// Per-frame lighting facts for lighting.csv.
-struct LightingRecord {
-  double sun_azimuth_deg = 0.0;    // clockwise from north
-  double sun_elevation_deg = 0.0;  // above the horizon
-  double sun_to_axis_deg = 0.0;    // angle between the sun and the optical axis
-  double irradiance = 0.0;         // sun irradiance (mean of RGB, relative units)
-  double cloud_coverage = 0.0;     // fraction of ground in cloud shadow
-};
 
 // Per-frame motion facts for the EuRoC ground truth (velocity) and
 // trajectory files.
@@ -52,7 +44,8 @@ class SequenceWriter {
                  const slam::Camera& camera);
 
   // Writes one frame: images, depth, masks, segmentation (empty Mat: none),
-  // and remembers its pose, motion and lighting for the index files.
+  // and remembers its pose, motion and lighting (lighting.csv also gets the
+  // frame's saturated and glint fractions) for the index files.
   void AddFrame(const RenderedFrame& frame, const cv::Mat& segmentation,
                 const FrameTruth& truth, const LightingRecord& lighting);
   // Writes the index files, objects.csv, survey.csv, lighting.csv and
@@ -75,7 +68,6 @@ class SequenceWriter {
   std::vector<slam::StampedPose> poses_;
   std::vector<FrameTruth> truths_;
   std::vector<LightingRecord> lighting_;
-  std::vector<double> exposure_gain_;
   std::vector<double> saturated_fraction_, glint_fraction_;
 };
 

@@ -22,6 +22,8 @@ struct RenderedFrame {
   cv::Mat saturated;     // CV_8UC1 255 where any channel clipped at the sensor
   cv::Mat glint;         // CV_8UC1 255 where a specular highlight dominates and is bright
   double exposure_gain = 1.0;  // radiance-to-sensor multiplier used for this frame
+  double metered_gain = 1.0;   // the gain this frame's own metering asks for (auto exposure
+                               // uses it for the next frame, as cameras do)
 };
 
 }  // namespace ptisim::sim

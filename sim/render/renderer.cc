@@ -616,8 +616,8 @@ void Renderer::Render(const RenderRequest& req, RenderedFrame* out_frame) const 
     }
   }
 
-  const double gain =
-      req.exposure_gain > 0.0 ? req.exposure_gain : sensor_.MeteredGain(out.radiance);
+  out.metered_gain = sensor_.MeteredGain(out.radiance);
+  const double gain = req.exposure_gain > 0.0 ? req.exposure_gain : out.metered_gain;
   sensor_.Apply(out.radiance, gain, options_.seed, req.frame_index, &out);
   // Glints: a specular highlight brighter than the threshold that dominates.
   const float threshold = options_.glint_threshold / static_cast<float>(gain);

@@ -96,6 +96,12 @@ void WriteWithOiio(const std::string& format_path, const std::string& file,
   const Container container = ContainerOf(format_path);
   if (container == Container::kExr || container == Container::kTiff) {
     spec.attribute("compression", "zip");  // lossless
+  } else if (container == Container::kPng) {
+    // Sequences write thousands of PNGs: zlib level 1 and a single row filter
+    // (Sub; libpng's adaptive choice tries all five per row) cost a fraction
+    // of the defaults for files about 10 % larger.
+    spec.attribute("png:compressionLevel", 1);
+    spec.attribute("png:filter", 16);  // PNG_FILTER_SUB
   }
   if (!out->open(file, spec)) {
     throw InputError(At(format_path),

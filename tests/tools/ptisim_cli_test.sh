@@ -27,7 +27,7 @@ contains() { grep -q -- "$1" "$tmp/out" || { echo "output lacks '$1':"; cat "$tm
 
 # Help for the tool and every subcommand.
 check "help" run 0 --help
-for cmd in snapshot views export-gltf objects; do
+for cmd in snapshot views export-gltf objects render; do
   check "help $cmd" run 0 "$cmd" --help
   check "help $cmd mentions --out" contains "--out"
 done
@@ -69,6 +69,25 @@ check "existing glb refused" run 2 export-gltf --out "$tmp/scene.glb"
 
 check "objects CSV" run 0 objects --out "$tmp/objects.csv"
 check "objects CSV has the insulators" bash -c "[ \$(grep -c ',insulator,' '$tmp/objects.csv') -eq 7 ]"
+
+# A short sequence in both layouts, twice with the same seed: identical bytes.
+check "render runs" run 0 render --frames 6 --size 160x120 --out "$tmp/seq_a"
+for f in rgb.txt depth.txt groundtruth.txt camera.yaml objects.csv survey.csv lighting.csv \
+    manifest.json mav0/cam0/data.csv mav0/cam0/sensor.yaml mav0/state_groundtruth_estimate0/data.csv; do
+  check "render wrote $f" test -s "$tmp/seq_a/$f"
+done
+check "render wrote 6 TUM frames" bash -c "[ \$(ls '$tmp/seq_a/rgb' | wc -l) -eq 6 ]"
+check "render wrote 6 segmentation masks" bash -c "[ \$(ls '$tmp/seq_a/segmentation' | wc -l) -eq 6 ]"
+check "render again" run 0 render --frames 6 --size 160x120 --out "$tmp/seq_b"
+check "same seed, same bytes" diff -r -x manifest.json "$tmp/seq_a" "$tmp/seq_b"
+check "other seed differs" run 0 render --frames 2 --size 160x120 --seed 2 --out "$tmp/seq_c"
+check "other seed, other image" bash -c "! cmp -s '$tmp/seq_a/rgb/0.050000.png' '$tmp/seq_c/rgb/0.050000.png'"
+printf 'type: circumvolant\nradius_m: -2\n' >"$tmp/plan.yaml"
+check "bad plan exits 2" run 2 render --plan "$tmp/plan.yaml" --frames 2 --out "$tmp/seq_d"
+check "bad plan named" contains "plan.yaml:2"
+check "bad plan wrote nothing" test ! -e "$tmp/seq_d"
+check "bad lighting exits 2" run 2 render --set lighting.profile=sunny --frames 2 --out "$tmp/seq_e"
+check "bad lighting named" contains "profile"
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -72,7 +72,8 @@ std::vector<slam::YamlOverride> ParseOverrides(const std::vector<std::string>& s
 void SceneOptions::AddTo(CLI::App* app) {
   scene = DefaultScenePath();
   app->add_option("--scene", scene, "scene YAML file (built-in: scenes/*.yaml)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->each([this](const std::string&) { scene_given = true; });
   app->add_option("--seed", seed, "the run's seed: textures, clutter, noise")
       ->capture_default_str();
   app->add_option(

@@ -34,6 +34,7 @@ std::vector<slam::YamlOverride> ParseOverrides(const std::vector<std::string>& s
 // Options shared by commands that load a scene.
 struct SceneOptions {
   std::string scene;              // scene YAML path
+  bool scene_given = false;       // --scene was on the command line
   uint64_t seed = 1;              // the run's one seed
   std::vector<std::string> sets;  // --set key=value
   void AddTo(CLI::App* app);
@@ -69,5 +70,6 @@ void AddSnapshotCommand(CLI::App* app);
 void AddViewsCommand(CLI::App* app);
 void AddExportGltfCommand(CLI::App* app);
 void AddObjectsCommand(CLI::App* app);
+void AddRenderCommand(CLI::App* app);
 
 }  // namespace ptisim::tools

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   ptisim::tools::AddViewsCommand(&app);
   ptisim::tools::AddExportGltfCommand(&app);
   ptisim::tools::AddObjectsCommand(&app);
+  ptisim::tools::AddRenderCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
