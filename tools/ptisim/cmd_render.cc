@@ -35,6 +35,7 @@ struct RenderOptions {
   double hfov_deg = 78.0;
   int samples_per_pixel = 1;
   int frames = 0;  // 0: the whole plan
+  int stride = 1;  // render every stride-th camera frame (previews)
   std::string format = "both";
   std::string segmenter = "segnet-paper";
   double survey_sigma_m = 0.02;
@@ -85,6 +86,7 @@ nlohmann::json Configuration(const RenderOptions& o, const sim::Scene& scene,
   c["hfov_deg"] = o.hfov_deg;
   c["samples_per_pixel"] = o.samples_per_pixel;
   c["frames"] = frames;
+  c["stride"] = o.stride;
   c["segmenter"] = o.segmenter;
   c["survey_sigma_m"] = o.survey_sigma_m;
   return c;
@@ -122,12 +124,12 @@ void Run(RenderOptions o) {
   const sim::Lighting lighting(lighting_options, scene.anchor);
   sim::ExposureController exposure(lighting_options.exposure);
 
-  const int frames = o.frames > 0 ? std::min(o.frames, trajectory.FrameCount())
-                                  : trajectory.FrameCount();
+  const int available = (trajectory.FrameCount() + o.stride - 1) / o.stride;
+  const int frames = o.frames > 0 ? std::min(o.frames, available) : available;
   sim::SequenceWriter::Options writer_options;
   writer_options.tum = o.format != "euroc";
   writer_options.euroc = o.format != "tum";
-  writer_options.fps = plan.camera.rate_hz;
+  writer_options.fps = plan.camera.rate_hz / o.stride;
   writer_options.survey_sigma_m = o.survey_sigma_m;
   writer_options.seed = o.scene.seed;
   sim::SequenceWriter writer(o.out, o.force, writer_options, camera);
@@ -139,7 +141,7 @@ void Run(RenderOptions o) {
   double metered = 0.0;
   std::vector<cv::Mat> thumbs;
   for (int k = 0; k < frames; ++k) {
-    const sim::FramePoses poses = trajectory.Frame(k);
+    const sim::FramePoses poses = trajectory.Frame(k * o.stride);
     const double t_s = slam::NsToSeconds(poses.t_ns);
     sim::RenderRequest request;
     request.camera = camera;
@@ -216,6 +218,9 @@ void AddRenderCommand(CLI::App* app) {
       ->capture_default_str();
   cmd->add_option("--frames", o->frames, "render only the first K frames (0: all)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--stride", o->stride, "keep every N-th camera frame (previews)")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
   cmd->add_option("--format", o->format, "tum, euroc or both")->capture_default_str();
   cmd->add_option("--segmenter", o->segmenter,
                   "simulated segmenter profile (perfect, segnet-paper, noisy, poor)")
