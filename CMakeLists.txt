@@ -15,7 +15,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-# Never -march=native: Debian's PCL is built for generic x86-64 and Eigen's
+# Never tune for the build machine's CPU: Debian's PCL is built for generic x86-64 and Eigen's
 # alignment must match it.
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
