@@ -2,7 +2,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 #include <nlohmann/json.hpp>
 
@@ -10,18 +9,12 @@
 #include "slam/core/error.h"
 #include "slam/core/image_io.h"
 #include "slam/core/random.h"
+#include "slam/core/text_file.h"
 
 namespace fs = std::filesystem;
 
 namespace ptisim::sim {
 namespace {
-
-void WriteText(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-  if (!out)
-    throw slam::InputError(slam::InputLocation{path, 0, 0, ""}, "cannot write file");
-}
 
 double Fraction(const cv::Mat& mask) {
   return mask.empty() ? 0.0 : cv::countNonZero(mask) / static_cast<double>(mask.total());
@@ -88,13 +81,12 @@ void SequenceWriter::WriteIndexFiles() const {
     std::string depth =
         "# depth maps (16-bit, 5000 per metre, 0 = none)\n# timestamp filename\n";
     for (const slam::StampedPose& p : poses_) {
-      const std::string t =
-          slam::FormatTumPose(p).substr(0, slam::FormatTumPose(p).find(' '));
+      const std::string t = slam::FormatTumTimestamp(p.t_ns);
       rgb += t + " rgb/" + FrameName(p.t_ns) + "\n";
       depth += t + " depth/" + FrameName(p.t_ns) + "\n";
     }
-    WriteText(dir_.Path("rgb.txt"), rgb);
-    WriteText(dir_.Path("depth.txt"), depth);
+    slam::WriteTextFile(dir_.Path("rgb.txt"), rgb);
+    slam::WriteTextFile(dir_.Path("depth.txt"), depth);
     slam::WriteTumTrajectory(
         dir_.Path("groundtruth.txt"), poses_,
         "ground truth: timestamp tx ty tz qx qy qz qw (world_from_cam, ENU m)");
@@ -124,24 +116,25 @@ void SequenceWriter::WriteIndexFiles() const {
           v.x(), v.y(), v.z());
       gt += line;
     }
-    WriteText(dir_.Path("mav0/cam0/data.csv"), cam);
+    slam::WriteTextFile(dir_.Path("mav0/cam0/data.csv"), cam);
     slam::WriteEurocSensorYaml(dir_.Path("mav0/cam0/sensor.yaml"), camera_, options_.fps);
-    WriteText(dir_.Path("mav0/state_groundtruth_estimate0/data.csv"), gt);
+    slam::WriteTextFile(dir_.Path("mav0/state_groundtruth_estimate0/data.csv"), gt);
   }
   std::string csv = LightingRecord::CsvHeader() + ",saturated_fraction,glint_fraction\n";
   char line[64];
   for (size_t i = 0; i < lighting_.size(); ++i) {
-    std::snprintf(line, sizeof(line), ",%.6f,%.6f\n", saturated_fraction_[i], glint_fraction_[i]);
+    std::snprintf(line, sizeof(line), ",%.6f,%.6f\n", saturated_fraction_[i],
+                  glint_fraction_[i]);
     csv += lighting_[i].CsvRow() + line;
   }
-  WriteText(dir_.Path("lighting.csv"), csv);
+  slam::WriteTextFile(dir_.Path("lighting.csv"), csv);
 }
 
 void SequenceWriter::Commit(const Scene& scene, const std::string& manifest_json) {
   WriteIndexFiles();
-  WriteText(dir_.Path("objects.csv"), ObjectsCsv(scene));
-  WriteText(dir_.Path("survey.csv"),
-            SurveyCsv(scene, options_.survey_sigma_m, options_.seed));
+  slam::WriteTextFile(dir_.Path("objects.csv"), ObjectsCsv(scene));
+  slam::WriteTextFile(dir_.Path("survey.csv"),
+                      SurveyCsv(scene, options_.survey_sigma_m, options_.seed));
   nlohmann::json manifest;
   manifest["generator"] = "ptisim 0.1.0";
   manifest["frames"] = poses_.size();
@@ -152,7 +145,7 @@ void SequenceWriter::Commit(const Scene& scene, const std::string& manifest_json
   manifest["scene"] = scene.name;
   manifest["configuration"] =
       nlohmann::json::parse(manifest_json.empty() ? "{}" : manifest_json);
-  WriteText(dir_.Path("manifest.json"), manifest.dump(2) + "\n");
+  slam::WriteTextFile(dir_.Path("manifest.json"), manifest.dump(2) + "\n");
   dir_.Commit();
 }
 

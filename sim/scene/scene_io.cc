@@ -1,10 +1,9 @@
 // YAML reading of SceneSpec; every field is documented in scenes/README.md.
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "sim/scene/scene_spec.h"
+#include "slam/core/text_file.h"
 
 namespace ptisim::sim {
 namespace {
@@ -140,12 +139,7 @@ SceneSpec ParseSceneSpec(const std::string& text, const std::string& name,
 
 SceneSpec LoadSceneSpec(const std::string& path,
                         const std::vector<slam::YamlOverride>& overrides) {
-  std::ifstream in(path);
-  if (!in)
-    throw slam::InputError(slam::InputLocation{path, 0, 0, ""}, "cannot open scene file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseSceneSpec(text.str(), path, overrides);
+  return ParseSceneSpec(slam::ReadTextFile(path), path, overrides);
 }
 
 }  // namespace ptisim::sim

@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "slam/core/error.h"
+#include "slam/core/text_file.h"
 
 namespace fs = std::filesystem;
 
@@ -19,27 +20,6 @@ namespace {
 [[noreturn]] void Fail(const std::string& file, int line, const std::string& field,
                        const std::string& what) {
   throw InputError(InputLocation{file, line, 0, field}, what);
-}
-
-// Writes text to path through a temporary file and a rename.
-void WriteAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) Fail(path, 0, "", "cannot write file");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) Fail(path, 0, "", "cannot write file: " + ec.message());
-}
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) Fail(path, 0, "", "cannot open file");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // Splits on commas and whitespace.
@@ -77,22 +57,22 @@ bool ParseSecondsToNs(const std::string& s, TimestampNs* t_ns) {
   return true;
 }
 
-std::string FormatSeconds(TimestampNs t_ns) {
+}  // namespace
+
+std::string FormatTumTimestamp(TimestampNs t_ns) {
   char buf[64];
   const long long whole = t_ns / kNsPerSecond, frac = t_ns % kNsPerSecond;
   std::snprintf(buf, sizeof(buf), "%lld.%09lld", whole, frac < 0 ? -frac : frac);
   return buf;
 }
 
-}  // namespace
-
 std::string FormatTumPose(const StampedPose& p) {
   const Eigen::Quaterniond& q = p.world_from_cam.rotation;
   const Eigen::Vector3d& t = p.world_from_cam.translation;
   char buf[256];
   std::snprintf(buf, sizeof(buf), "%s %.9f %.9f %.9f %.9f %.9f %.9f %.9f",
-                FormatSeconds(p.t_ns).c_str(), t.x(), t.y(), t.z(), q.x(), q.y(), q.z(),
-                q.w());
+                FormatTumTimestamp(p.t_ns).c_str(), t.x(), t.y(), t.z(), q.x(), q.y(),
+                q.z(), q.w());
   return buf;
 }
 
@@ -100,11 +80,11 @@ void WriteTumTrajectory(const std::string& path, const std::vector<StampedPose>&
                         const std::string& header) {
   std::string text = "# " + header + "\n";
   for (const StampedPose& p : poses) text += FormatTumPose(p) + "\n";
-  WriteAtomically(path, text);
+  WriteTextFile(path, text);
 }
 
 std::vector<StampedPose> ReadTumTrajectory(const std::string& path) {
-  std::istringstream in(ReadText(path));
+  std::istringstream in(ReadTextFile(path));
   std::vector<StampedPose> poses;
   int line_no = 0;
   for (std::string line; std::getline(in, line);) {
@@ -142,7 +122,7 @@ void WriteOrbSlamCameraYaml(const std::string& path, const Camera& c, double fps
       "%.9f\n"
       "Camera.width: %d\nCamera.height: %d\nCamera.fps: %.6f\nCamera.RGB: 1\n",
       c.fx, c.fy, c.cx, c.cy, c.k1, c.k2, c.p1, c.p2, c.k3, c.width, c.height, fps);
-  WriteAtomically(path, buf);
+  WriteTextFile(path, buf);
 }
 
 Camera ReadOrbSlamCameraYaml(const std::string& path, double* fps) {
@@ -195,11 +175,11 @@ void WriteEurocSensorYaml(const std::string& path, const Camera& c, double fps) 
       "intrinsics: [%.9f, %.9f, %.9f, %.9f]\ndistortion_model: radial-tangential\n"
       "distortion_coefficients: [%.9f, %.9f, %.9f, %.9f]\n",
       fps, c.width, c.height, c.fx, c.fy, c.cx, c.cy, c.k1, c.k2, c.p1, c.p2);
-  WriteAtomically(path, buf);
+  WriteTextFile(path, buf);
 }
 
 Camera ReadEurocSensorYaml(const std::string& path, double* fps) {
-  std::string text = ReadText(path);
+  std::string text = ReadTextFile(path);
   // yaml-cpp does not accept OpenCV's "%YAML:1.0" directive.
   if (text.rfind("%YAML", 0) == 0) text = text.substr(text.find('\n') + 1);
   YAML::Node root;
@@ -246,7 +226,7 @@ void AttachSegmentation(const fs::path& root, SequenceFrame* frame) {
 // Reads TUM's rgb.txt: "t rgb/t.png" lines.
 void ReadTumFrames(const fs::path& root, Sequence* seq) {
   const std::string index = (root / "rgb.txt").string();
-  std::istringstream in(ReadText(index));
+  std::istringstream in(ReadTextFile(index));
   int line_no = 0;
   for (std::string line; std::getline(in, line);) {
     ++line_no;
@@ -269,7 +249,7 @@ void ReadTumFrames(const fs::path& root, Sequence* seq) {
 void ReadEurocFrames(const fs::path& root, Sequence* seq) {
   const fs::path cam = root / "mav0" / "cam0";
   const std::string index = (cam / "data.csv").string();
-  std::istringstream in(ReadText(index));
+  std::istringstream in(ReadTextFile(index));
   int line_no = 0;
   for (std::string line; std::getline(in, line);) {
     ++line_no;

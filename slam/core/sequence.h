@@ -21,6 +21,10 @@ struct StampedPose {
   Rigid3d world_from_cam;
 };
 
+// A timestamp as TUM files write it: seconds with 9 decimals, exact to the ns.
+std::string FormatTumTimestamp(TimestampNs t_ns);
+// A timestamp as TUM files write it: seconds with 9 decimals, exact to the ns.
+std::string FormatTumTimestamp(TimestampNs t_ns);
 // One TUM trajectory line: "t tx ty tz qx qy qz qw", t in seconds (9 decimals).
 std::string FormatTumPose(const StampedPose& pose);
 // Writes a TUM trajectory file (a '#' header line, then one line per pose),

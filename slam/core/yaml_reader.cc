@@ -1,7 +1,8 @@
 #include "slam/core/yaml_reader.h"
 
+#include "slam/core/text_file.h"
+
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 namespace ptisim::slam {
@@ -64,11 +65,7 @@ YamlMap::YamlMap(YAML::Node node, std::shared_ptr<const std::string> file,
 
 YamlMap YamlMap::Load(const std::string& path, const std::vector<YamlOverride>& overrides,
                       const std::string& override_prefix) {
-  std::ifstream in(path);
-  if (!in) throw InputError(InputLocation{path, 0, 0, ""}, "cannot open file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return Parse(text.str(), path, overrides, override_prefix);
+  return Parse(ReadTextFile(path), path, overrides, override_prefix);
 }
 
 YamlMap YamlMap::Parse(const std::string& text, const std::string& name,

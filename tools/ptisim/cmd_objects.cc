@@ -2,13 +2,13 @@
 // length) in ENU and WGS84, as a table or a CSV file.
 
 #include <cstdio>
-#include <fstream>
 #include <memory>
 
 #include "sim/dataset/objects_csv.h"
 #include "sim/scene/scene.h"
 #include "slam/core/error.h"
 #include "slam/core/output_dir.h"
+#include "slam/core/text_file.h"
 #include "tools/ptisim/common.h"
 
 namespace ptisim::tools {
@@ -34,12 +34,7 @@ void AddObjectsCommand(CLI::App* app) {
       std::fputs(text.c_str(), stdout);
       return;
     }
-    const std::string tmp = options->out + ".tmp";
-    std::ofstream(tmp) << text;
-    if (std::rename(tmp.c_str(), options->out.c_str()) != 0) {
-      throw slam::InputError(slam::InputLocation{options->out, 0, 0, "--out"},
-                             "cannot write file");
-    }
+    slam::WriteTextFile(options->out, text);
     std::printf("wrote %s (%zu components)\n", options->out.c_str(),
                 scene.components.size());
   });
