@@ -9,6 +9,8 @@ find_package(TinyGLTF REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(Threads REQUIRED)
 
 # GeographicLib ships a Find module in a Debian-specific folder.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)

@@ -1,11 +1,21 @@
+# The pieces of the commands that tests reuse (simulated flight, SLAM results).
+ptisim_add_library(ptisim_tool_common
+  SRCS ptisim/common.cc ptisim/simulation.cc ptisim/slam_results.cc
+  PUBLIC_LINK sim_dataset sim_flight sim_lighting sim_segmenter sim_render sim_scene slam_eval
+              slam_pipeline slam_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(ptisim_tool_common PRIVATE PTISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 ptisim_add_executable(ptisim
-  SRCS ptisim/main.cc ptisim/common.cc ptisim/cmd_snapshot.cc ptisim/cmd_views.cc
+  SRCS ptisim/main.cc ptisim/cmd_snapshot.cc ptisim/cmd_views.cc
        ptisim/cmd_export_gltf.cc ptisim/cmd_objects.cc ptisim/cmd_render.cc
-  LINK sim_dataset sim_flight sim_lighting sim_segmenter sim_render sim_scene slam_core
-       CLI11::CLI11 TBB::tbb nlohmann_json::nlohmann_json)
+       ptisim/cmd_eval.cc ptisim/cmd_vocab.cc ptisim/cmd_slam.cc ptisim/cmd_run.cc
+  LINK ptisim_tool_common slam_frontend slam_bow TBB::tbb)
 target_compile_definitions(ptisim PRIVATE PTISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 ptisim_add_benchmark(render_bench SRCS bench/render_bench.cc LINK sim_render embree TBB::tbb)
 if(TARGET render_bench)
   target_compile_definitions(render_bench PRIVATE PTISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+ptisim_add_benchmark(slam_bench SRCS bench/slam_bench.cc LINK ptisim_tool_common slam_pipeline)
+ptisim_add_benchmark(optim_bench SRCS bench/optim_bench.cc LINK slam_optim)

@@ -115,11 +115,13 @@ void WriteOrbSlamCameraYaml(const std::string& path, const Camera& c, double fps
       buf, sizeof(buf),
       "%%YAML:1.0\n"
       "# Camera intrinsics written by PTI-Sim: pinhole with OpenCV radial-tangential\n"
-      "# distortion, pixel (0, 0) at the centre of the top-left pixel.\n"
+      "# distortion, pixel (0, 0) at the centre of the top-left pixel; numbers\n"
+      "# have 17 significant digits so that they read back bit for bit.\n"
       "Camera.type: \"PinHole\"\n"
-      "Camera.fx: %.9f\nCamera.fy: %.9f\nCamera.cx: %.9f\nCamera.cy: %.9f\n"
-      "Camera.k1: %.9f\nCamera.k2: %.9f\nCamera.p1: %.9f\nCamera.p2: %.9f\nCamera.k3: "
-      "%.9f\n"
+      "Camera.fx: %.17g\nCamera.fy: %.17g\nCamera.cx: %.17g\nCamera.cy: %.17g\n"
+      "Camera.k1: %.17g\nCamera.k2: %.17g\nCamera.p1: %.17g\nCamera.p2: "
+      "%.17g\nCamera.k3: "
+      "%.17g\n"
       "Camera.width: %d\nCamera.height: %d\nCamera.fps: %.6f\nCamera.RGB: 1\n",
       c.fx, c.fy, c.cx, c.cy, c.k1, c.k2, c.p1, c.p2, c.k3, c.width, c.height, fps);
   WriteTextFile(path, buf);
@@ -172,8 +174,8 @@ void WriteEurocSensorYaml(const std::string& path, const Camera& c, double fps) 
       "T_BS:\n  cols: 4\n  rows: 4\n  data: [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0,\n"
       "         0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]\n"
       "rate_hz: %.6f\nresolution: [%d, %d]\ncamera_model: pinhole\n"
-      "intrinsics: [%.9f, %.9f, %.9f, %.9f]\ndistortion_model: radial-tangential\n"
-      "distortion_coefficients: [%.9f, %.9f, %.9f, %.9f]\n",
+      "intrinsics: [%.17g, %.17g, %.17g, %.17g]\ndistortion_model: radial-tangential\n"
+      "distortion_coefficients: [%.17g, %.17g, %.17g, %.17g]\n",
       fps, c.width, c.height, c.fx, c.fy, c.cx, c.cy, c.k1, c.k2, c.p1, c.p2);
   WriteTextFile(path, buf);
 }

@@ -89,5 +89,49 @@ check "bad plan wrote nothing" test ! -e "$tmp/seq_d"
 check "bad lighting exits 2" run 2 render --set lighting.profile=sunny --frames 2 --out "$tmp/seq_e"
 check "bad lighting named" contains "profile"
 
+# Trajectory evaluation: a similar copy of a circle is exact after sim3.
+awk 'BEGIN { for (i = 0; i < 40; i++) { a = i / 40 * 6.2832;
+  printf "%.6f %.6f %.6f %.6f 0 0 0 1\n", i * 0.05, 2 * cos(a), 2 * sin(a), 1 + i / 80 } }' >"$tmp/truth.txt"
+awk '{ printf "%s %.6f %.6f %.6f 0 0 0 1\n", $1, 0.5 * $2 + 3, 0.5 * $3 - 1, 0.5 * $4 }' "$tmp/truth.txt" >"$tmp/est.txt"
+awk '{ printf "%.6f %s %s %s 0 0 0 1\n", $1 + 1000, $2, $3, $4 }' "$tmp/truth.txt" >"$tmp/late.txt"
+check "help eval" run 0 eval --help
+check "help eval mentions --estimate" contains "--estimate"
+check "eval runs" run 0 eval --estimate "$tmp/est.txt" --truth "$tmp/truth.txt"
+check "eval prints RMSE" contains "RMSE"
+check "eval prints the paper's rows" contains "paper PTI-SLAM resultant"
+check "eval sim3 is exact" contains "ours resultant *0.0000"
+check "eval writes JSON" run 0 eval --estimate "$tmp/est.txt" --truth "$tmp/truth.txt" --align se3 --json "$tmp/ate.json"
+check "eval JSON has ate.se3.rmse_m" bash -c "grep -q '\"se3\"' '$tmp/ate.json' && grep -q '\"rmse_m\"' '$tmp/ate.json'"
+check "eval refuses to overwrite JSON" run 2 eval --estimate "$tmp/est.txt" --truth "$tmp/truth.txt" --json "$tmp/ate.json"
+check "eval overwrite names --force" contains "--force"
+check "eval --force overwrites" run 0 eval --estimate "$tmp/est.txt" --truth "$tmp/truth.txt" --json "$tmp/ate.json" --force
+printf '0.0 1 2 3 0 0 0 1\n0.05 1 2 oops 0 0 0 1\n' >"$tmp/bad_traj.txt"
+check "eval bad file exits 2" run 2 eval --estimate "$tmp/bad_traj.txt" --truth "$tmp/truth.txt"
+check "eval bad file named with line" contains "bad_traj.txt:2"
+check "eval missing file exits 2" run 2 eval --estimate "$tmp/none.txt" --truth "$tmp/truth.txt"
+check "eval missing file named" contains "none.txt"
+check "eval bad --align exits 2" run 2 eval --estimate "$tmp/est.txt" --truth "$tmp/truth.txt" --align sim4
+check "eval bad --align named" contains "--align"
+check "eval no overlap exits 2" run 2 eval --estimate "$tmp/late.txt" --truth "$tmp/truth.txt"
+check "eval no overlap gives both ranges" contains "1000.000-1001.950 s"
+
+# Vocabulary: a tiny tree trained on the rendered frames, described, and refused inputs.
+check "help vocab train" run 0 vocab train --help
+check "help vocab train mentions --depth" contains "--depth"
+check "vocab train runs" run 0 vocab train "$tmp/seq_a/rgb" --branching 4 --depth 2 --out "$tmp/voc.bin"
+check "vocab train reports words" contains "words (branching 4, depth 2"
+check "vocab info runs" run 0 vocab info "$tmp/voc.bin"
+check "vocab info gives the depth" contains "depth  *2"
+check "vocab existing file refused" run 2 vocab train "$tmp/seq_a/rgb" --depth 2 --out "$tmp/voc.bin"
+check "vocab refusal names --force" contains "--force"
+check "vocab --force replaces" run 0 vocab train "$tmp/seq_a/rgb" --branching 3 --depth 2 --out "$tmp/voc.bin" --force
+check "vocab depth maps refused" run 2 vocab train "$tmp/seq_a/depth" --out "$tmp/voc_depth.bin"
+check "vocab depth maps named" contains "8-bit"
+check "vocab refusal wrote nothing" test ! -e "$tmp/voc_depth.bin"
+check "vocab missing folder exits 2" run 2 vocab train "$tmp/no_images" --out "$tmp/voc2.bin"
+check "vocab missing folder named" contains "no_images"
+check "vocab info of a non-vocabulary exits 2" run 2 vocab info "$tmp/seq_a/rgb.txt"
+check "vocab info names file and field" contains "rgb.txt: field 'magic'"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

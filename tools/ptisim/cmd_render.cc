@@ -23,21 +23,16 @@
 #include "slam/core/error.h"
 #include "slam/core/image_io.h"
 #include "tools/ptisim/common.h"
+#include "tools/ptisim/simulation.h"
 
 namespace ptisim::tools {
 namespace {
 
 struct RenderOptions {
-  SceneOptions scene;
-  std::string plan = "flightplans/circumvolant.yaml";
-  std::string lighting = "scenes/lighting/normal.yaml";
-  std::string size = "640x480";
-  double hfov_deg = 78.0;
-  int samples_per_pixel = 1;
+  SimulationOptions sim;
   int frames = 0;  // 0: the whole plan
   int stride = 1;  // render every stride-th camera frame (previews)
   std::string format = "both";
-  std::string segmenter = "segnet-paper";
   double survey_sigma_m = 0.02;
   std::string out;
   bool force = false;
@@ -76,102 +71,53 @@ class Progress {
 nlohmann::json Configuration(const RenderOptions& o, const sim::Scene& scene,
                              int frames) {
   nlohmann::json c;
-  c["seed"] = o.scene.seed;
-  c["scene"] = o.scene.scene;
+  c["seed"] = o.sim.scene.seed;
+  c["scene"] = o.sim.scene.scene;
   c["scene_name"] = scene.name;
-  c["plan"] = o.plan;
-  c["lighting"] = o.lighting;
-  c["set"] = o.scene.sets;
-  c["size"] = o.size;
-  c["hfov_deg"] = o.hfov_deg;
-  c["samples_per_pixel"] = o.samples_per_pixel;
+  c["plan"] = o.sim.plan;
+  c["lighting"] = o.sim.lighting;
+  c["set"] = o.sim.scene.sets;
+  c["size"] = o.sim.size;
+  c["hfov_deg"] = o.sim.hfov_deg;
+  c["samples_per_pixel"] = o.sim.samples_per_pixel;
   c["frames"] = frames;
   c["stride"] = o.stride;
-  c["segmenter"] = o.segmenter;
+  c["segmenter"] = o.sim.segmenter;
   c["survey_sigma_m"] = o.survey_sigma_m;
   return c;
 }
 
 void Run(RenderOptions o) {
-  const std::vector<slam::YamlOverride> overrides = ParseOverrides(o.scene.sets);
   if (o.format != "tum" && o.format != "euroc" && o.format != "both") {
     throw slam::InputError(slam::InputLocation{"--format", 0, 0, ""},
                            "expected tum, euroc or both");
   }
-  int width = 0, height = 0;
-  ParseSize(o.size, "--size", &width, &height);
-  const slam::Camera camera = slam::Camera::FromFov(width, height, o.hfov_deg);
+  Simulation simulation(o.sim);
+  o.sim = simulation.options();
+  const slam::Camera& camera = simulation.camera();
+  const int width = camera.width, height = camera.height;
 
-  // Inputs first, so bad files fail before anything is written.
-  const sim::FlightPlan plan = sim::LoadFlightPlan(ResolveDataPath(o.plan), overrides);
-  if (!o.scene.scene_given && !plan.scene.empty()) o.scene.scene = plan.scene;
-  sim::Lighting::Options lighting_options =
-      sim::LoadLightingOptions(ResolveDataPath(o.lighting), overrides);
-  lighting_options.seed = o.scene.seed;
-  const sim::SimulatedSegmenter segmenter(sim::SimulatedSegmenter::Profile(o.segmenter));
-
-  const sim::Scene scene = LoadScene(o.scene);
-  sim::Renderer::Options render_options;
-  render_options.samples_per_pixel = o.samples_per_pixel;
-  render_options.seed = o.scene.seed;
-  const sim::Renderer renderer(scene, render_options);
-  const sim::Trajectory trajectory =
-      sim::BuildTrajectory(plan, {&scene,
-                                  [&](const Eigen::Vector3d& p, double max_m) {
-                                    return renderer.DistanceToGeometry(p, max_m);
-                                  },
-                                  o.scene.seed});
-  const sim::Lighting lighting(lighting_options, scene.anchor);
-  sim::ExposureController exposure(lighting_options.exposure);
-
-  const int available = (trajectory.FrameCount() + o.stride - 1) / o.stride;
+  const int available = (simulation.FrameCount() + o.stride - 1) / o.stride;
   const int frames = o.frames > 0 ? std::min(o.frames, available) : available;
   sim::SequenceWriter::Options writer_options;
   writer_options.tum = o.format != "euroc";
   writer_options.euroc = o.format != "tum";
-  writer_options.fps = plan.camera.rate_hz / o.stride;
+  writer_options.fps = simulation.fps() / o.stride;
   writer_options.survey_sigma_m = o.survey_sigma_m;
-  writer_options.seed = o.scene.seed;
+  writer_options.seed = o.sim.scene.seed;
   sim::SequenceWriter writer(o.out, o.force, writer_options, camera);
 
   Progress progress(frames, o.quiet);
   tbb::task_group writing;  // frame k is written while frame k + 1 renders
   sim::RenderedFrame frame[2];
-  cv::Mat segmentation[2];
-  double metered = 0.0;
   std::vector<cv::Mat> thumbs;
   for (int k = 0; k < frames; ++k) {
-    const sim::FramePoses poses = trajectory.Frame(k * o.stride);
-    const double t_s = slam::NsToSeconds(poses.t_ns);
-    sim::RenderRequest request;
-    request.camera = camera;
-    request.world_from_cam = poses.world_from_cam;
-    if (plan.camera.exposure_s > 0.0 && o.samples_per_pixel > 1) {
-      request.world_from_cam_shutter_close = poses.world_from_cam_shutter_close;
-    }
-    request.sun_sky = lighting.At(t_s);
-    request.t_ns = poses.t_ns;
-    request.frame_index = static_cast<uint64_t>(k);
-    // Cameras meter on the previous frame; the first frame meters itself.
-    request.exposure_gain = k == 0 ? 0.0 : exposure.Update(t_s, metered);
+    // Frame k renders into one buffer while frame k - 1 is written from the other.
     sim::RenderedFrame& f = frame[k % 2];
-    renderer.Render(request, &f);
-    if (k == 0) exposure.Update(t_s, f.metered_gain);
-    metered = f.metered_gain;
-    segmentation[k % 2] = segmenter.Segment(f, o.scene.seed, static_cast<uint64_t>(k));
-
-    sim::LightingRecord record =
-        sim::MakeLightingRecord(t_s, request.sun_sky, f.exposure_gain);
-    record.sun_angle_deg =
-        sim::SunRelativeToLook(request.sun_sky,
-                               poses.world_from_cam.RotationMatrix().col(2))
-            .angle_deg;
-    const sim::MotionState motion = trajectory.EvaluateNs(poses.t_ns);
-    const sim::FrameTruth truth{motion.velocity_mps, motion.angular_velocity_radps};
+    SimulatedFrame s = simulation.Render(k * o.stride, k, &f);
     writing.wait();
-    writing.run([&writer, &f, &segmentation, k, truth, record] {
-      writer.AddFrame(f, segmentation[k % 2], truth, record);
-    });
+    writing.run(
+        [&writer, &f, s] { writer.AddFrame(f, s.segmentation, s.truth, s.lighting); });
     // Four evenly spaced frames make the contact sheet.
     if (k * 4 / frames != (k + 1) * 4 / frames || frames < 4) {
       cv::Mat thumb;
@@ -188,7 +134,7 @@ void Run(RenderOptions o) {
     cv::hconcat(thumbs, sheet);
     slam::WriteImage(writer.staging() + "/contact_sheet.png", sheet);
   }
-  writer.Commit(scene, Configuration(o, scene, frames).dump());
+  writer.Commit(simulation.scene(), Configuration(o, simulation.scene(), frames).dump());
   std::printf(
       "wrote %s: %d frames %dx%d (%s) in %.1f s, %.1f frames/s including writing\n",
       o.out.c_str(), frames, width, height, o.format.c_str(), render_s,
@@ -202,29 +148,13 @@ void AddRenderCommand(CLI::App* app) {
   CLI::App* cmd = app->add_subcommand(
       "render",
       "Fly a plan under a lighting scenario and write the sequence with ground truth");
-  o->scene.AddTo(cmd);
-  cmd->add_option("--plan", o->plan, "flight plan YAML (flightplans/*.yaml)")
-      ->capture_default_str();
-  cmd->add_option("--lighting", o->lighting,
-                  "lighting scenario YAML (scenes/lighting/*.yaml)")
-      ->capture_default_str();
-  cmd->add_option("--size", o->size, "image size WxH")->capture_default_str();
-  cmd->add_option("--hfov", o->hfov_deg, "horizontal field of view, degrees")
-      ->check(CLI::Range(5.0, 170.0))
-      ->capture_default_str();
-  cmd->add_option("--spp", o->samples_per_pixel,
-                  "samples per pixel (> 1 adds motion blur)")
-      ->check(CLI::Range(1, 64))
-      ->capture_default_str();
+  o->sim.AddTo(cmd);
   cmd->add_option("--frames", o->frames, "render only the first K frames (0: all)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--stride", o->stride, "keep every N-th camera frame (previews)")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
   cmd->add_option("--format", o->format, "tum, euroc or both")->capture_default_str();
-  cmd->add_option("--segmenter", o->segmenter,
-                  "simulated segmenter profile (perfect, segnet-paper, noisy, poor)")
-      ->capture_default_str();
   cmd->add_option("--survey-sigma", o->survey_sigma_m, "survey error per axis, metres")
       ->check(CLI::Range(0.0, 10.0))
       ->capture_default_str();

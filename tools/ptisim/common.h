@@ -71,5 +71,9 @@ void AddViewsCommand(CLI::App* app);
 void AddExportGltfCommand(CLI::App* app);
 void AddObjectsCommand(CLI::App* app);
 void AddRenderCommand(CLI::App* app);
+void AddEvalCommand(CLI::App* app);
+void AddVocabCommand(CLI::App* app);
+void AddSlamCommand(CLI::App* app);
+void AddRunCommand(CLI::App* app);
 
 }  // namespace ptisim::tools

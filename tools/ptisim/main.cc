@@ -18,6 +18,10 @@ int main(int argc, char** argv) {
   ptisim::tools::AddExportGltfCommand(&app);
   ptisim::tools::AddObjectsCommand(&app);
   ptisim::tools::AddRenderCommand(&app);
+  ptisim::tools::AddEvalCommand(&app);
+  ptisim::tools::AddVocabCommand(&app);
+  ptisim::tools::AddSlamCommand(&app);
+  ptisim::tools::AddRunCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,62 @@
+#pragma once
+// Published numbers of the PTI-SLAM paper (Sensors 2022, 22, 7360) that
+// PTI-Sim prints beside its own. Embedded here so nothing reads the paper at
+// build or run time. They come from a real flight about a miniature 'T'
+// tower (circumvolant path, 640x480, observation range 1-3.8 m).
+
+namespace ptisim::slam::paper {
+
+// One row of Table 2 ("The comparison of absolute trajectory error
+// (meters)"): RMSE, mean, median, max, min and S.D. in metres.
+struct AteRow {
+  const char* method;     // "PTI-SLAM", "GPS", "GPS-alignment"
+  const char* component;  // "x", "y", "z" (ENU axes) or "resultant"
+  double rmse_m, mean_m, median_m, max_m, min_m, sd_m;
+};
+
+// Table 2, all rows.
+inline constexpr AteRow kTable2[] = {
+    {"GPS", "resultant", 7.7874, 7.7847, 7.8375, 8.1800, 7.2905, 0.2065},
+    {"GPS", "x", 1.5370, 1.5254, 1.5160, 1.9826, 1.1034, 0.1885},
+    {"GPS", "y", 5.4175, 5.4095, 5.4410, 5.9644, 4.7497, 0.2936},
+    {"GPS", "z", 5.3788, 5.3784, 5.3839, 5.5642, 5.1226, 0.0696},
+    {"GPS-alignment", "resultant", 0.3790, 0.3523, 0.3790, 0.6457, 0.0003, 0.1399},
+    {"GPS-alignment", "x", 0.2010, 0.1629, 0.1594, 0.5271, 0.0001, 0.1177},
+    {"GPS-alignment", "y", 0.3053, 0.2602, 0.2711, 0.6383, 0.0001, 0.1597},
+    {"GPS-alignment", "z", 0.1004, 0.0855, 0.0820, 0.2581, 0.0003, 0.0526},
+    {"PTI-SLAM", "resultant", 0.1447, 0.1219, 0.1058, 0.2693, 0.0085, 0.0779},
+    {"PTI-SLAM", "x", 0.1192, 0.0921, 0.0798, 0.2119, 0.0009, 0.0757},
+    {"PTI-SLAM", "y", 0.0787, 0.0598, 0.0448, 0.1803, 0.0005, 0.0512},
+    {"PTI-SLAM", "z", 0.0230, 0.0176, 0.0129, 0.0515, 0.0003, 0.0148},
+};
+
+// One cell of Table 7 ("Comparison on robustness of algorithms"): success
+// ratio over 10 runs (two datasets x five runs) and mean ATE RMSE.
+struct RobustnessRow {
+  const char* method;  // "LSD-SLAM", "Direct ORB-SLAM2", "ORB-SLAM2", "PTI-SLAM"
+  const char* scene;   // "normal", "rapid rotation", "light change"
+  int successes;       // successful runs
+  int runs;            // runs attempted
+  double ate_rmse_m;   // average ATE RMSE, m
+};
+
+// Table 7, all rows.
+inline constexpr RobustnessRow kTable7[] = {
+    {"LSD-SLAM", "normal", 6, 10, 0.3731},
+    {"LSD-SLAM", "rapid rotation", 4, 10, 0.4126},
+    {"LSD-SLAM", "light change", 3, 10, 0.4335},
+    {"Direct ORB-SLAM2", "normal", 7, 10, 0.0911},
+    {"Direct ORB-SLAM2", "rapid rotation", 3, 10, 0.2232},
+    {"Direct ORB-SLAM2", "light change", 3, 10, 0.2159},
+    {"ORB-SLAM2", "normal", 10, 10, 0.1083},
+    {"ORB-SLAM2", "rapid rotation", 6, 10, 0.2332},
+    {"ORB-SLAM2", "light change", 10, 10, 0.197},
+    {"PTI-SLAM", "normal", 10, 10, 0.1279},
+    {"PTI-SLAM", "rapid rotation", 6, 10, 0.2802},
+    {"PTI-SLAM", "light change", 10, 10, 0.2150},
+};
+
+// Section 4.6.1: a run whose ATE RMSE exceeds this counts as failed, m.
+constexpr double kFailureAteRmseM = 0.8;
+
+}  // namespace ptisim::slam::paper

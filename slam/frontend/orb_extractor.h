@@ -1,0 +1,53 @@
+#pragma once
+// ORB features spread uniformly over the image (Section 4.1: 1500 features,
+// 8 pyramid levels, scale factor 1.2). FAST corners are detected per level in
+// a grid of cells, with a lower threshold where a cell has none, and the
+// strongest corners of each cell are kept so that texture-poor regions still
+// contribute. Orientation by intensity centroid; rBRIEF descriptors (OpenCV).
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace ptisim::slam {
+
+// Keypoints of one image. Coordinates are in level-0 pixels (distorted, as
+// detected); `octave` is the pyramid level, `size` the patch diameter at that
+// level scaled to level 0, `angle` in degrees.
+struct OrbFeatures {
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;  // CV_8U, one 32-byte row per keypoint
+};
+
+class OrbExtractor {
+ public:
+  struct Options {
+    int num_features = 1500;     // total over all levels (Section 4.1)
+    int num_levels = 8;          // pyramid levels (Section 4.1)
+    double scale_factor = 1.2;   // between levels (Section 4.1)
+    int fast_threshold = 20;     // initial FAST threshold
+    int min_fast_threshold = 7;  // retry threshold in cells with no corner
+    int cell_size_px = 30;       // grid cell edge for uniform distribution
+    bool Check() const;
+  };
+
+  explicit OrbExtractor(const Options& options);
+
+  // Extracts features from an 8-bit grey image.
+  OrbFeatures Extract(const cv::Mat& gray) const;
+
+  const Options& options() const { return options_; }
+  // Scale of `level` relative to level 0 (scale_factor^level).
+  double LevelScale(int level) const { return level_scale_[level]; }
+  // Measurement variance factor of `level` (LevelScale^2).
+  double LevelSigma2(int level) const {
+    return level_scale_[level] * level_scale_[level];
+  }
+
+ private:
+  Options options_;
+  std::vector<double> level_scale_;
+  std::vector<int> features_per_level_;
+};
+
+}  // namespace ptisim::slam

@@ -1,0 +1,129 @@
+#pragma once
+// Tracking (Section 3.1, Figure 3; ORB-SLAM's Tracking without its 1,600-line
+// body): per frame, ORB extraction, then monocular initialisation or pose
+// tracking (constant-velocity model, reference-keyframe fallback, local map),
+// relocalisation when lost, and the keyframe decision. Runs in the caller's
+// thread; new keyframes are inserted into the map and named in the result for
+// the local-mapping thread.
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "slam/bow/keyframe_database.h"
+#include "slam/bow/vocabulary.h"
+#include "slam/core/camera.h"
+#include "slam/core/time.h"
+#include "slam/frontend/frame.h"
+#include "slam/frontend/orb_extractor.h"
+#include "slam/frontend/orb_matcher.h"
+#include "slam/geometry/two_view_geometry.h"
+#include "slam/map/map.h"
+#include "slam/optim/pose_optimizer.h"
+
+namespace ptisim::slam {
+
+enum class TrackingState { kNotInitialized, kOk, kLost };
+const char* TrackingStateName(TrackingState state);
+
+// What tracking made of one frame.
+struct TrackResult {
+  uint64_t frame_index = 0;
+  TimestampNs t_ns = 0;
+  TrackingState state = TrackingState::kNotInitialized;
+  bool relocalised = false;               // recovered from kLost on this frame
+  bool initialised = false;               // the map was created on this frame
+  bool reset = false;                     // the map was discarded (lost too early)
+  std::vector<KeyframeId> new_keyframes;  // for local mapping, oldest first
+  Rigid3d cam_from_world;                 // valid when state == kOk
+  int inliers = 0;                        // matched map points after pose optimisation
+  double extract_ms = 0.0;                // ORB extraction
+  double track_ms = 0.0;                  // whole Track() call
+};
+
+class Tracker {
+ public:
+  struct Options {
+    OrbExtractor::Options orb;  // Section 4.1: 1500 features, 8 levels, 1.2
+    // Monocular initialisation. Its parallax bar is 2 degrees, not ORB-SLAM's
+    // 1: on the orbit's slow start, a map made at 1 degree had depths poor
+    // enough to shrink the estimated motion until triangulation stopped
+    // (measured: scale drift 3.4 -> 39 within 1.5 s; 2 degrees: none).
+    TwoViewOptions two_view = [] {
+      TwoViewOptions o;
+      o.min_parallax_deg = 2.0;
+      return o;
+    }();
+    PoseOptimizerOptions pose;           // motion-only BA
+    int min_init_matches = 100;          // matches to attempt initialisation
+    double init_window_px = 100.0;       // search window for initial matches
+    int min_init_points = 100;           // points the initial map must have
+    double projection_radius_px = 15.0;  // motion-model search radius at level 0
+    int min_inliers = 30;                // local-map inliers to stay tracking
+    int min_inliers_after_reloc = 50;    // the same just after relocalisation
+    int keyframe_max_frames = 20;        // a keyframe at least this often (camera fps)
+    int keyframe_min_frames = 0;         // and at most this often
+    double keyframe_ratio = 0.9;    // new keyframe when tracked < ratio * reference's
+    int reset_below_keyframes = 5;  // lost with a map this small: start over
+    bool Check() const;
+  };
+
+  // `vocabulary`, `database` and `map` outlive the tracker; the database is
+  // guarded by the map's mutex.
+  Tracker(const Camera& camera, const Options& options, const Vocabulary* vocabulary,
+          KeyframeDatabase* database, Map* map);
+
+  // Tracks one 8-bit grey image. `mapper_idle` tells whether local mapping
+  // would take a keyframe now (always true in lockstep mode).
+  TrackResult Track(const cv::Mat& gray, TimestampNs t_ns, uint64_t frame_index,
+                    bool mapper_idle);
+
+  // Forgets the map state (after a reset of the map by the owner).
+  void Reset();
+  TrackingState state() const { return state_; }
+  // Keyframe the last tracked frame is anchored to.
+  KeyframeId reference_keyframe() const { return reference_keyframe_; }
+
+ private:
+  void Initialize(TrackResult* result);
+  bool CreateInitialMap(const TwoViewResult& two_view, const std::vector<int>& matches,
+                        TrackResult* result);
+  bool TrackWithMotionModel();
+  bool TrackReferenceKeyframe();
+  bool TrackLocalMap();
+  bool Relocalize();
+  void UpdateLocalMap();
+  int OptimizeCurrentPose();  // returns inliers; drops outlier matches
+  bool NeedNewKeyframe(bool mapper_idle) const;
+  KeyframeId CreateKeyframe();
+  void ComputeBow(Features* features) const;
+
+  Camera camera_;
+  Options options_;
+  OrbExtractor extractor_;
+  OrbMatcher matcher_;
+  const Vocabulary* vocabulary_;
+  KeyframeDatabase* database_;
+  Map* map_;
+
+  TrackingState state_ = TrackingState::kNotInitialized;
+  Frame current_;
+  Frame last_;
+  std::optional<Frame> init_frame_;
+  std::vector<Eigen::Vector2d> init_predicted_;
+  std::optional<Rigid3d> velocity_;
+  KeyframeId last_reference_ = kNoId;  // last frame's pose is kept relative to it,
+  Rigid3d last_from_reference_;        // so BA and loop corrections carry over  //
+                                       // cur_from_last of the last two tracked frames
+  KeyframeId reference_keyframe_ = kNoId;
+  KeyframeId last_keyframe_ = kNoId;
+  uint64_t last_keyframe_frame_ = 0;
+  uint64_t last_relocalisation_frame_ = 0;
+  bool relocalised_recently_ = false;
+  std::vector<KeyframeId> local_keyframes_;
+  std::vector<PointId> local_points_;
+};
+
+}  // namespace ptisim::slam

@@ -1,0 +1,74 @@
+#pragma once
+// Local mapping (Section 3.1, Figure 3; ORB-SLAM's LocalMapping): for each new
+// keyframe, bind its matched points, cull weak recent points, triangulate new
+// points with covisible neighbours, fuse duplicates, run local bundle
+// adjustment (Ceres) and cull redundant keyframes (the 90 % rule).
+
+#include <list>
+#include <vector>
+
+#include "slam/bow/keyframe_database.h"
+#include "slam/core/camera.h"
+#include "slam/frontend/orb_matcher.h"
+#include "slam/map/map.h"
+#include "slam/optim/bundle_adjustment.h"
+
+namespace ptisim::slam {
+
+class LocalMapper {
+ public:
+  struct Options {
+    int triangulation_neighbours = 20;  // covisible keyframes to triangulate with (mono)
+    int fusion_neighbours = 20;         // first-ring neighbours to fuse with
+    double min_baseline_ratio = 0.01;   // baseline / median depth to triangulate
+    double redundancy_ratio = 0.9;  // keyframe culled when this share of its points...
+    int redundancy_observers = 3;   // ...is seen by this many other keyframes
+    // Keyframes younger than this many keyframes are never culled. ORB-SLAM
+    // has no such rule, but it rarely inserts a keyframe per few frames as
+    // lockstep mode does; culling each one at once starved the map (measured
+    // on the default orbit: inliers fell from ~250 to ~50 in 25 s).
+    int cull_min_age = 8;
+    BundleAdjustmentOptions ba;  // local BA (single-threaded Ceres)
+    bool Check() const;
+  };
+
+  // Per-keyframe statistics.
+  struct Result {
+    KeyframeId keyframe = kNoId;
+    int new_points = 0;        // triangulated
+    int culled_points = 0;     // recent points removed
+    int fused_points = 0;      // duplicates merged
+    int culled_keyframes = 0;  // redundant keyframes removed
+    bool ran_ba = false;
+    double ba_ms = 0.0;
+    double total_ms = 0.0;
+  };
+
+  // `database` may be null; when given, culled keyframes are removed from it.
+  LocalMapper(const Camera& camera, const Options& options, Map* map,
+              KeyframeDatabase* database);
+
+  // Does all the work for one keyframe. `more_queued` skips fusion and BA,
+  // as ORB-SLAM does when keyframes pile up.
+  Result Process(KeyframeId keyframe, bool more_queued);
+
+  // Forgets recent points (after a map reset).
+  void Reset() { recent_points_.clear(); }
+
+ private:
+  void BindKeyframe(KeyframeId id);
+  int CullRecentPoints(KeyframeId current);
+  int TriangulateNewPoints(KeyframeId current);
+  int FuseWithNeighbours(KeyframeId current);
+  bool LocalBundleAdjustment(KeyframeId current);
+  int CullRedundantKeyframes(KeyframeId current);
+
+  Camera camera_;
+  Options options_;
+  OrbMatcher matcher_;
+  Map* map_;
+  KeyframeDatabase* database_;
+  std::list<PointId> recent_points_;
+};
+
+}  // namespace ptisim::slam

@@ -1,0 +1,222 @@
+#include "slam/pipeline/system.h"
+
+#include <cstdio>
+
+#include "slam/core/check.h"
+#include "slam/core/error.h"
+#include "slam/core/text_file.h"
+
+namespace ptisim::slam {
+
+PipelineMode ParsePipelineMode(const std::string& name) {
+  if (name == "lockstep") return PipelineMode::kLockstep;
+  if (name == "realtime") return PipelineMode::kRealtime;
+  throw InputError(InputLocation{"", 0, 0, "mode"},
+                   "unknown mode '" + name + "' (expected lockstep or realtime)");
+}
+
+const char* PipelineModeName(PipelineMode mode) {
+  return mode == PipelineMode::kLockstep ? "lockstep" : "realtime";
+}
+
+bool SystemOptions::Check() const {
+  return tracker.Check() && mapper.Check() && loop.Check() && queue_capacity > 0;
+}
+
+System::System(const Camera& camera, const SystemOptions& options,
+               std::shared_ptr<const Vocabulary> vocabulary)
+    : camera_(camera),
+      options_(options),
+      vocabulary_(std::move(vocabulary)),
+      map_(ScalePyramid::Make(options.tracker.orb.num_levels,
+                              options.tracker.orb.scale_factor)),
+      tracker_(camera, options.tracker, vocabulary_.get(), &database_, &map_),
+      mapper_(camera, options.mapper, &map_, &database_),
+      loop_closer_(camera, options.loop, &database_, &map_),
+      mapping_queue_(static_cast<size_t>(options.queue_capacity)),
+      loop_queue_(static_cast<size_t>(options.queue_capacity)) {
+  PTISIM_CHECK(options_.Check());
+  PTISIM_CHECK(vocabulary_ != nullptr && !vocabulary_->empty());
+  mapping_thread_ = std::thread([this] { MappingLoop(); });
+  loop_thread_ = std::thread([this] { LoopClosingLoop(); });
+}
+
+System::~System() { Finish(); }
+
+void System::MappingLoop() {
+  while (std::optional<KeyframeId> id = mapping_queue_.Pop()) {
+    mapper_busy_ = true;
+    const LocalMapper::Result r = mapper_.Process(*id, mapping_queue_.Size() > 0);
+    {
+      std::lock_guard<std::mutex> lock(stats_mutex_);
+      stats_.mapping_ms.push_back(r.total_ms);
+      if (r.ran_ba) stats_.local_ba_ms.push_back(r.ba_ms);
+    }
+    mapper_busy_ = false;
+    if (options_.loop_closing) {
+      loop_queue_.Push(*id);
+    } else {
+      std::lock_guard<std::mutex> lock(idle_mutex_);
+      --in_flight_;
+      idle_cv_.notify_all();
+    }
+  }
+}
+
+void System::LoopClosingLoop() {
+  while (std::optional<KeyframeId> id = loop_queue_.Pop()) {
+    const LoopCloser::Result r = loop_closer_.Process(*id);
+    {
+      std::lock_guard<std::mutex> lock(stats_mutex_);
+      stats_.loop_ms.push_back(r.ms);
+      if (r.closed) ++stats_.loops_closed;
+    }
+    std::lock_guard<std::mutex> lock(idle_mutex_);
+    --in_flight_;
+    idle_cv_.notify_all();
+  }
+}
+
+void System::WaitIdle() {
+  std::unique_lock<std::mutex> lock(idle_mutex_);
+  idle_cv_.wait(lock, [&] { return in_flight_ == 0; });
+}
+
+void System::ResetMap() {
+  WaitIdle();
+  auto lock = map_.Lock();
+  map_.Clear();
+  database_.Clear();
+  mapper_.Reset();
+  loop_closer_.Reset();
+  tracker_.Reset();
+}
+
+TrackResult System::Track(const cv::Mat& gray, TimestampNs t_ns) {
+  PTISIM_CHECK(!finished_);
+  const bool mapper_idle = options_.mode == PipelineMode::kLockstep ||
+                           (!mapper_busy_ && mapping_queue_.Size() == 0);
+  TrackResult result = tracker_.Track(gray, t_ns, next_frame_index_++, mapper_idle);
+  if (result.reset) {
+    ResetMap();
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    ++stats_.resets;
+  }
+  // The pose is kept relative to its reference keyframe, taken before
+  // mapping can move or cull that keyframe.
+  FrameRecord record;
+  record.frame_index = result.frame_index;
+  record.t_ns = t_ns;
+  record.state = result.state;
+  record.relocalised = result.relocalised;
+  record.inliers = result.inliers;
+  record.cam_from_world_online = result.cam_from_world;
+  {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    record.loops_closed_before = stats_.loops_closed;
+  }
+  record.track_ms = result.track_ms;
+  record.extract_ms = result.extract_ms;
+  if (result.state == TrackingState::kOk) {
+    auto lock = map_.Lock();
+    record.reference_keyframe = tracker_.reference_keyframe();
+    if (const std::optional<Rigid3d> ref = map_.KeyframePose(record.reference_keyframe)) {
+      record.cam_from_reference = result.cam_from_world * ref->Inverse();
+    } else {
+      record.reference_keyframe = kNoId;
+    }
+  }
+  for (KeyframeId id : result.new_keyframes) {
+    {
+      std::lock_guard<std::mutex> lock(idle_mutex_);
+      ++in_flight_;
+    }
+    mapping_queue_.Push(id);
+  }
+  if (options_.mode == PipelineMode::kLockstep) WaitIdle();
+
+  frames_.push_back(record);
+  std::lock_guard<std::mutex> lock(stats_mutex_);
+  ++stats_.frames;
+  stats_.track_ms.push_back(result.track_ms);
+  stats_.extract_ms.push_back(result.extract_ms);
+  if (result.relocalised) ++stats_.relocalisations;
+  return result;
+}
+
+void System::Finish() {
+  if (finished_) return;
+  finished_ = true;
+  WaitIdle();
+  mapping_queue_.Close();
+  loop_queue_.Close();
+  if (mapping_thread_.joinable()) mapping_thread_.join();
+  if (loop_thread_.joinable()) loop_thread_.join();
+}
+
+std::vector<StampedPose> System::FrameTrajectory() const {
+  auto lock = map_.Lock();
+  std::vector<StampedPose> poses;
+  for (const FrameRecord& f : frames_) {
+    if (f.state != TrackingState::kOk || f.reference_keyframe == kNoId) continue;
+    const std::optional<Rigid3d> ref = map_.KeyframePose(f.reference_keyframe);
+    if (!ref) continue;
+    poses.push_back({f.t_ns, (f.cam_from_reference * *ref).Inverse()});
+  }
+  return poses;
+}
+
+std::vector<StampedPose> System::OnlineTrajectory() const {
+  std::vector<StampedPose> poses;
+  for (const FrameRecord& f : frames_) {
+    if (f.state == TrackingState::kOk)
+      poses.push_back({f.t_ns, f.cam_from_world_online.Inverse()});
+  }
+  return poses;
+}
+
+std::vector<StampedPose> System::KeyframeTrajectory() const {
+  auto lock = map_.Lock();
+  std::vector<StampedPose> poses;
+  for (const auto& [id, kf] : map_.keyframes()) {
+    poses.push_back({kf.t_ns, kf.cam_from_world.Inverse()});
+  }
+  std::sort(poses.begin(), poses.end(),
+            [](const StampedPose& a, const StampedPose& b) { return a.t_ns < b.t_ns; });
+  return poses;
+}
+
+SystemStats System::Stats() const {
+  SystemStats s;
+  {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    s = stats_;
+  }
+  bool initialised = false;
+  for (const FrameRecord& f : frames_) {
+    if (f.state == TrackingState::kOk) initialised = true;
+    if (initialised && f.state != TrackingState::kOk) ++s.lost_frames;
+  }
+  auto lock = map_.Lock();
+  s.keyframes = static_cast<int>(map_.KeyframeCount());
+  s.points = static_cast<int>(map_.PointCount());
+  return s;
+}
+
+void System::WriteMapPly(const std::string& path) const {
+  auto lock = map_.Lock();
+  std::string text = "ply\nformat ascii 1.0\nelement vertex " +
+                     std::to_string(map_.PointCount()) +
+                     "\nproperty float x\nproperty float y\nproperty float z\n"
+                     "property uchar observations\nend_header\n";
+  char line[128];
+  for (const auto& [id, p] : map_.points()) {
+    std::snprintf(line, sizeof(line), "%.6f %.6f %.6f %d\n", p.position.x(),
+                  p.position.y(), p.position.z(),
+                  static_cast<int>(std::min<size_t>(255, p.observations.size())));
+    text += line;
+  }
+  WriteTextFile(path, text);
+}
+
+}  // namespace ptisim::slam

@@ -1,0 +1,73 @@
+#include "slam/pipeline/system_options_io.h"
+
+namespace ptisim::slam {
+namespace {
+
+void ReadOrb(const YamlMap& m, OrbExtractor::Options* o) {
+  o->num_features = m.Int("features", o->num_features, 100, 20000);
+  o->num_levels = m.Int("levels", o->num_levels, 1, 12);
+  o->scale_factor = m.Number("scale_factor", o->scale_factor, 1.05, 2.0);
+  o->fast_threshold = m.Int("fast_threshold", o->fast_threshold, 1, 100);
+  o->min_fast_threshold =
+      m.Int("min_fast_threshold", o->min_fast_threshold, 1, o->fast_threshold);
+  o->cell_size_px = m.Int("cell_size_px", o->cell_size_px, 8, 200);
+  m.Finish();
+}
+
+void ReadTracking(const YamlMap& m, Tracker::Options* o) {
+  o->min_init_matches = m.Int("min_init_matches", o->min_init_matches, 8, 5000);
+  o->min_init_points = m.Int("min_init_points", o->min_init_points, 8, 5000);
+  o->two_view.min_parallax_deg =
+      m.Number("init_min_parallax_deg", o->two_view.min_parallax_deg, 0.1, 30);
+  o->projection_radius_px =
+      m.Number("projection_radius_px", o->projection_radius_px, 1, 200);
+  o->min_inliers = m.Int("min_inliers", o->min_inliers, 5, 1000);
+  o->min_inliers_after_reloc =
+      m.Int("min_inliers_after_reloc", o->min_inliers_after_reloc, o->min_inliers, 1000);
+  o->keyframe_max_frames = m.Int("keyframe_max_frames", o->keyframe_max_frames, 1, 1000);
+  o->keyframe_min_frames = m.Int("keyframe_min_frames", o->keyframe_min_frames, 0, 1000);
+  o->keyframe_ratio = m.Number("keyframe_ratio", o->keyframe_ratio, 0.1, 1.0);
+  m.Finish();
+}
+
+void ReadMapping(const YamlMap& m, LocalMapper::Options* o) {
+  o->triangulation_neighbours =
+      m.Int("triangulation_neighbours", o->triangulation_neighbours, 1, 100);
+  o->fusion_neighbours = m.Int("fusion_neighbours", o->fusion_neighbours, 1, 100);
+  o->redundancy_ratio = m.Number("redundancy_ratio", o->redundancy_ratio, 0.5, 1.0);
+  o->cull_min_age = m.Int("cull_min_age", o->cull_min_age, 0, 1000);
+  o->ba.max_iterations = m.Int("ba_iterations", o->ba.max_iterations, 1, 100);
+  m.Finish();
+}
+
+void ReadLoop(const YamlMap& m, SystemOptions* o) {
+  o->loop_closing = m.Bool("enabled", o->loop_closing);
+  o->loop.consistency = m.Int("consistency", o->loop.consistency, 1, 10);
+  o->loop.min_loop_matches =
+      m.Int("min_matches", o->loop.min_loop_matches, o->loop.min_sim3_inliers, 1000);
+  o->loop.global_ba = m.Bool("global_ba", o->loop.global_ba);
+  m.Finish();
+}
+
+}  // namespace
+
+SystemOptions LoadSystemOptions(const std::string& path,
+                                const std::vector<YamlOverride>& overrides) {
+  const YamlMap root =
+      path.empty() ? YamlMap::Parse("{}", "<built-in SLAM defaults>", overrides, "slam.")
+                   : YamlMap::Load(path, overrides, "slam.");
+  SystemOptions o;
+  o.mode = ParsePipelineMode(root.Choice("mode", "lockstep", {"lockstep", "realtime"}));
+  const uint64_t seed = static_cast<uint64_t>(root.Int("seed", 1, 0, 1 << 30));
+  o.tracker.two_view.seed = seed;
+  o.loop.seed = seed;
+  ReadOrb(root.MapOrEmpty("orb"), &o.tracker.orb);
+  ReadTracking(root.MapOrEmpty("tracking"), &o.tracker);
+  ReadMapping(root.MapOrEmpty("mapping"), &o.mapper);
+  ReadLoop(root.MapOrEmpty("loop"), &o);
+  o.queue_capacity = root.Int("queue_capacity", o.queue_capacity, 1, 1000);
+  root.Finish();
+  return o;
+}
+
+}  // namespace ptisim::slam

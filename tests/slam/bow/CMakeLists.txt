@@ -1,0 +1,2 @@
+ptisim_add_test(slam_bow_vocabulary_test SRCS vocabulary_test.cc LINK slam_bow)
+ptisim_add_test(slam_bow_keyframe_database_test SRCS keyframe_database_test.cc LINK slam_bow)

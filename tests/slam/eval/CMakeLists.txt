@@ -1,0 +1,5 @@
+ptisim_add_test(slam_eval_trajectory_alignment_test SRCS trajectory_alignment_test.cc LINK slam_eval)
+ptisim_add_test(slam_eval_association_test SRCS association_test.cc LINK slam_eval)
+ptisim_add_test(slam_eval_trajectory_error_test SRCS trajectory_error_test.cc LINK slam_eval)
+ptisim_add_test(slam_eval_success_rule_test SRCS success_rule_test.cc LINK slam_eval)
+ptisim_add_test(slam_eval_report_test SRCS report_test.cc LINK slam_eval)

@@ -1,0 +1,1 @@
+ptisim_add_test(slam_frontend_orb_extractor_test SRCS orb_extractor_test.cc LINK slam_frontend)

@@ -1,0 +1,4 @@
+ptisim_add_test(slam_geometry_triangulation_test SRCS triangulation_test.cc LINK slam_geometry)
+ptisim_add_test(slam_geometry_two_view_models_test SRCS two_view_models_test.cc LINK slam_geometry)
+ptisim_add_test(slam_geometry_two_view_geometry_test SRCS two_view_geometry_test.cc LINK slam_geometry)
+ptisim_add_test(slam_geometry_sim3_ransac_test SRCS sim3_ransac_test.cc LINK slam_geometry)

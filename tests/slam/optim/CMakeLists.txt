@@ -1,0 +1,7 @@
+ptisim_add_test(slam_optim_pose_optimizer_test SRCS pose_optimizer_test.cc LINK slam_optim)
+ptisim_add_test(slam_optim_bundle_adjustment_test SRCS bundle_adjustment_test.cc LINK slam_optim)
+ptisim_add_test(slam_optim_pose_graph_test SRCS pose_graph_test.cc LINK slam_optim)
+ptisim_add_test(slam_optim_sim3_optimizer_test SRCS sim3_optimizer_test.cc LINK slam_optim)
+ptisim_add_test(slam_optim_sim3_lie_test SRCS sim3_lie_test.cc LINK slam_optim Ceres::ceres)
+ptisim_add_test(slam_optim_reprojection_cost_test SRCS reprojection_cost_test.cc
+  LINK slam_optim Ceres::ceres)

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# End-to-end checks of `ptisim slam`, `ptisim run` and their agreement: the
+# same frames through render + slam give the trajectory of run, lockstep runs
+# repeat bit for bit, and bad sequences fail with exit code 2 naming the file.
+# Usage: ptisim_slam_cli_test.sh PATH_TO_PTISIM
+set -u
+ptisim="$1"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+passed=0
+failed=0
+
+check() {  # check NAME CONDITION...
+  local name="$1"; shift
+  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $name"; fi
+}
+run() {  # run EXPECTED_CODE ARGS... ; output in $tmp/out
+  local expected="$1"; shift
+  "$ptisim" "$@" >"$tmp/out" 2>&1
+  local code=$?
+  if [ "$code" -ne "$expected" ]; then
+    echo "exit code $code, expected $expected, for: ptisim $*"; cat "$tmp/out"; return 1
+  fi
+}
+contains() { grep -q -- "$1" "$tmp/out" || { echo "output lacks '$1':"; cat "$tmp/out"; return 1; }; }
+same() { cmp -s "$1" "$2" || { echo "$1 and $2 differ"; return 1; }; }
+
+for cmd in slam run; do
+  check "help $cmd" run 0 "$cmd" --help
+  check "help $cmd mentions --out" contains "--out"
+done
+
+flight=(--size 320x240 --set plan.duration_s=20 --frames 120)
+check "render a short sequence" run 0 render "${flight[@]}" --format tum --quiet --out "$tmp/seq"
+check "slam on it" run 0 slam --sequence "$tmp/seq" --out "$tmp/slam"
+check "slam reports ATE" contains "resultant"
+check "run the same flight" run 0 run "${flight[@]}" --out "$tmp/run1"
+check "run prints the paper's row" contains "PTI-SLAM"
+check "run writes report.json" test -s "$tmp/run1/report.json"
+check "report has ate.sim3.rmse_m" grep -q '"rmse_m"' "$tmp/run1/report.json"
+check "render+slam == run" same "$tmp/slam/trajectory.txt" "$tmp/run1/trajectory.txt"
+check "run again" run 0 run "${flight[@]}" --out "$tmp/run2"
+check "lockstep runs identical" same "$tmp/run1/trajectory.txt" "$tmp/run2/trajectory.txt"
+check "existing output refused" run 2 run "${flight[@]}" --out "$tmp/run2"
+
+# Bad sequences: exit 2, the file named, nothing written.
+check "missing sequence exits 2" run 2 slam --sequence "$tmp/none" --out "$tmp/o1"
+check "missing sequence named" contains "$tmp/none"
+cp -r "$tmp/seq" "$tmp/corrupt"
+printf '# rgb\n0.000 rgb/missing.png\nnot a line\n' >"$tmp/corrupt/rgb.txt"
+check "corrupt rgb.txt exits 2" run 2 slam --sequence "$tmp/corrupt" --out "$tmp/o2"
+check "corrupt rgb.txt named" contains "rgb.txt"
+check "no partial output" test ! -e "$tmp/o2"
+cp -r "$tmp/seq" "$tmp/noimage"
+rm "$tmp/noimage/rgb/"$(ls "$tmp/noimage/rgb" | sed -n 5p)
+check "missing image exits 2" run 2 slam --sequence "$tmp/noimage" --out "$tmp/o3"
+check "missing image named" contains ".png"
+check "no partial output after a missing image" test ! -e "$tmp/o3"
+check "bad --mode exits 2" run 2 slam --sequence "$tmp/seq" --mode fast --out "$tmp/o4"
+check "bad slam setting exits 2" run 2 slam --sequence "$tmp/seq" --set slam.orb.levels=0 --out "$tmp/o5"
+check "bad slam setting named" contains "orb.levels"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,83 @@
+#include "tools/ptisim/simulation.h"
+
+namespace ptisim::tools {
+
+void SimulationOptions::AddTo(CLI::App* app) {
+  scene.AddTo(app);
+  app->add_option("--plan", plan, "flight plan YAML (flightplans/*.yaml)")
+      ->capture_default_str();
+  app->add_option("--lighting", lighting,
+                  "lighting scenario YAML (scenes/lighting/*.yaml)")
+      ->capture_default_str();
+  app->add_option("--size", size, "image size WxH")->capture_default_str();
+  app->add_option("--hfov", hfov_deg, "horizontal field of view, degrees")
+      ->check(CLI::Range(5.0, 170.0))
+      ->capture_default_str();
+  app->add_option("--spp", samples_per_pixel, "samples per pixel (> 1 adds motion blur)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  app->add_option("--segmenter", segmenter,
+                  "simulated segmenter profile (perfect, segnet-paper, noisy, poor)")
+      ->capture_default_str();
+}
+
+Simulation::Simulation(SimulationOptions o) : options_(std::move(o)) {
+  const std::vector<slam::YamlOverride> overrides = ParseOverrides(options_.scene.sets);
+  int width = 0, height = 0;
+  ParseSize(options_.size, "--size", &width, &height);
+  camera_ = slam::Camera::FromFov(width, height, options_.hfov_deg);
+  // Inputs first, so bad files fail before anything is built or written.
+  plan_ = sim::LoadFlightPlan(ResolveDataPath(options_.plan), overrides);
+  if (!options_.scene.scene_given && !plan_.scene.empty())
+    options_.scene.scene = plan_.scene;
+  lighting_options_ =
+      sim::LoadLightingOptions(ResolveDataPath(options_.lighting), overrides);
+  lighting_options_.seed = options_.scene.seed;
+  segmenter_ = std::make_unique<sim::SimulatedSegmenter>(
+      sim::SimulatedSegmenter::Profile(options_.segmenter));
+  scene_ = std::make_unique<sim::Scene>(LoadScene(options_.scene));
+  sim::Renderer::Options render_options;
+  render_options.samples_per_pixel = options_.samples_per_pixel;
+  render_options.seed = options_.scene.seed;
+  renderer_ = std::make_unique<sim::Renderer>(*scene_, render_options);
+  trajectory_ = std::make_unique<sim::Trajectory>(
+      sim::BuildTrajectory(plan_, {scene_.get(),
+                                   [this](const Eigen::Vector3d& p, double max_m) {
+                                     return renderer_->DistanceToGeometry(p, max_m);
+                                   },
+                                   options_.scene.seed}));
+  lighting_ = std::make_unique<sim::Lighting>(lighting_options_, scene_->anchor);
+  exposure_ = std::make_unique<sim::ExposureController>(lighting_options_.exposure);
+}
+
+SimulatedFrame Simulation::Render(int plan_index, int k, sim::RenderedFrame* frame) {
+  SimulatedFrame out;
+  out.poses = trajectory_->Frame(plan_index);
+  const double t_s = slam::NsToSeconds(out.poses.t_ns);
+  sim::RenderRequest request;
+  request.camera = camera_;
+  request.world_from_cam = out.poses.world_from_cam;
+  if (plan_.camera.exposure_s > 0.0 && options_.samples_per_pixel > 1) {
+    request.world_from_cam_shutter_close = out.poses.world_from_cam_shutter_close;
+  }
+  request.sun_sky = lighting_->At(t_s);
+  request.t_ns = out.poses.t_ns;
+  request.frame_index = static_cast<uint64_t>(k);
+  // Cameras meter on the previous frame; the first frame meters itself.
+  request.exposure_gain = k == 0 ? 0.0 : exposure_->Update(t_s, metered_);
+  renderer_->Render(request, frame);
+  if (k == 0) exposure_->Update(t_s, frame->metered_gain);
+  metered_ = frame->metered_gain;
+  out.segmentation =
+      segmenter_->Segment(*frame, options_.scene.seed, static_cast<uint64_t>(k));
+  out.lighting = sim::MakeLightingRecord(t_s, request.sun_sky, frame->exposure_gain);
+  out.lighting.sun_angle_deg =
+      sim::SunRelativeToLook(request.sun_sky,
+                             out.poses.world_from_cam.RotationMatrix().col(2))
+          .angle_deg;
+  const sim::MotionState motion = trajectory_->EvaluateNs(out.poses.t_ns);
+  out.truth = sim::FrameTruth{motion.velocity_mps, motion.angular_velocity_radps};
+  return out;
+}
+
+}  // namespace ptisim::tools

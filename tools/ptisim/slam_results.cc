@@ -1,0 +1,158 @@
+#include "tools/ptisim/slam_results.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include "slam/core/text_file.h"
+#include "slam/eval/report.h"
+#include "slam/eval/success_rule.h"
+#include "slam/eval/trajectory_error.h"
+#include "tools/ptisim/common.h"
+
+namespace ptisim::tools {
+namespace {
+
+nlohmann::json TimingJson(const std::vector<double>& ms) {
+  if (ms.empty()) return nlohmann::json{{"count", 0}};
+  const slam::ErrorStats s = slam::Summarize(ms);
+  return nlohmann::json{{"count", s.count}, {"median", s.median}, {"mean", s.mean},
+                        {"min", s.min},     {"max", s.max},       {"sd", s.sd}};
+}
+
+std::string TrackingCsv(const slam::System& system) {
+  std::string text = "frame,t_ns,state,relocalised,inliers,track_ms,extract_ms\n";
+  char line[160];
+  for (const slam::FrameRecord& f : system.frames()) {
+    std::snprintf(line, sizeof(line), "%llu,%lld,%s,%d,%d,%.3f,%.3f\n",
+                  static_cast<unsigned long long>(f.frame_index),
+                  static_cast<long long>(f.t_ns), slam::TrackingStateName(f.state),
+                  f.relocalised ? 1 : 0, f.inliers, f.track_ms, f.extract_ms);
+    text += line;
+  }
+  return text;
+}
+
+// Drift reported around the first loop closure: the online poses (as tracked)
+// of the frames before it against the final poses of the same frames.
+nlohmann::json LoopDrift(const slam::System& system,
+                         const std::vector<slam::StampedPose>& truth) {
+  std::vector<slam::StampedPose> online_before, final_before;
+  const std::vector<slam::StampedPose> final_poses = system.FrameTrajectory();
+  int64_t closure_t = -1;
+  for (const slam::FrameRecord& f : system.frames()) {
+    if (f.loops_closed_before > 0) {
+      closure_t = f.t_ns;
+      break;
+    }
+  }
+  if (closure_t < 0) return nlohmann::json{};
+  for (const slam::StampedPose& p : system.OnlineTrajectory()) {
+    if (p.t_ns < closure_t) online_before.push_back(p);
+  }
+  for (const slam::StampedPose& p : final_poses) {
+    if (p.t_ns < closure_t) final_before.push_back(p);
+  }
+  const slam::AteResult before =
+      slam::ComputeAte(online_before, truth, slam::Alignment::kSim3);
+  const slam::AteResult after =
+      slam::ComputeAte(final_before, truth, slam::Alignment::kSim3);
+  nlohmann::json j;
+  j["first_closure_t_s"] = slam::NsToSeconds(closure_t);
+  if (before.ok()) j["drift_before_rmse_m"] = before.resultant.rmse;
+  if (after.ok()) j["drift_after_rmse_m"] = after.resultant.rmse;
+  return j;
+}
+
+}  // namespace
+
+std::shared_ptr<const slam::Vocabulary> LoadVocabulary(const std::string& path) {
+  const std::string resolved =
+      ResolveDataPath(path.empty() ? "assets/vocabulary/orb_vocabulary.bin" : path);
+  return std::make_shared<const slam::Vocabulary>(slam::Vocabulary::Load(resolved));
+}
+
+nlohmann::json WriteSlamResults(const slam::System& system, const std::string& dir,
+                                const std::vector<slam::StampedPose>& truth,
+                                nlohmann::json configuration) {
+  const std::vector<slam::StampedPose> frames = system.FrameTrajectory();
+  slam::WriteTumTrajectory(dir + "/trajectory.txt", frames);
+  slam::WriteTumTrajectory(dir + "/keyframes.txt", system.KeyframeTrajectory());
+  slam::WriteTumTrajectory(dir + "/trajectory_online.txt", system.OnlineTrajectory());
+  slam::WriteTextFile(dir + "/tracking.csv", TrackingCsv(system));
+  system.WriteMapPly(dir + "/map_points.ply");
+
+  const slam::SystemStats stats = system.Stats();
+  nlohmann::json report;
+  report["configuration"] = std::move(configuration);
+  report["tracking"] = {{"frames", stats.frames},
+                        {"tracked_frames", static_cast<int>(frames.size())},
+                        {"lost_frames", stats.lost_frames},
+                        {"relocalisations", stats.relocalisations},
+                        {"resets", stats.resets},
+                        {"keyframes", stats.keyframes},
+                        {"map_points", stats.points}};
+  report["loops"] = {{"closed", stats.loops_closed}};
+  report["timing"] = {{"track_ms", TimingJson(stats.track_ms)},
+                      {"extract_ms", TimingJson(stats.extract_ms)},
+                      {"mapping_ms", TimingJson(stats.mapping_ms)},
+                      {"local_ba_ms", TimingJson(stats.local_ba_ms)},
+                      {"loop_ms", TimingJson(stats.loop_ms)}};
+  if (!truth.empty()) {
+    const slam::AteResult ate = slam::ComputeAte(frames, truth, slam::Alignment::kSim3);
+    report["ate"]["sim3"] = slam::ToJson(ate);
+    const slam::AteResult ate_se3 =
+        slam::ComputeAte(frames, truth, slam::Alignment::kSe3);
+    if (ate_se3.ok()) report["ate"]["se3"] = slam::ToJson(ate_se3);
+    const slam::RpeResult rpe =
+        slam::ComputeRpe(frames, truth, 1'000'000'000, slam::Alignment::kSim3);
+    if (rpe.ok()) report["rpe_1s"] = slam::ToJson(rpe);
+    std::vector<slam::FrameTracking> tracking;
+    bool initialised = false;
+    for (const slam::FrameRecord& f : system.frames()) {
+      initialised = initialised || f.state == slam::TrackingState::kOk;
+      if (initialised) tracking.push_back({f.t_ns, f.state == slam::TrackingState::kOk});
+    }
+    const slam::SuccessRule rule{slam::SuccessRule::Options{}};
+    const slam::RunVerdict verdict = rule.Judge(
+        tracking, ate.ok() ? std::optional<double>(ate.resultant.rmse) : std::nullopt,
+        truth);
+    report["success"] = slam::ToJson(verdict);
+    const nlohmann::json drift = LoopDrift(system, truth);
+    if (!drift.is_null()) report["loops"].update(drift);
+    report["ate_table"] = ate.ok() ? slam::FormatAteTable(ate) : "ATE: " + ate.failure;
+  }
+  slam::WriteTextFile(dir + "/report.json", report.dump(2) + "\n");
+  return report;
+}
+
+void PrintSlamSummary(const nlohmann::json& report, const std::string& ate_table) {
+  const auto& t = report["tracking"];
+  std::printf(
+      "tracking: %d frames, %d tracked, %d lost, %d relocalisations, %d resets; "
+      "%d keyframes, %d map points; loops closed: %d\n",
+      t["frames"].get<int>(), t["tracked_frames"].get<int>(), t["lost_frames"].get<int>(),
+      t["relocalisations"].get<int>(), t["resets"].get<int>(), t["keyframes"].get<int>(),
+      t["map_points"].get<int>(), report["loops"]["closed"].get<int>());
+  const auto& track = report["timing"]["track_ms"];
+  if (track.contains("median")) {
+    std::printf(
+        "timing: track median %.1f ms (max %.1f), ORB extraction median %.1f ms\n",
+        track["median"].get<double>(), track["max"].get<double>(),
+        report["timing"]["extract_ms"].value("median", 0.0));
+  }
+  if (report["loops"].contains("drift_before_rmse_m")) {
+    std::printf(
+        "loop: drift before the first closure %.4f m RMSE (online), %.4f m after "
+        "correction\n",
+        report["loops"]["drift_before_rmse_m"].get<double>(),
+        report["loops"].value("drift_after_rmse_m", -1.0));
+  }
+  if (!ate_table.empty()) std::printf("%s", ate_table.c_str());
+  if (report.contains("success")) {
+    std::printf("verdict (Section 4.6.1): %s\n",
+                report["success"].value("reason", "").c_str());
+  }
+}
+
+}  // namespace ptisim::tools
