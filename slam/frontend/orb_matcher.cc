@@ -71,6 +71,25 @@ void ForEachSharedNode(const FeatureVector& a, const FeatureVector& b, Visit vis
   }
 }
 
+// The rotation-consistency check applied to a search's matches: entry
+// which[k] of `matches`, whose keypoint orientation changed by changes[k],
+// is reset to `none` unless the change falls in a dominant bin. Returns how
+// many matches remain.
+template <typename T>
+int DropRotationOutliers(const std::vector<float>& changes, const std::vector<int>& which,
+                         T none, std::vector<T>* matches) {
+  const std::vector<bool> keep = OrbMatcher::RotationConsistent(changes);
+  int kept = 0;
+  for (size_t k = 0; k < which.size(); ++k) {
+    if (keep[k]) {
+      ++kept;
+    } else {
+      (*matches)[static_cast<size_t>(which[k])] = none;
+    }
+  }
+  return kept;
+}
+
 }  // namespace
 
 int DescriptorDistance(const cv::Mat& a, const cv::Mat& b) {
@@ -145,10 +164,7 @@ std::vector<int> OrbMatcher::SearchForInitialization(
                                     f2.keypoints[static_cast<size_t>(matches12[i1])]));
       which.push_back(i1);
     }
-    const std::vector<bool> keep = RotationConsistent(changes);
-    for (size_t k = 0; k < which.size(); ++k) {
-      if (!keep[k]) matches12[static_cast<size_t>(which[k])] = -1;
-    }
+    DropRotationOutliers(changes, which, -1, &matches12);
   }
   for (int i1 = 0; i1 < f1.size(); ++i1) {
     if (matches12[static_cast<size_t>(i1)] >= 0) {
@@ -187,17 +203,8 @@ int OrbMatcher::SearchByProjection(const Map& map, const MatchImage& current,
                                   f.keypoints[static_cast<size_t>(best.index)]));
     which.push_back(best.index);
   }
-  int count = static_cast<int>(which.size());
-  if (options_.check_orientation) {
-    const std::vector<bool> keep = RotationConsistent(changes);
-    for (size_t k = 0; k < which.size(); ++k) {
-      if (!keep[k]) {
-        matches[static_cast<size_t>(which[k])] = kNoId;
-        --count;
-      }
-    }
-  }
-  return count;
+  if (!options_.check_orientation) return static_cast<int>(which.size());
+  return DropRotationOutliers(changes, which, kNoId, &matches);
 }
 
 int OrbMatcher::SearchLocalPoints(Map* map, const MatchImage& current,
@@ -263,17 +270,8 @@ int OrbMatcher::SearchByBow(const Map& map, const Keyframe& keyframe,
           which.push_back(best.index);
         }
       });
-  int count = static_cast<int>(which.size());
-  if (options_.check_orientation) {
-    const std::vector<bool> keep = RotationConsistent(changes);
-    for (size_t k = 0; k < which.size(); ++k) {
-      if (!keep[k]) {
-        matches[static_cast<size_t>(which[k])] = kNoId;
-        --count;
-      }
-    }
-  }
-  return count;
+  if (!options_.check_orientation) return static_cast<int>(which.size());
+  return DropRotationOutliers(changes, which, kNoId, &matches);
 }
 
 std::vector<PointId> OrbMatcher::SearchByBow(const Map& map, const Keyframe& kf1,
@@ -307,17 +305,12 @@ std::vector<PointId> OrbMatcher::SearchByBow(const Map& map, const Keyframe& kf1
           which.push_back(i1);
         }
       });
-  if (options_.check_orientation) {
-    const std::vector<bool> keep = RotationConsistent(changes);
-    for (size_t k = 0; k < which.size(); ++k) {
-      if (!keep[k]) matches[static_cast<size_t>(which[k])] = kNoId;
-    }
-  }
+  if (options_.check_orientation) DropRotationOutliers(changes, which, kNoId, &matches);
   return matches;
 }
 
 std::vector<std::pair<int, int>> OrbMatcher::SearchForTriangulation(
-    const Map& map, const Keyframe& kf1, const Keyframe& kf2) const {
+    const Keyframe& kf1, const Keyframe& kf2) const {
   const Eigen::Matrix3d f21 =
       FundamentalFromPoses(camera_, kf1.cam_from_world, kf2.cam_from_world);
   // Epipole of camera 1 in image 2: matches next to it are unreliable.
@@ -368,7 +361,6 @@ std::vector<std::pair<int, int>> OrbMatcher::SearchForTriangulation(
         AngleChange(kf1.features.keypoints[i1],
                     kf2.features.keypoints[static_cast<size_t>(match12[i1])]));
   }
-  (void)map;
   if (!options_.check_orientation) return pairs;
   const std::vector<bool> keep = RotationConsistent(changes);
   std::vector<std::pair<int, int>> kept;

@@ -80,8 +80,7 @@ class OrbMatcher {
 
   // Pairs (i1, i2) of unmatched keypoints consistent with the epipolar
   // geometry between kf1 and kf2, for triangulation.
-  std::vector<std::pair<int, int>> SearchForTriangulation(const Map& map,
-                                                          const Keyframe& kf1,
+  std::vector<std::pair<int, int>> SearchForTriangulation(const Keyframe& kf1,
                                                           const Keyframe& kf2) const;
 
   // Projects `points` into `keyframe`: where a keypoint already has a point
@@ -100,12 +99,12 @@ class OrbMatcher {
                              const std::vector<PointId>& points,
                              std::vector<PointId>* matches, double radius_px) const;
 
- private:
   // Keeps only matches whose keypoint-orientation change falls in the three
   // dominant histogram bins (30 bins); returns a keep flag per input.
   static std::vector<bool> RotationConsistent(
       const std::vector<float>& angle_changes_deg);
 
+ private:
   Camera camera_;
   ImageBounds bounds_;
   ScalePyramid pyramid_;

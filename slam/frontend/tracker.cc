@@ -43,7 +43,7 @@ void Tracker::Reset() {
   state_ = TrackingState::kNotInitialized;
   init_frame_.reset();
   velocity_.reset();
-  reference_keyframe_ = last_keyframe_ = kNoId;
+  reference_keyframe_ = kNoId;
   local_keyframes_.clear();
   local_points_.clear();
 }
@@ -282,7 +282,6 @@ KeyframeId Tracker::CreateKeyframe() {
   Keyframe& added = map_->AddKeyframe(std::move(kf));
   reference_keyframe_ = added.id;
   current_.reference_keyframe = added.id;
-  last_keyframe_ = added.id;
   last_keyframe_frame_ = current_.index;
   return added.id;
 }

@@ -118,7 +118,6 @@ class Tracker {
   Rigid3d last_from_reference_;        // so BA and loop corrections carry over  //
                                        // cur_from_last of the last two tracked frames
   KeyframeId reference_keyframe_ = kNoId;
-  KeyframeId last_keyframe_ = kNoId;
   uint64_t last_keyframe_frame_ = 0;
   uint64_t last_relocalisation_frame_ = 0;
   bool relocalised_recently_ = false;

@@ -132,7 +132,7 @@ bool Tracker::CreateInitialMap(const TwoViewResult& two_view,
   current_.cam_from_world = map_->keyframe(id2)->cam_from_world;
   current_.points = map_->keyframe(id2)->points;
   current_.outlier.assign(current_.points.size(), false);
-  reference_keyframe_ = last_keyframe_ = id2;
+  reference_keyframe_ = id2;
   current_.reference_keyframe = id2;
   last_keyframe_frame_ = current_.index;
   local_keyframes_ = {id1, id2};

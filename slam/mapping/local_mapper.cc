@@ -116,7 +116,7 @@ int LocalMapper::TriangulateNewPoints(KeyframeId current) {
         (center2 - center1).norm() / median_depth < options_.min_baseline_ratio) {
       continue;
     }
-    for (const auto& [i1, i2] : matcher_.SearchForTriangulation(*map_, *kf1, *kf2)) {
+    for (const auto& [i1, i2] : matcher_.SearchForTriangulation(*kf1, *kf2)) {
       const Eigen::Vector2d& x1 = kf1->features.pixels[static_cast<size_t>(i1)];
       const Eigen::Vector2d& x2 = kf2->features.pixels[static_cast<size_t>(i2)];
       const Eigen::Vector3d ray1 = k_inv * x1.homogeneous();
@@ -270,7 +270,6 @@ bool LocalMapper::LocalBundleAdjustment(KeyframeId current) {
 int LocalMapper::CullRedundantKeyframes(KeyframeId current) {
   // ORB-SLAM's KeyFrameCulling: a keyframe whose points are 90 % seen by at
   // least three other keyframes at the same or a finer scale is redundant.
-  const ScalePyramid& pyramid = map_->pyramid();
   int culled = 0;
   for (KeyframeId id : map_->keyframe(current)->BestCovisible(-1)) {
     const Keyframe* kf = map_->keyframe(id);
@@ -294,7 +293,6 @@ int LocalMapper::CullRedundantKeyframes(KeyframeId current) {
       }
       if (observers >= options_.redundancy_observers) ++redundant;
     }
-    (void)pyramid;
     if (with_points > 0 && redundant > options_.redundancy_ratio * with_points) {
       if (database_ != nullptr && database_->Contains(id))
         database_->Erase(id, kf->features.bow);

@@ -4,26 +4,7 @@
 # Usage: ptisim_cli_test.sh PATH_TO_PTISIM
 set -u
 ptisim="$1"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
-
-check() {  # check NAME CONDITION...
-  local name="$1"; shift
-  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $name"; fi
-}
-
-run() {  # run EXPECTED_CODE ARGS... ; output in $tmp/out
-  local expected="$1"; shift
-  "$ptisim" "$@" >"$tmp/out" 2>&1
-  local code=$?
-  if [ "$code" -ne "$expected" ]; then
-    echo "exit code $code, expected $expected, for: ptisim $*"; cat "$tmp/out"; return 1
-  fi
-}
-
-contains() { grep -q -- "$1" "$tmp/out" || { echo "output lacks '$1':"; cat "$tmp/out"; return 1; }; }
+source "$(dirname "$0")/cli_test_lib.sh"
 
 # Help for the tool and every subcommand.
 check "help" run 0 --help
@@ -133,5 +114,4 @@ check "vocab missing folder named" contains "no_images"
 check "vocab info of a non-vocabulary exits 2" run 2 vocab info "$tmp/seq_a/rgb.txt"
 check "vocab info names file and field" contains "rgb.txt: field 'magic'"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

@@ -5,25 +5,7 @@
 # Usage: ptisim_slam_cli_test.sh PATH_TO_PTISIM
 set -u
 ptisim="$1"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
-
-check() {  # check NAME CONDITION...
-  local name="$1"; shift
-  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $name"; fi
-}
-run() {  # run EXPECTED_CODE ARGS... ; output in $tmp/out
-  local expected="$1"; shift
-  "$ptisim" "$@" >"$tmp/out" 2>&1
-  local code=$?
-  if [ "$code" -ne "$expected" ]; then
-    echo "exit code $code, expected $expected, for: ptisim $*"; cat "$tmp/out"; return 1
-  fi
-}
-contains() { grep -q -- "$1" "$tmp/out" || { echo "output lacks '$1':"; cat "$tmp/out"; return 1; }; }
-same() { cmp -s "$1" "$2" || { echo "$1 and $2 differ"; return 1; }; }
+source "$(dirname "$0")/cli_test_lib.sh"
 
 for cmd in slam run; do
   check "help $cmd" run 0 "$cmd" --help
@@ -60,5 +42,4 @@ check "bad --mode exits 2" run 2 slam --sequence "$tmp/seq" --mode fast --out "$
 check "bad slam setting exits 2" run 2 slam --sequence "$tmp/seq" --set slam.orb.levels=0 --out "$tmp/o5"
 check "bad slam setting named" contains "orb.levels"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish
