@@ -7,7 +7,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(PTISIM_WERROR "Treat compiler warnings as errors" OFF)
-option(PTISIM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(PTISIM_SANITIZE "Build with sanitizers: ON = AddressSanitizer + UBSan, thread = ThreadSanitizer" OFF)
 option(PTISIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PTISIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 

@@ -11,6 +11,18 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(Threads REQUIRED)
+# PCL: only what we use (statistical outlier removal, Euclidean clusters), so the config
+# does not drag in its visualisation stack.
+find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree search filters)
+# The segmentation component would pull in VTK (and its MPI) through PCL's
+# config: its library is taken directly.
+find_library(PTISIM_PCL_SEGMENTATION NAMES pcl_segmentation REQUIRED)
+if(NOT TARGET ptisim::pcl)
+  add_library(ptisim::pcl INTERFACE IMPORTED)
+  set_target_properties(ptisim::pcl PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${PCL_INCLUDE_DIRS}"
+    INTERFACE_LINK_LIBRARIES "${PCL_LIBRARIES};${PTISIM_PCL_SEGMENTATION}")
+endif()
 
 # GeographicLib ships a Find module in a Debian-specific folder.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)

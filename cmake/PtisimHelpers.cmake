@@ -7,7 +7,14 @@ function(ptisim_apply_flags target)
   if(PTISIM_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
-  if(PTISIM_SANITIZE)
+  # PTISIM_SANITIZE: ON = AddressSanitizer + UBSan; "thread" = ThreadSanitizer
+  # (cannot be combined with ASan), with line tables (-g1) so that race
+  # reports name file:line.
+  string(TOLOWER "${PTISIM_SANITIZE}" sanitize)
+  if(sanitize STREQUAL "thread")
+    target_compile_options(${target} PRIVATE -fsanitize=thread -fno-omit-frame-pointer -g1)
+    target_link_options(${target} PRIVATE -fsanitize=thread)
+  elseif(PTISIM_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()

@@ -1,6 +1,7 @@
 # The pieces of the commands that tests reuse (simulated flight, SLAM results).
 ptisim_add_library(ptisim_tool_common
-  SRCS ptisim/common.cc ptisim/simulation.cc ptisim/slam_results.cc
+  SRCS ptisim/common.cc ptisim/semantic_results.cc ptisim/simulation.cc ptisim/slam_results.cc
+       ptisim/slam_session.cc
   PUBLIC_LINK sim_dataset sim_flight sim_lighting sim_segmenter sim_render sim_scene slam_eval
               slam_pipeline slam_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(ptisim_tool_common PRIVATE PTISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -19,3 +20,4 @@ endif()
 
 ptisim_add_benchmark(slam_bench SRCS bench/slam_bench.cc LINK ptisim_tool_common slam_pipeline)
 ptisim_add_benchmark(optim_bench SRCS bench/optim_bench.cc LINK slam_optim)
+ptisim_add_benchmark(semantic_bench SRCS bench/semantic_bench.cc LINK ptisim_tool_common slam_semantic)

@@ -32,3 +32,29 @@ loop:
   consistency: 3          # consecutive consistent detections
   min_matches: 40         # matches after projecting the loop neighbourhood
   global_ba: true         # full bundle adjustment after a closure
+semantic:                 # segmentation + semantic positioning threads (Section 3.2)
+  enabled: true           # needs a segmenter (ptisim run: the simulated one)
+  window: 10              # N, keyframes per batch (Section 4.5.1)
+  depth_window: sliding   # sliding (the paper) | long_term (ablation: one reference
+                          #   tracked over long_term_keyframes later keyframes)
+  long_term_keyframes: 30
+  min_baseline_x_depth: 0.05  # a keyframe joins the window after moving 5 % of the
+                          #   scene depth (ours come more often than the paper's)
+  segment_margin_px: 1    # depth for segmented RoI pixels grown by this; -1: whole cells
+  min_prior_points: 5     # d_ini of a RoI: median depth of the map points it covers
+  cluster_tolerance_x_depth: 0.03  # a RoI's cloud splits into objects at gaps this
+  min_cluster_share: 0.5  #   share of d_ini; smaller clusters than this x the largest go
+  cell_px: 10             # grid RoI cell at 640 px width, scaled with the image
+  min_roi_cells: 4        # smaller RoIs are dropped
+  gradient_threshold: 50  # reference pixels with a weaker gradient are skipped
+  zncc_threshold: 0.85    # eq. 4
+  block_px: 5             # ZNCC block side
+  initial_sigma_x_depth: 0.3   # the paper's sigma 0.1 /m at d_ini 3 m, scale-free
+  final_sigma_x_depth: 0.003   # the paper's threshold 0.001 /m at 3 m, scale-free
+  filter_neighbours: 80   # statistical outlier removal (Section 3.2.2)
+  filter_stddev: 0.5
+  confirm_batches: 3      # a new object needs this many consecutive batches
+  geo_source: object_map  # object_map (Umeyama on all associated mapped objects, each
+                          #   batch) | algorithm1 (the paper's per-batch fit + refit)
+  geo_refit_after: 12     # Algorithm 1: continuous observations before the refit
+  geo_refit_best: 5       # ... using this many lowest-deviation observations

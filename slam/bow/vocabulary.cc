@@ -180,23 +180,36 @@ class KMajorityTree {
 };
 
 // ---------------------------------------------------------------------------
-// File format, all integers and floats little-endian:
+// File format, all integers and floats little-endian. Both versions begin
 //   char[8]  magic "PTIVOCAB"
-//   u32      version (1)
+//   u32      version (Save writes 2; Load also reads 1)
 //   u32      branching, depth, node_count (with the root), word_count,
 //            training_images
-//   node_count - 1 records, nodes 1 .. node_count - 1 in order:
-//     u32 parent (< the node's own index; siblings contiguous),
-//     u8[32] descriptor, f32 weight (idf of a leaf, 0 for inner nodes)
-//   u64      FNV-1a hash of every byte before it
-// Leaves are the words, numbered in node order. About 40 bytes per node:
-// 10^5 words of a 10 x 5 tree take at most 4.4 MB.
+// Version 2 stores the tree breadth-first, the order nodes have in memory:
+// node 0 is the root, then come its children in order, then their children,
+// level by level. The children of node i are then the next `count[i]` nodes
+// not yet given a parent, so the child counts alone rebuild the tree.
+//   u8[node_count]          child count of nodes 0 .. node_count - 1
+//   u8[32][node_count - 1]  descriptor of nodes 1 .. node_count - 1
+//   f32[word_count]         idf weight of every leaf, in node order (= word id)
+//   u64                     FNV-1a hash of every byte before it
+// 33 bytes per node and 4 per word: the shipped 10 x 5 tree takes 3.85 MiB.
+// Version 1 stored for nodes 1 .. node_count - 1, in the trainer's order,
+//   u32 parent (< the node's own index; siblings contiguous),
+//   u8[32] descriptor, f32 weight (idf of a leaf, 0 for inner nodes),
+// 40 bytes per node (4.2 MiB); Load renumbers such a tree breadth-first.
 
 constexpr char kMagic[8] = {'P', 'T', 'I', 'V', 'O', 'C', 'A', 'B'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;        // written by Save
+constexpr uint32_t kOldestVersion = 1;  // still read by Load
 constexpr size_t kHeaderBytes = 8 + 6 * 4;
-constexpr size_t kNodeBytes = 4 + kDescriptorBytes + 4;
+constexpr size_t kV1NodeBytes = 4 + kDescriptorBytes + 4;
 constexpr size_t kChecksumBytes = 8;
+
+[[noreturn]] void Fail(const std::string& path, const std::string& field,
+                       const std::string& what) {
+  throw InputError(InputLocation{path, 0, 0, field}, what);
+}
 
 uint64_t Fnv1a(const char* data, size_t size) {
   uint64_t h = 14695981039346656037ULL;
@@ -227,10 +240,9 @@ class Reader {
   Reader(const std::string& path, const std::string& data) : path_(path), data_(data) {}
   void Need(size_t bytes, const std::string& field) const {
     if (data_.size() - offset_ < bytes) {
-      throw InputError(InputLocation{path_, 0, 0, field},
-                       "file truncated: needs " + std::to_string(bytes) +
-                           " more bytes at offset " + std::to_string(offset_) +
-                           ", file has " + std::to_string(data_.size()));
+      Fail(path_, field,
+           "file truncated: needs " + std::to_string(bytes) + " more bytes at offset " +
+               std::to_string(offset_) + ", file has " + std::to_string(data_.size()));
     }
   }
   uint32_t U32(const std::string& field) {
@@ -277,6 +289,122 @@ uint64_t MaxNodeCount(uint64_t branching, uint64_t depth) {
   return total;
 }
 
+// The header fields after the version, checked.
+struct Header {
+  uint32_t branching = 0;
+  uint32_t depth = 0;
+  uint32_t node_count = 0;
+  uint32_t word_count = 0;
+  uint32_t training_images = 0;
+};
+
+Header ReadHeader(const std::string& path, Reader* in) {
+  Header h;
+  h.branching = in->U32("branching");
+  h.depth = in->U32("depth");
+  h.node_count = in->U32("node_count");
+  h.word_count = in->U32("word_count");
+  h.training_images = in->U32("training_images");
+  if (h.branching < 2 || h.branching > uint32_t{Vocabulary::kMaxBranching}) {
+    Fail(path, "branching",
+         "must be in [2, " + std::to_string(Vocabulary::kMaxBranching) + "]");
+  }
+  if (h.depth < 1 || h.depth > 24) Fail(path, "depth", "must be in [1, 24]");
+  if (h.node_count < 2 || h.node_count > MaxNodeCount(h.branching, h.depth)) {
+    Fail(path, "node_count",
+         std::to_string(h.node_count) + " out of range for branching " +
+             std::to_string(h.branching) + " and depth " + std::to_string(h.depth));
+  }
+  if (h.word_count < 1 || h.word_count >= h.node_count) {
+    Fail(path, "word_count", std::to_string(h.word_count) + " out of range");
+  }
+  if (h.training_images > static_cast<uint32_t>(std::numeric_limits<int>::max())) {
+    Fail(path, "training_images", "out of range");
+  }
+  return h;
+}
+
+// Nodes as a file gives them: parent, descriptor and weight of every node
+// (the root's unused), to be linked and checked by Vocabulary::LinkNodes.
+struct FileNodes {
+  explicit FileNodes(size_t n) : parent(n, 0), descriptor(n), weight(n, 0.0f) {}
+  std::vector<NodeId> parent;
+  std::vector<BinaryDescriptor> descriptor;
+  std::vector<float> weight;
+};
+
+// Version 1 node records; LinkNodes checks the parents and weights.
+FileNodes ReadNodesV1(const Header& h, Reader* in) {
+  in->Need((size_t{h.node_count} - 1) * kV1NodeBytes, "nodes");
+  FileNodes nodes(h.node_count);
+  for (size_t i = 1; i < h.node_count; ++i) {
+    nodes.parent[i] = in->U32("nodes.parent");
+    nodes.descriptor[i] =
+        ToBinaryDescriptor(in->Bytes(kDescriptorBytes, "nodes.descriptor"));
+    nodes.weight[i] = in->F32("nodes.weight");
+  }
+  return nodes;
+}
+
+// Version 2 sections. The parents follow from the breadth-first child
+// counts; the shape is checked here, where a bad count can be named: every
+// node reached, at most `branching` children, none below `depth`, no child
+// past node_count, as many leaves as words.
+FileNodes ReadNodesV2(const std::string& path, const Header& h, Reader* in) {
+  const size_t n = h.node_count;
+  const uint8_t* counts = in->Bytes(n, "child_counts");
+  auto field = [](size_t i) { return "child_counts[" + std::to_string(i) + "]"; };
+  FileNodes nodes(n);
+  std::vector<uint32_t> level(n, 0);
+  std::vector<NodeId> leaves;
+  size_t next = 1;  // first node not yet given a parent
+  for (size_t i = 0; i < n; ++i) {
+    if (i >= next) {
+      Fail(path, "child_counts",
+           "the child counts reach only " + std::to_string(next) + " of node_count " +
+               std::to_string(n) + " nodes");
+    }
+    const size_t c = counts[i];
+    if (c > h.branching) {
+      Fail(path, field(i),
+           std::to_string(c) + " children, more than branching " +
+               std::to_string(h.branching));
+    }
+    if (c > n - next) {
+      Fail(path, field(i), "children past node_count " + std::to_string(n));
+    }
+    if (c > 0 && level[i] >= h.depth) {
+      Fail(path, field(i),
+           "a node at level " + std::to_string(level[i]) +
+               " has children: the tree is deeper than depth " + std::to_string(h.depth));
+    }
+    if (c == 0 && i > 0) leaves.push_back(static_cast<NodeId>(i));
+    for (size_t child = next; child < next + c; ++child) {
+      nodes.parent[child] = static_cast<NodeId>(i);
+      level[child] = level[i] + 1;
+    }
+    next += c;
+  }
+  if (leaves.size() != h.word_count) {
+    Fail(path, "word_count",
+         "header says " + std::to_string(h.word_count) + " words, the tree has " +
+             std::to_string(leaves.size()) + " leaves");
+  }
+  in->Need((n - 1) * kDescriptorBytes, "descriptors");
+  for (size_t i = 1; i < n; ++i) {
+    nodes.descriptor[i] = ToBinaryDescriptor(in->Bytes(kDescriptorBytes, "descriptors"));
+  }
+  in->Need(leaves.size() * sizeof(float), "weights");
+  for (size_t w = 0; w < leaves.size(); ++w) {
+    const float weight = in->F32("weights");
+    if (!std::isfinite(weight) || weight < 0.0f) {
+      Fail(path, "weights[" + std::to_string(w) + "]", "must be finite and >= 0");
+    }
+    nodes.weight[leaves[w]] = weight;
+  }
+  return nodes;
+}
+
 // popcount without relying on the POPCNT instruction (generic x86-64 build).
 inline int PopCount64(uint64_t x) {
   x = x - ((x >> 1) & 0x5555555555555555ULL);
@@ -299,7 +427,9 @@ int HammingDistance(const BinaryDescriptor& a, const BinaryDescriptor& b) {
 }
 
 bool Vocabulary::Options::Check() const {
-  if (branching < 2 || depth < 1 || max_iterations < 1) return false;
+  if (branching < 2 || branching > kMaxBranching || depth < 1 || max_iterations < 1) {
+    return false;
+  }
   double words = 1.0;
   for (int l = 0; l < depth; ++l) words *= branching;
   return words <= double(1 << 24);
@@ -335,6 +465,8 @@ Vocabulary Vocabulary::Train(const std::vector<cv::Mat>& descriptors_per_image,
     vocabulary.nodes_[i].descriptor = tree[i].descriptor;
   }
   vocabulary.LinkNodes("<training>");
+  // Words are numbered after this, so that a saved copy numbers them alike.
+  vocabulary.RenumberBreadthFirst();
 
   // Inverse document frequency, idf = log(N / n_i) (DBoW2 TF_IDF), counted
   // with the descent Transform uses, which may differ from the clustering's
@@ -408,6 +540,29 @@ void Vocabulary::LinkNodes(const std::string& source) {
   }
 }
 
+void Vocabulary::RenumberBreadthFirst() {
+  // Visiting order of a breadth-first traversal; children in their order.
+  std::vector<NodeId> order;
+  order.reserve(nodes_.size());
+  order.push_back(0);
+  for (size_t i = 0; i < order.size(); ++i) {
+    const Node& n = nodes_[order[i]];
+    for (int c = 0; c < n.num_children; ++c) {
+      order.push_back(n.first_child + static_cast<NodeId>(c));
+    }
+  }
+  PTISIM_CHECK(order.size() == nodes_.size()) << "tree not linked";
+  std::vector<NodeId> new_id(nodes_.size());
+  for (size_t i = 0; i < order.size(); ++i) new_id[order[i]] = static_cast<NodeId>(i);
+  std::vector<Node> renumbered(nodes_.size());
+  for (size_t i = 0; i < order.size(); ++i) {
+    renumbered[i] = nodes_[order[i]];
+    renumbered[i].parent = new_id[renumbered[i].parent];
+  }
+  nodes_.swap(renumbered);
+  LinkNodes("<renumbering>");
+}
+
 NodeId Vocabulary::Descend(const BinaryDescriptor& descriptor, int level,
                            NodeId* node_at_level) const {
   NodeId node = 0;
@@ -478,21 +633,32 @@ void Vocabulary::Transform(const cv::Mat& descriptors, BowVector* bow,
 
 void Vocabulary::Save(const std::string& path) const {
   PTISIM_CHECK(!empty()) << "cannot save an empty vocabulary";
+  PTISIM_CHECK(branching_ <= kMaxBranching) << "branching over " << kMaxBranching;
+  const size_t n = nodes_.size();
   std::string out;
-  out.reserve(kHeaderBytes + (nodes_.size() - 1) * kNodeBytes + kChecksumBytes);
+  out.reserve(kHeaderBytes + n + (n - 1) * kDescriptorBytes +
+              word_nodes_.size() * sizeof(float) + kChecksumBytes);
   out.append(kMagic, sizeof(kMagic));
   PutU32(&out, kVersion);
   PutU32(&out, static_cast<uint32_t>(branching_));
   PutU32(&out, static_cast<uint32_t>(depth_));
-  PutU32(&out, static_cast<uint32_t>(nodes_.size()));
+  PutU32(&out, static_cast<uint32_t>(n));
   PutU32(&out, static_cast<uint32_t>(word_nodes_.size()));
   PutU32(&out, static_cast<uint32_t>(training_images_));
-  for (size_t i = 1; i < nodes_.size(); ++i) {
-    PutU32(&out, nodes_[i].parent);
+  // Nodes are in breadth-first order in memory (Train and Load renumber), so
+  // they go out in index order; the check guards that invariant.
+  NodeId next = 1;
+  for (const Node& node : nodes_) {
+    PTISIM_CHECK(node.num_children == 0 || node.first_child == next)
+        << "nodes not in breadth-first order";
+    next += static_cast<NodeId>(node.num_children);
+    out.push_back(static_cast<char>(node.num_children));
+  }
+  for (size_t i = 1; i < n; ++i) {
     out.append(reinterpret_cast<const char*>(nodes_[i].descriptor.data()),
                kDescriptorBytes);
-    PutF32(&out, nodes_[i].weight);
   }
+  for (const NodeId node : word_nodes_) PutF32(&out, nodes_[node].weight);
   PutU64(&out, Fnv1a(out.data(), out.size()));
 
   const std::string tmp = path + ".tmp" + std::to_string(::getpid());
@@ -502,83 +668,69 @@ void Vocabulary::Save(const std::string& path) const {
     if (!file) {
       std::error_code ec;
       std::filesystem::remove(tmp, ec);
-      throw InputError(InputLocation{path, 0, 0, ""}, "cannot write file");
+      Fail(path, "", "cannot write file");
     }
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::filesystem::remove(tmp, ec);
-    throw InputError(InputLocation{path, 0, 0, ""}, "cannot write file");
+    Fail(path, "", "cannot write file");
   }
 }
 
 Vocabulary Vocabulary::Load(const std::string& path) {
   std::ifstream file(path, std::ios::binary | std::ios::ate);
-  if (!file) throw InputError(InputLocation{path, 0, 0, ""}, "cannot open file");
+  if (!file) Fail(path, "", "cannot open file");
   std::string data(static_cast<size_t>(std::max<std::streamoff>(0, file.tellg())), '\0');
   file.seekg(0);
   if (!file.read(data.data(), static_cast<std::streamsize>(data.size()))) {
-    throw InputError(InputLocation{path, 0, 0, ""}, "cannot read file");
+    Fail(path, "", "cannot read file");
   }
-  auto fail = [&](const std::string& field, const std::string& what) {
-    throw InputError(InputLocation{path, 0, 0, field}, what);
-  };
 
   Reader in(path, data);
   if (std::memcmp(in.Bytes(sizeof(kMagic), "magic"), kMagic, sizeof(kMagic)) != 0) {
-    fail("magic", "not a PTI-Sim vocabulary file");
+    Fail(path, "magic", "not a PTI-Sim vocabulary file");
   }
   const uint32_t version = in.U32("version");
-  if (version != kVersion) {
-    fail("version", "unsupported version " + std::to_string(version) + " (expected " +
-                        std::to_string(kVersion) + ")");
+  if (version < kOldestVersion || version > kVersion) {
+    Fail(path, "version",
+         "unsupported version " + std::to_string(version) + " (reads " +
+             std::to_string(kOldestVersion) + " to " + std::to_string(kVersion) + ")");
   }
-  const uint32_t branching = in.U32("branching");
-  const uint32_t depth = in.U32("depth");
-  const uint32_t node_count = in.U32("node_count");
-  const uint32_t word_count = in.U32("word_count");
-  const uint32_t training_images = in.U32("training_images");
-  if (branching < 2 || branching > 1024) fail("branching", "must be in [2, 1024]");
-  if (depth < 1 || depth > 24) fail("depth", "must be in [1, 24]");
-  if (node_count < 2 || node_count > MaxNodeCount(branching, depth)) {
-    fail("node_count", std::to_string(node_count) + " out of range for branching " +
-                           std::to_string(branching) + " and depth " +
-                           std::to_string(depth));
-  }
-  if (word_count < 1 || word_count >= node_count) {
-    fail("word_count", std::to_string(word_count) + " out of range");
-  }
-  if (training_images > static_cast<uint32_t>(std::numeric_limits<int>::max())) {
-    fail("training_images", "out of range");
-  }
-  in.Need((size_t{node_count} - 1) * kNodeBytes + kChecksumBytes, "nodes");
-
-  Vocabulary vocabulary;
-  vocabulary.branching_ = static_cast<int>(branching);
-  vocabulary.depth_ = static_cast<int>(depth);
-  vocabulary.training_images_ = static_cast<int>(training_images);
-  vocabulary.nodes_.resize(node_count);
-  for (size_t i = 1; i < node_count; ++i) {
-    Node& n = vocabulary.nodes_[i];
-    n.parent = in.U32("nodes.parent");
-    n.descriptor = ToBinaryDescriptor(in.Bytes(kDescriptorBytes, "nodes.descriptor"));
-    n.weight = in.F32("nodes.weight");
-  }
+  const Header h = ReadHeader(path, &in);
+  const FileNodes nodes = version == 1 ? ReadNodesV1(h, &in) : ReadNodesV2(path, h, &in);
   const size_t hashed_bytes = in.offset();
   const uint64_t checksum = in.U64("checksum");
   if (in.offset() != data.size()) {
-    fail("checksum", std::to_string(data.size() - in.offset()) +
-                         " unexpected bytes after the checksum");
+    Fail(path, "checksum",
+         std::to_string(data.size() - in.offset()) +
+             " unexpected bytes after the checksum");
+  }
+
+  Vocabulary vocabulary;
+  vocabulary.branching_ = static_cast<int>(h.branching);
+  vocabulary.depth_ = static_cast<int>(h.depth);
+  vocabulary.training_images_ = static_cast<int>(h.training_images);
+  vocabulary.nodes_.resize(h.node_count);
+  for (size_t i = 1; i < h.node_count; ++i) {
+    Node& n = vocabulary.nodes_[i];
+    n.parent = nodes.parent[i];
+    n.descriptor = nodes.descriptor[i];
+    n.weight = nodes.weight[i];
   }
   vocabulary.LinkNodes(path);
-  if (vocabulary.word_nodes_.size() != word_count) {
-    fail("word_count", "header says " + std::to_string(word_count) + " words, tree has " +
-                           std::to_string(vocabulary.word_nodes_.size()));
+  if (vocabulary.word_nodes_.size() != h.word_count) {
+    Fail(path, "word_count",
+         "header says " + std::to_string(h.word_count) + " words, tree has " +
+             std::to_string(vocabulary.word_nodes_.size()));
   }
   if (Fnv1a(data.data(), hashed_bytes) != checksum) {
-    fail("checksum", "mismatch: the file is corrupt");
+    Fail(path, "checksum", "mismatch: the file is corrupt");
   }
+  // A version 1 tree is in the trainer's order; a version 2 one already is
+  // breadth-first.
+  if (version == 1) vocabulary.RenumberBreadthFirst();
   return vocabulary;
 }
 

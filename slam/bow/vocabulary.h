@@ -31,18 +31,26 @@ BinaryDescriptor ToBinaryDescriptor(const uint8_t* bytes);
 // Number of differing bits, 0 .. 256.
 int HammingDistance(const BinaryDescriptor& a, const BinaryDescriptor& b);
 
+// Nodes are numbered breadth-first: 0 is the root, then come its children in
+// order, then theirs, level by level; words are the leaves in node order.
+// Train and Load both number this way, so a vocabulary and its saved and
+// reloaded copy give the same word and node ids.
 class Vocabulary {
  public:
+  // Children per node at most: a child count is one byte in the file.
+  static constexpr int kMaxBranching = 255;
+
   struct Options {
     int branching = 10;       // children per node, k (as DBoW2's ORB vocabulary)
     int depth = 5;            // levels below the root, L: at most k^L words
                               // (10^5: recalls places better than 10^4 on
-                              // held-out renders, file 4.2 MB; see
+                              // held-out renders, file 3.85 MiB; see
                               // assets/vocabulary/README.md)
     int max_iterations = 10;  // k-majority iterations per node (stops earlier
                               // when the assignment is stable)
     uint64_t seed = 1;        // seeds the k-means++ draws of every node
-    // branching >= 2, depth >= 1, branching^depth <= 2^24, max_iterations >= 1.
+    // 2 <= branching <= kMaxBranching, depth >= 1, branching^depth <= 2^24,
+    // max_iterations >= 1.
     bool Check() const;
   };
 
@@ -79,14 +87,15 @@ class Vocabulary {
   // L1 similarity of two bags of words in [0, 1] (see L1Score).
   static double Score(const BowVector& a, const BowVector& b) { return L1Score(a, b); }
 
-  // Writes the compact binary file (format in vocabulary.cc), atomically: a
-  // temporary file in the same folder is renamed over `path`. Throws
-  // InputError naming the path when writing fails.
+  // Writes the compact binary file (format version 2, described in
+  // vocabulary.cc), atomically: a temporary file in the same folder is
+  // renamed over `path`. Throws InputError naming the path when writing fails.
   void Save(const std::string& path) const;
 
-  // Reads a file written by Save. Throws InputError naming the file and the
+  // Reads a file written by Save (version 2) or by the older Save (version 1,
+  // renumbered breadth-first). Throws InputError naming the file and the
   // field on a missing file, bad magic or version, truncation, out-of-range
-  // values, a malformed tree or a checksum mismatch.
+  // values, a malformed tree, trailing bytes or a checksum mismatch.
   static Vocabulary Load(const std::string& path);
 
   // Number of words (leaves).
@@ -116,6 +125,9 @@ class Vocabulary {
   // Derives children, levels and word ids from the parent of every node and
   // checks the tree; `source` names the file in InputError.
   void LinkNodes(const std::string& source);
+  // Renumbers the linked nodes breadth-first (siblings keep their order, so
+  // every descriptor reaches the same leaf) and relinks them.
+  void RenumberBreadthFirst();
   // Leaf reached from the root by `descriptor`; `node_at_level` (if not null)
   // receives the node at `level` on the path, or the leaf when shallower.
   NodeId Descend(const BinaryDescriptor& descriptor, int level,

@@ -1,7 +1,7 @@
 #pragma once
 // A blocking FIFO of bounded capacity joining two pipeline threads. Push
-// blocks while full, Pop while empty; Close wakes everyone and makes Pop
-// return nullopt once drained.
+// blocks while full (TryPush gives up instead), Pop while empty; Close wakes
+// everyone and makes Pop return nullopt once drained.
 
 #include <condition_variable>
 #include <deque>
@@ -20,6 +20,14 @@ class BoundedQueue {
     std::unique_lock<std::mutex> lock(mutex_);
     not_full_.wait(lock, [&] { return closed_ || items_.size() < capacity_; });
     if (closed_) return false;
+    items_.push_back(std::move(value));
+    not_empty_.notify_one();
+    return true;
+  }
+  // Appends `value` only if there is room now; false when full or closed.
+  bool TryPush(T value) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (closed_ || items_.size() >= capacity_) return false;
     items_.push_back(std::move(value));
     not_empty_.notify_one();
     return true;

@@ -56,6 +56,33 @@ inline constexpr RobustnessRow kTable7[] = {
     {"PTI-SLAM", "light change", 10, 10, 0.2150},
 };
 
+// Table 3 ("single-batch statistical filtering"): centroid error against the
+// truth before and after the filter, m, and the point counts.
+struct FilterEffect {
+  double unfiltered_error_m, filtered_error_m;
+  int unfiltered_points, filtered_points;
+};
+inline constexpr FilterEffect kTable3{0.66, 0.40, 7295, 5514};
+
+// Table 4 ("object positioning by multi-frame fusion", 21 keyframes, 12
+// batches, 1-3.8 m range): Euclidean error of the fused object, m.
+struct FusedObjectError {
+  double rmse_m, mean_m, median_m, sd_m;
+};
+inline constexpr FusedObjectError kTable4{0.3011, 0.2993, 0.2997, 0.0322};
+
+// Table 8 (runtime per module on the UAV's DJI Manifold 2-GPU), PTI-SLAM, ms.
+struct ModuleTimes {
+  double track_ms, segmentation_ms, semantic_positioning_ms, keyframe_period_s;
+};
+inline constexpr ModuleTimes kTable8{81.0, 291.0, 703.0, 0.65};
+
+// Table 9 (geographical UAV positioning error, m), PTI-SLAM object-based row.
+struct GeoError {
+  double rmse_m, mean_m, max_m, min_m, sd_m;
+};
+inline constexpr GeoError kTable9{0.4094, 0.3865, 0.5952, 0.0989, 0.1351};
+
 // Section 4.6.1: a run whose ATE RMSE exceeds this counts as failed, m.
 constexpr double kFailureAteRmseM = 0.8;
 

@@ -20,11 +20,13 @@ const char* PipelineModeName(PipelineMode mode) {
 }
 
 bool SystemOptions::Check() const {
-  return tracker.Check() && mapper.Check() && loop.Check() && queue_capacity > 0;
+  return tracker.Check() && mapper.Check() && loop.Check() && semantic.Check() &&
+         queue_capacity > 0;
 }
 
 System::System(const Camera& camera, const SystemOptions& options,
-               std::shared_ptr<const Vocabulary> vocabulary)
+               std::shared_ptr<const Vocabulary> vocabulary,
+               std::shared_ptr<Segmenter> segmenter, std::optional<Survey> survey)
     : camera_(camera),
       options_(options),
       vocabulary_(std::move(vocabulary)),
@@ -34,11 +36,20 @@ System::System(const Camera& camera, const SystemOptions& options,
       mapper_(camera, options.mapper, &map_, &database_),
       loop_closer_(camera, options.loop, &database_, &map_),
       mapping_queue_(static_cast<size_t>(options.queue_capacity)),
-      loop_queue_(static_cast<size_t>(options.queue_capacity)) {
+      loop_queue_(static_cast<size_t>(options.queue_capacity)),
+      segmenter_(std::move(segmenter)),
+      segmentation_queue_(static_cast<size_t>(options.queue_capacity)),
+      semantic_queue_(static_cast<size_t>(options.queue_capacity)) {
   PTISIM_CHECK(options_.Check());
   PTISIM_CHECK(vocabulary_ != nullptr && !vocabulary_->empty());
   mapping_thread_ = std::thread([this] { MappingLoop(); });
   loop_thread_ = std::thread([this] { LoopClosingLoop(); });
+  if (segmenter_ != nullptr && options_.semantic.enabled) {
+    semantic_ = std::make_unique<SemanticMapper>(camera_, options_.semantic, &map_,
+                                                 std::move(survey));
+    segmentation_thread_ = std::thread([this] { SegmentationLoop(); });
+    semantic_thread_ = std::thread([this] { SemanticLoop(); });
+  }
 }
 
 System::~System() { Finish(); }
@@ -77,13 +88,76 @@ void System::LoopClosingLoop() {
   }
 }
 
+void System::SegmentationLoop() {
+  while (std::optional<SegmentationJob> job = segmentation_queue_.Pop()) {
+    SemanticKeyframe keyframe;
+    keyframe.id = job->id;
+    keyframe.t_ns = job->input.t_ns;
+    keyframe.gray = job->input.gray;
+    const Stopwatch clock;
+    keyframe.mask = segmenter_->Segment(job->input);
+    keyframe.segmentation_ms = clock.ElapsedMs();
+    PTISIM_CHECK(keyframe.mask.type() == CV_8UC1 &&
+                 keyframe.mask.size() == keyframe.gray.size());
+    semantic_queue_.Push(std::move(keyframe));
+  }
+}
+
+void System::SemanticLoop() {
+  while (std::optional<SemanticKeyframe> keyframe = semantic_queue_.Pop()) {
+    {
+      std::lock_guard<std::mutex> lock(semantic_mutex_);
+      semantic_->Process(std::move(*keyframe));
+      const std::optional<Sim3d> enu_from_slam = semantic_->EnuFromSlam();
+      std::lock_guard<std::mutex> geo_lock(geo_mutex_);
+      enu_from_slam_ = enu_from_slam;
+    }
+    std::lock_guard<std::mutex> lock(idle_mutex_);
+    --semantic_in_flight_;
+    idle_cv_.notify_all();
+  }
+}
+
 void System::WaitIdle() {
   std::unique_lock<std::mutex> lock(idle_mutex_);
   idle_cv_.wait(lock, [&] { return in_flight_ == 0; });
 }
 
+void System::WaitSemanticIdle() {
+  std::unique_lock<std::mutex> lock(idle_mutex_);
+  idle_cv_.wait(lock, [&] { return semantic_in_flight_ == 0; });
+}
+
+void System::PushSemantic(const std::vector<SegmentationJob>& jobs) {
+  for (const SegmentationJob& job : jobs) {
+    {
+      std::lock_guard<std::mutex> lock(idle_mutex_);
+      ++semantic_in_flight_;
+    }
+    // Lockstep waits for room; realtime drops what the threads cannot take.
+    const bool queued = options_.mode == PipelineMode::kLockstep
+                            ? segmentation_queue_.Push(job)
+                            : segmentation_queue_.TryPush(job);
+    if (!queued) {
+      {
+        std::lock_guard<std::mutex> lock(idle_mutex_);
+        --semantic_in_flight_;
+      }
+      std::lock_guard<std::mutex> lock(stats_mutex_);
+      ++stats_.semantic_dropped;
+    }
+  }
+}
+
 void System::ResetMap() {
   WaitIdle();
+  if (semantic_ != nullptr) {
+    WaitSemanticIdle();
+    std::lock_guard<std::mutex> lock(semantic_mutex_);
+    semantic_->Reset();
+    std::lock_guard<std::mutex> geo_lock(geo_mutex_);
+    enu_from_slam_.reset();
+  }
   auto lock = map_.Lock();
   map_.Clear();
   database_.Clear();
@@ -126,6 +200,35 @@ TrackResult System::Track(const cv::Mat& gray, TimestampNs t_ns) {
       record.reference_keyframe = kNoId;
     }
   }
+  {
+    std::lock_guard<std::mutex> lock(geo_mutex_);
+    if (enu_from_slam_ && result.state == TrackingState::kOk) {
+      // Algorithm 1 lines 8 and 15: UP_Ec = <R, s x UP_Sc> + t.
+      const Rigid3d world_from_cam = result.cam_from_world.Inverse();
+      record.has_geo = true;
+      record.enu_from_cam_online =
+          Rigid3d(enu_from_slam_->rotation * world_from_cam.rotation,
+                  enu_from_slam_->scale *
+                          (enu_from_slam_->rotation * world_from_cam.translation) +
+                      enu_from_slam_->translation);
+    }
+  }
+  std::vector<SegmentationJob> semantic_jobs;
+  if (semantic_ != nullptr) {
+    // A keyframe's own image: initialisation makes one of an earlier frame.
+    recent_gray_.push_back({result.frame_index, gray.clone()});
+    while (recent_gray_.size() > kRecentFrames) recent_gray_.pop_front();
+    auto lock = map_.Lock();
+    for (KeyframeId id : result.new_keyframes) {
+      const Keyframe* kf = map_.keyframe(id);
+      if (kf == nullptr) continue;
+      for (const auto& [index, image] : recent_gray_) {
+        if (index == kf->frame_index)
+          semantic_jobs.push_back(
+              {id, SegmentationInput{kf->frame_index, kf->t_ns, image}});
+      }
+    }
+  }
   for (KeyframeId id : result.new_keyframes) {
     {
       std::lock_guard<std::mutex> lock(idle_mutex_);
@@ -133,7 +236,15 @@ TrackResult System::Track(const cv::Mat& gray, TimestampNs t_ns) {
     }
     mapping_queue_.Push(id);
   }
-  if (options_.mode == PipelineMode::kLockstep) WaitIdle();
+  if (options_.mode == PipelineMode::kLockstep) {
+    // The semantic stage reads keyframe poses: it starts after mapping and
+    // loop closing settled them, so every run reads the same poses.
+    WaitIdle();
+    PushSemantic(semantic_jobs);
+    WaitSemanticIdle();
+  } else {
+    PushSemantic(semantic_jobs);
+  }
 
   frames_.push_back(record);
   std::lock_guard<std::mutex> lock(stats_mutex_);
@@ -148,10 +259,22 @@ void System::Finish() {
   if (finished_) return;
   finished_ = true;
   WaitIdle();
+  WaitSemanticIdle();
   mapping_queue_.Close();
   loop_queue_.Close();
+  segmentation_queue_.Close();
+  semantic_queue_.Close();
   if (mapping_thread_.joinable()) mapping_thread_.join();
   if (loop_thread_.joinable()) loop_thread_.join();
+  if (segmentation_thread_.joinable()) segmentation_thread_.join();
+  if (semantic_thread_.joinable()) semantic_thread_.join();
+  if (semantic_ != nullptr) semantic_->Refresh();
+}
+
+SemanticSnapshot System::Semantic() const {
+  if (semantic_ == nullptr) return {};
+  std::lock_guard<std::mutex> lock(semantic_mutex_);
+  return semantic_->Snapshot();
 }
 
 std::vector<StampedPose> System::FrameTrajectory() const {

@@ -1,14 +1,20 @@
 #pragma once
 // slam::System (Figure 3): tracking in the caller's thread; local mapping and
 // loop closing in their own threads, joined by bounded queues of keyframe
-// ids. In lockstep mode Track() returns only once both threads have finished
-// the keyframes it created, so a run is deterministic; in realtime mode the
-// threads run free and the tracker skips keyframes while mapping is busy.
+// ids; with a segmenter, a segmentation thread and a semantic-positioning
+// thread (Section 3.2) fed with every new keyframe. In lockstep mode Track()
+// returns only once every thread has finished the keyframes it created (the
+// semantic ones after mapping and loop closing), so a run is deterministic; in
+// realtime mode the threads run free, the tracker skips keyframes while
+// mapping is busy and never waits for the semantic threads (loose coupling:
+// keyframes they cannot take are dropped and counted).
 
 #include <atomic>
 #include <condition_variable>
+#include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -24,6 +30,8 @@
 #include "slam/loop/loop_closer.h"
 #include "slam/map/map.h"
 #include "slam/mapping/local_mapper.h"
+#include "slam/pipeline/semantic_mapper.h"
+#include "slam/semantic/segmenter.h"
 
 namespace ptisim::slam {
 
@@ -36,6 +44,7 @@ struct SystemOptions {
   Tracker::Options tracker;
   LocalMapper::Options mapper;
   LoopCloser::Options loop;
+  SemanticOptions semantic;
   bool loop_closing = true;  // run the loop-closing thread
   int queue_capacity = 16;   // keyframes waiting between threads
   bool Check() const;
@@ -53,6 +62,10 @@ struct FrameRecord {
   int loops_closed_before = 0;    // loop closures completed when it was tracked
   int inliers = 0;
   double track_ms = 0.0, extract_ms = 0.0;
+  // Algorithm 1 lines 8/15: the pose in ENU through the transform in use when
+  // the frame was tracked (has_geo false before geo-positioning started).
+  bool has_geo = false;
+  Rigid3d enu_from_cam_online;
 };
 
 struct SystemStats {
@@ -63,20 +76,25 @@ struct SystemStats {
   int loops_closed = 0;
   int keyframes = 0;  // in the map at the end
   int points = 0;
+  int semantic_dropped = 0;  // keyframes the semantic threads could not take (realtime)
   std::vector<double> track_ms, extract_ms, mapping_ms, local_ba_ms, loop_ms;
 };
 
 class System {
  public:
+  // Without `segmenter` (or with semantic.enabled false) the semantic threads
+  // do not run; `survey` (the surveyed object positions) enables Algorithm 1.
   System(const Camera& camera, const SystemOptions& options,
-         std::shared_ptr<const Vocabulary> vocabulary);
+         std::shared_ptr<const Vocabulary> vocabulary,
+         std::shared_ptr<Segmenter> segmenter = nullptr,
+         std::optional<Survey> survey = std::nullopt);
   ~System();
   System(const System&) = delete;
   System& operator=(const System&) = delete;
 
   // Tracks one 8-bit grey image (caller's thread).
   TrackResult Track(const cv::Mat& gray, TimestampNs t_ns);
-  // Waits until both threads are idle, then stops them. Further Track calls
+  // Waits until every thread is idle, then stops them. Further Track calls
   // are not allowed.
   void Finish();
 
@@ -91,11 +109,23 @@ class System {
   // Map points as PLY (ASCII), world coordinates of the SLAM frame.
   void WriteMapPly(const std::string& path) const;
   const Map& map() const { return map_; }
+  bool semantic_enabled() const { return semantic_ != nullptr; }
+  // Objects, batches and geo state, re-expressed through the final poses
+  // (empty without the semantic threads). After Finish().
+  SemanticSnapshot Semantic() const;
 
  private:
+  struct SegmentationJob {
+    KeyframeId id = kNoId;
+    SegmentationInput input;
+  };
   void MappingLoop();
   void LoopClosingLoop();
-  void WaitIdle();
+  void SegmentationLoop();
+  void SemanticLoop();
+  void WaitIdle();          // mapping and loop closing
+  void WaitSemanticIdle();  // segmentation and semantic positioning
+  void PushSemantic(const std::vector<SegmentationJob>& jobs);
   void ResetMap();
 
   Camera camera_;
@@ -114,6 +144,19 @@ class System {
   int in_flight_ = 0;  // keyframes pushed and not yet through both threads
   std::atomic<bool> mapper_busy_{false};
   std::thread mapping_thread_, loop_thread_;
+
+  std::shared_ptr<Segmenter> segmenter_;
+  std::unique_ptr<SemanticMapper> semantic_;  // guarded by semantic_mutex_
+  mutable std::mutex semantic_mutex_;
+  BoundedQueue<SegmentationJob> segmentation_queue_;
+  BoundedQueue<SemanticKeyframe> semantic_queue_;
+  int semantic_in_flight_ = 0;  // guarded by idle_mutex_
+  std::thread segmentation_thread_, semantic_thread_;
+  // The last frames' images, for keyframes made of an earlier frame.
+  static constexpr size_t kRecentFrames = 128;
+  std::deque<std::pair<uint64_t, cv::Mat>> recent_gray_;
+  mutable std::mutex geo_mutex_;
+  std::optional<Sim3d> enu_from_slam_;  // Algorithm 1's transform, for tracking
   bool finished_ = false;
   uint64_t next_frame_index_ = 0;
 

@@ -49,6 +49,43 @@ void ReadLoop(const YamlMap& m, SystemOptions* o) {
   m.Finish();
 }
 
+void ReadSemantic(const YamlMap& m, SemanticOptions* o) {
+  o->enabled = m.Bool("enabled", o->enabled);
+  o->window = m.Int("window", o->window, 2, 100);
+  o->depth_window = ParseDepthWindow(m.Choice(
+      "depth_window", DepthWindowName(o->depth_window), {"sliding", "long_term"}));
+  o->long_term_keyframes = m.Int("long_term_keyframes", o->long_term_keyframes, 1, 1000);
+  o->min_baseline_x_depth =
+      m.Number("min_baseline_x_depth", o->min_baseline_x_depth, 0.0, 10.0);
+  o->segment_margin_px = m.Int("segment_margin_px", o->segment_margin_px, -1, 100);
+  o->min_prior_points = m.Int("min_prior_points", o->min_prior_points, 1, 10000);
+  o->cluster_tolerance_x_depth =
+      m.Number("cluster_tolerance_x_depth", o->cluster_tolerance_x_depth, 1e-6, 10.0);
+  o->min_cluster_share = m.Number("min_cluster_share", o->min_cluster_share, 0.0, 1.0);
+  o->roi.cell_px_at_640 = m.Int("cell_px", o->roi.cell_px_at_640, 2, 100);
+  o->roi.min_cells = m.Int("min_roi_cells", o->roi.min_cells, 1, 10000);
+  o->depth.gradient_threshold =
+      m.Number("gradient_threshold", o->depth.gradient_threshold, 0.0, 1000.0);
+  o->depth.zncc_threshold =
+      m.Number("zncc_threshold", o->depth.zncc_threshold, -1.0, 1.0);
+  o->depth.block_px = m.Int("block_px", o->depth.block_px, 3, 31);
+  o->depth.initial_sigma_x_depth =
+      m.Number("initial_sigma_x_depth", o->depth.initial_sigma_x_depth, 1e-6, 100.0);
+  o->depth.final_sigma_x_depth =
+      m.Number("final_sigma_x_depth", o->depth.final_sigma_x_depth, 1e-9, 100.0);
+  o->positioning.neighbours =
+      m.Int("filter_neighbours", o->positioning.neighbours, 1, 1000);
+  o->positioning.stddev_multiplier =
+      m.Number("filter_stddev", o->positioning.stddev_multiplier, 0.0, 10.0);
+  o->objects.confirm_batches =
+      m.Int("confirm_batches", o->objects.confirm_batches, 1, 100);
+  o->geo_source = ParseGeoSource(
+      m.Choice("geo_source", GeoSourceName(o->geo_source), {"algorithm1", "object_map"}));
+  o->geo.refit_after = m.Int("geo_refit_after", o->geo.refit_after, 1, 1000);
+  o->geo.refit_best = m.Int("geo_refit_best", o->geo.refit_best, 3, 1000);
+  m.Finish();
+}
+
 }  // namespace
 
 SystemOptions LoadSystemOptions(const std::string& path,
@@ -65,6 +102,7 @@ SystemOptions LoadSystemOptions(const std::string& path,
   ReadTracking(root.MapOrEmpty("tracking"), &o.tracker);
   ReadMapping(root.MapOrEmpty("mapping"), &o.mapper);
   ReadLoop(root.MapOrEmpty("loop"), &o);
+  ReadSemantic(root.MapOrEmpty("semantic"), &o.semantic);
   o.queue_capacity = root.Int("queue_capacity", o.queue_capacity, 1, 1000);
   root.Finish();
   return o;

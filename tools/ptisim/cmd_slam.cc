@@ -1,88 +1,95 @@
 // ptisim slam: PTI-SLAM on a sequence folder from disk (TUM monocular or
-// EuRoC; ours or public). The SLAM sees images, timestamps and intrinsics
-// only; a ground truth in the folder is read by this tool for the report.
+// EuRoC; ours or public). The SLAM sees images, timestamps, intrinsics, the
+// stored segmentation masks and the survey; a ground truth in the folder
+// (trajectory, objects.csv) is read by this tool for the report only.
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <thread>
 
 #include "slam/core/error.h"
 #include "slam/core/image_io.h"
 #include "slam/core/output_dir.h"
 #include "slam/core/sequence.h"
-#include "slam/eval/report.h"
-#include "slam/pipeline/system_options_io.h"
+#include "slam/core/text_file.h"
 #include "tools/ptisim/common.h"
+#include "tools/ptisim/semantic_results.h"
 #include "tools/ptisim/slam_results.h"
+#include "tools/ptisim/slam_session.h"
 
 namespace ptisim::tools {
 namespace {
 
 struct SlamCliOptions {
   std::string sequence;
-  std::string config;
-  std::string vocabulary;
-  std::string mode;
   std::vector<std::string> sets;
-  int frames = 0;
-  std::string out;
-  bool force = false;
+  SlamCommandOptions slam;
 };
 
 void Run(const SlamCliOptions& o) {
-  const std::vector<slam::YamlOverride> overrides = ParseOverrides(o.sets);
-  slam::SystemOptions options = slam::LoadSystemOptions(
-      o.config.empty() ? "" : ResolveDataPath(o.config), overrides);
-  if (!o.mode.empty()) options.mode = slam::ParsePipelineMode(o.mode);
+  const slam::SystemOptions options = o.slam.Load(o.sets);
   const slam::Sequence sequence = slam::OpenSequence(o.sequence);
   if (sequence.frames.empty()) {
     throw slam::InputError(slam::InputLocation{sequence.root, 0, 0, "frames"},
                            "the sequence has no frames");
   }
+  std::optional<slam::Survey> survey;
+  if (!sequence.survey_path.empty()) survey = slam::ReadSurvey(sequence.survey_path);
+  std::shared_ptr<SequenceMaskSegmenter> segmenter;
+  const bool has_masks = std::any_of(
+      sequence.frames.begin(), sequence.frames.end(),
+      [](const slam::SequenceFrame& f) { return !f.segmentation_path.empty(); });
+  if (has_masks) segmenter = std::make_shared<SequenceMaskSegmenter>(sequence);
   // Evaluation only: the truth never reaches the SLAM.
-  std::vector<slam::StampedPose> truth;
+  SemanticTruth truth;
   if (!sequence.groundtruth_path.empty() && sequence.layout == "tum") {
-    truth = slam::ReadTumTrajectory(sequence.groundtruth_path);
+    truth.poses = slam::ReadTumTrajectory(sequence.groundtruth_path);
   }
-  const auto vocabulary = LoadVocabulary(o.vocabulary);
-  slam::StagedOutputDir out(o.out, o.force);
+  const std::string objects_path = sequence.root + "/objects.csv";
+  if (std::filesystem::exists(objects_path)) {
+    truth.insulators = slam::ParseTruthObjects(slam::ReadTextFile(objects_path),
+                                               objects_path, "insulator");
+  }
+  const auto vocabulary = LoadVocabulary(o.slam.vocabulary);
+  slam::StagedOutputDir out(o.slam.out, o.slam.force);
 
-  slam::System system(sequence.camera, options, vocabulary);
-  const size_t count = o.frames > 0 ? std::min<size_t>(o.frames, sequence.frames.size())
-                                    : sequence.frames.size();
-  int dropped = 0;
-  const auto start = std::chrono::steady_clock::now();
+  slam::System system(sequence.camera, options, vocabulary, segmenter, survey);
+  CameraClock clock(options.mode, sequence.fps);
+  const size_t count = o.slam.frames > 0
+                           ? std::min<size_t>(o.slam.frames, sequence.frames.size())
+                           : sequence.frames.size();
   for (size_t k = 0; k < count; ++k) {
     const slam::SequenceFrame& frame = sequence.frames[k];
-    if (options.mode == slam::PipelineMode::kRealtime) {
-      // Frames arrive on the camera clock; one that is already a frame
-      // period late when tracking is free again is dropped.
-      const auto due =
-          start + std::chrono::nanoseconds(frame.t_ns - sequence.frames[0].t_ns);
-      const auto period = std::chrono::nanoseconds(
-          static_cast<int64_t>(1e9 / std::max(sequence.fps, 1.0)));
-      if (std::chrono::steady_clock::now() > due + period) {
-        ++dropped;
-        continue;
-      }
-      std::this_thread::sleep_until(due);
-    }
     const cv::Mat gray = slam::ReadImage(frame.image_path, slam::ReadMode::kGray8);
+    if (!clock.Admit(frame.t_ns)) continue;
+    const slam::Stopwatch track_clock;
     system.Track(gray, frame.t_ns);
+    clock.Tracked(track_clock.ElapsedMs());
   }
   system.Finish();
+  if (segmenter != nullptr) segmenter->ThrowIfFailed();
   nlohmann::json config{{"sequence", o.sequence},
-                        {"config", o.config},
+                        {"config", o.slam.config},
                         {"set", o.sets},
                         {"mode", slam::PipelineModeName(options.mode)},
                         {"frames", static_cast<int>(count)}};
-  nlohmann::json report = WriteSlamResults(system, out.staging(), truth, config);
-  report["tracking"]["dropped_frames"] = dropped;
+  nlohmann::json report = WriteSlamResults(system, out.staging(), truth.poses, config);
+  report["tracking"]["dropped_frames"] = clock.dropped();
+  if (!truth.poses.empty()) {
+    const slam::AteResult ate =
+        slam::ComputeAte(system.FrameTrajectory(), truth.poses, slam::Alignment::kSim3);
+    if (ate.ok()) truth.truth_from_slam = ate.truth_from_estimate;
+  }
+  // Without the rendered instance layers, every insulator counts as visible.
+  for (const slam::TruthObject& t : truth.insulators) truth.visible.insert(t.instance);
+  const bool evaluate = !truth.poses.empty() && !truth.insulators.empty();
+  WriteSemanticResults(system, out.staging(), survey, evaluate ? &truth : nullptr,
+                       &report);
+  slam::WriteTextFile(out.Path("report.json"), report.dump(2) + "\n");
   out.Commit();
   PrintSlamSummary(report, report.value("ate_table", ""));
-  std::printf("wrote %s\n", o.out.c_str());
+  std::printf("%s", FormatSemanticTables(report).c_str());
+  std::printf("wrote %s\n", o.slam.out.c_str());
 }
 
 }  // namespace
@@ -93,16 +100,8 @@ void AddSlamCommand(CLI::App* app) {
       "slam", "Run PTI-SLAM on a TUM monocular or EuRoC sequence folder from disk");
   cmd->add_option("--sequence", o->sequence, "sequence folder (rgb.txt or mav0/)")
       ->required();
-  cmd->add_option("--config", o->config,
-                  "SLAM settings YAML (default: built-in, as scenes/slam/pti_slam.yaml)");
   cmd->add_option("--set", o->sets, "override a setting: slam.KEY=VALUE (repeatable)");
-  cmd->add_option("--mode", o->mode, "lockstep (deterministic) or realtime");
-  cmd->add_option("--vocabulary", o->vocabulary,
-                  "vocabulary file (default: the shipped one)");
-  cmd->add_option("--frames", o->frames, "only the first K frames (0: all)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--out", o->out, "output folder")->required();
-  cmd->add_flag("--force", o->force, "replace an existing output folder");
+  o->slam.AddTo(cmd);
   cmd->callback([o] { Run(*o); });
 }
 

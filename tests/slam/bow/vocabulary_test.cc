@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -75,6 +76,99 @@ void WriteBytes(const std::string& path, const std::string& bytes) {
 void PutU32At(std::string* bytes, size_t offset, uint32_t v) {
   for (int i = 0; i < 4; ++i)
     (*bytes)[offset + i] = static_cast<char>((v >> (8 * i)) & 0xff);
+}
+
+void PutU32(std::string* bytes, uint32_t v) {
+  bytes->append(4, '\0');
+  PutU32At(bytes, bytes->size() - 4, v);
+}
+
+void PutF32(std::string* bytes, float f) {
+  uint32_t v = 0;
+  std::memcpy(&v, &f, sizeof(v));
+  PutU32(bytes, v);
+}
+
+// Appends the FNV-1a hash (64 bits) of `bytes`, as the file format ends.
+void AppendChecksum(std::string* bytes) {
+  uint64_t h = 14695981039346656037ULL;
+  for (const char c : *bytes) {
+    h ^= static_cast<uint8_t>(c);
+    h *= 1099511628211ULL;
+  }
+  PutU32(bytes, static_cast<uint32_t>(h));
+  PutU32(bytes, static_cast<uint32_t>(h >> 32));
+}
+
+// A hand-made vocabulary, k 2, L 3, in the trainer's order (node: parent):
+//   0 root, 1 A: 0, 2 B: 0, 3 A1: 1, 4 A2: 1, 5 a: 3, 6 b: 3, 7 B1: 2, 8 B2: 2.
+// Breadth-first it is root, A, B, A1, A2, B1, B2, a, b: the words (leaves)
+// are A2 0, B1 1, B2 2, a 3, b 4. A = 0 bits, B = 256 bits; A1, A2 (B1, B2)
+// flip bits 0-15, 16-31 of A (B); a, b add bit 100, 101 to A1. Each leaf's
+// descriptor descends to itself.
+struct TinyNode {
+  uint32_t parent;
+  std::array<uint8_t, kDescriptorBytes> descriptor;
+  float weight;  // idf of a leaf
+};
+
+std::vector<TinyNode> TinyTree() {
+  std::array<uint8_t, kDescriptorBytes> a{}, b{};
+  b.fill(0xff);
+  auto with = [](std::array<uint8_t, kDescriptorBytes> d, int byte, uint8_t v) {
+    d[static_cast<size_t>(byte)] = v;
+    return d;
+  };
+  const auto a1 = with(with(a, 0, 0xff), 1, 0xff);
+  return {{0, {}, 0.0f},
+          {0, a, 0.0f},
+          {0, b, 0.0f},
+          {1, a1, 0.0f},
+          {1, with(with(a, 2, 0xff), 3, 0xff), 1.0f},
+          {3, with(a1, 12, 0x10), 2.0f},
+          {3, with(a1, 12, 0x20), 3.0f},
+          {2, with(with(b, 0, 0), 1, 0), 4.0f},
+          {2, with(with(b, 2, 0), 3, 0), 5.0f}};
+}
+
+// Trainer-order node of the breadth-first node i of the tiny tree.
+constexpr uint32_t kTinyBreadthFirst[9] = {0, 1, 2, 3, 4, 7, 8, 5, 6};
+
+std::string TinyHeader(uint32_t version) {
+  std::string bytes = "PTIVOCAB";
+  for (const uint32_t v : {version, 2u, 3u, 9u, 5u, 7u}) PutU32(&bytes, v);
+  return bytes;
+}
+
+// The tiny tree as a version 1 file (trainer's order, 40 bytes per node).
+std::string TinyV1File() {
+  std::string bytes = TinyHeader(1);
+  const std::vector<TinyNode> tree = TinyTree();
+  for (size_t i = 1; i < tree.size(); ++i) {
+    PutU32(&bytes, tree[i].parent);
+    bytes.append(reinterpret_cast<const char*>(tree[i].descriptor.data()),
+                 kDescriptorBytes);
+    PutF32(&bytes, tree[i].weight);
+  }
+  AppendChecksum(&bytes);
+  return bytes;
+}
+
+// The tiny tree as the version 2 file Save must write: child counts at
+// offset 32, descriptors at 41, weights at 297, checksum at 317, 325 bytes.
+std::string TinyV2File() {
+  std::string bytes = TinyHeader(2);
+  for (const int count : {2, 2, 2, 2, 0, 0, 0, 0, 0})
+    bytes.push_back(static_cast<char>(count));
+  const std::vector<TinyNode> tree = TinyTree();
+  for (size_t i = 1; i < 9; ++i) {
+    bytes.append(
+        reinterpret_cast<const char*>(tree[kTinyBreadthFirst[i]].descriptor.data()),
+        kDescriptorBytes);
+  }
+  for (const float w : {1.0f, 4.0f, 5.0f, 2.0f, 3.0f}) PutF32(&bytes, w);
+  AppendChecksum(&bytes);
+  return bytes;
 }
 
 // A fresh folder per test, removed afterwards.
@@ -301,6 +395,11 @@ TEST_F(VocabularyFiles, SaveLoadRoundTrip) {
   const ClusteredSet set = MakeClusteredSet(300, 30, 10, 5, 8);
   const Vocabulary v = Vocabulary::Train(set.images, SmallOptions(6, 3));
   v.Save(Path("v.bin"));
+  // Version 2 size: header, a child count per node, a descriptor per node
+  // but the root, a weight per word, the checksum.
+  const size_t nodes = static_cast<size_t>(v.NodeCount());
+  EXPECT_EQ(fs::file_size(Path("v.bin")),
+            32 + nodes + 32 * (nodes - 1) + 4 * static_cast<size_t>(v.WordCount()) + 8);
   EXPECT_FALSE(fs::exists(Path("v.bin") + ".tmp" + std::to_string(::getpid())));
   const Vocabulary w = Vocabulary::Load(Path("v.bin"));
   EXPECT_EQ(w.WordCount(), v.WordCount());
@@ -334,62 +433,158 @@ TEST_F(VocabularyFiles, SaveLoadRoundTrip) {
   EXPECT_EQ(ReadBytes(Path("v.bin")), ReadBytes(Path("w.bin")));
 }
 
-TEST_F(VocabularyFiles, BadFilesThrowNamingFileAndField) {
-  const ClusteredSet set = MakeClusteredSet(100, 10, 10, 5, 3);
-  Vocabulary::Train(set.images, SmallOptions(4, 2)).Save(Path("good.bin"));
-  const std::string good = ReadBytes(Path("good.bin"));
+TEST(Vocabulary, TrainedNodesAreNumberedBreadthFirst) {
+  // k 5, L 3: breadth-first, level-1 nodes are 1 .. 5 and level-2 nodes
+  // 6 .. 30; the trainer's depth-first order puts level-2 nodes far beyond.
+  const ClusteredSet set = MakeClusteredSet(300, 30, 10, 5, 12);
+  const Vocabulary v = Vocabulary::Train(set.images, SmallOptions(5, 3));
+  ASSERT_GT(v.NodeCount(), 31);
+  FeatureVector level1, level2;
+  cv::Mat all;
+  for (const cv::Mat& image : set.images) all.push_back(image);
+  v.Transform(all, nullptr, &level1, 2);
+  v.Transform(all, nullptr, &level2, 1);
+  EXPECT_EQ(level1.size(), 5u);
+  for (const FeatureNode& n : level1) {
+    EXPECT_GE(n.node, 1u);
+    EXPECT_LE(n.node, 5u);
+  }
+  EXPECT_GT(level2.size(), 15u);
+  for (const FeatureNode& n : level2) {
+    EXPECT_GE(n.node, 6u);
+    EXPECT_LE(n.node, 30u);
+  }
+}
+
+TEST_F(VocabularyFiles, Version1LoadsRenumberedAndSavesAsVersion2) {
+  WriteBytes(Path("v1.bin"), TinyV1File());
+  const Vocabulary v = Vocabulary::Load(Path("v1.bin"));
+  EXPECT_EQ(v.NodeCount(), 9);
+  EXPECT_EQ(v.WordCount(), 5);
+  EXPECT_EQ(v.branching(), 2);
+  EXPECT_EQ(v.depth(), 3);
+  EXPECT_EQ(v.training_images(), 7);
+  // Trainer-order leaf -> breadth-first word; the weight follows the leaf.
+  const std::vector<TinyNode> tree = TinyTree();
+  const std::vector<std::pair<int, WordId>> leaf_words = {
+      {4, 0}, {7, 1}, {8, 2}, {5, 3}, {6, 4}};
+  for (const auto& [leaf, word] : leaf_words) {
+    const BinaryDescriptor d = ToBinaryDescriptor(tree[leaf].descriptor.data());
+    EXPECT_EQ(v.WordOf(d), word) << "leaf " << leaf;
+    EXPECT_EQ(v.WordWeight(word), tree[leaf].weight) << "leaf " << leaf;
+  }
+  // Feature vector nodes are breadth-first ids: a (node 7) is under A1 (3)
+  // and A (1); B1 (5, a level-2 leaf) is its own level-2 node, under B (2).
+  cv::Mat query(2, kDescriptorBytes, CV_8U);
+  std::memcpy(query.ptr(0), tree[5].descriptor.data(), kDescriptorBytes);
+  std::memcpy(query.ptr(1), tree[7].descriptor.data(), kDescriptorBytes);
+  FeatureVector up0, up1, up2;
+  v.Transform(query, nullptr, &up0, 0);
+  v.Transform(query, nullptr, &up1, 1);
+  v.Transform(query, nullptr, &up2, 2);
+  auto nodes = [](const FeatureVector& f) {
+    std::vector<NodeId> ids;
+    for (const FeatureNode& n : f) ids.push_back(n.node);
+    return ids;
+  };
+  EXPECT_EQ(nodes(up0), (std::vector<NodeId>{5, 7}));
+  EXPECT_EQ(nodes(up1), (std::vector<NodeId>{3, 5}));
+  EXPECT_EQ(nodes(up2), (std::vector<NodeId>{1, 2}));
+  // Saving writes exactly the documented version 2 layout, which loads back
+  // to the same words.
+  v.Save(Path("v2.bin"));
+  EXPECT_EQ(ReadBytes(Path("v2.bin")), TinyV2File());
+  const Vocabulary w = Vocabulary::Load(Path("v2.bin"));
+  for (const auto& [leaf, word] : leaf_words) {
+    EXPECT_EQ(w.WordOf(ToBinaryDescriptor(tree[leaf].descriptor.data())), word);
+    EXPECT_EQ(w.WordWeight(word), tree[leaf].weight);
+  }
+}
+
+TEST_F(VocabularyFiles, BadVersion2FilesThrowNamingFileAndField) {
+  const std::string good = TinyV2File();
+  ASSERT_EQ(good.size(), 325u);
+  WriteBytes(Path("good.bin"), good);
+  EXPECT_EQ(Vocabulary::Load(Path("good.bin")).WordCount(), 5);
+  const std::string bad = Path("bad.bin");
+  auto expect = [&](const std::string& bytes, const std::vector<std::string>& parts) {
+    WriteBytes(bad, bytes);
+    std::vector<std::string> all = parts;
+    all.push_back(bad);
+    ExpectInputError([&] { Vocabulary::Load(bad); }, all);
+  };
+  auto with_u32 = [&](size_t offset, uint32_t v) {
+    std::string b = good;
+    PutU32At(&b, offset, v);
+    return b;
+  };
+  auto with_byte = [&](size_t offset, char v) {
+    std::string b = good;
+    b[offset] = v;
+    return b;
+  };
+  ExpectInputError([&] { Vocabulary::Load(Path("missing.bin")); }, {"missing.bin"});
+  expect(with_byte(0, 'X'), {"'magic'"});
+  expect(with_u32(8, 3), {"'version'", "unsupported version 3"});
+  expect(with_u32(8, 0), {"'version'"});
+  expect(with_u32(12, 1), {"'branching'"});
+  expect(with_u32(12, 256), {"'branching'"});
+  expect(with_u32(16, 0), {"'depth'"});
+  expect(with_u32(20, 1000000), {"'node_count'"});  // more than a 2 x 3 tree has
+  expect(with_u32(24, 0), {"'word_count'"});
+  expect(with_u32(24, 4), {"'word_count'", "5 leaves"});
+  // Truncation in every section names the section.
+  const std::vector<std::pair<size_t, std::string>> cuts = {
+      {5, "'magic'"},         {10, "'version'"},      {30, "'training_images'"},
+      {36, "'child_counts'"}, {100, "'descriptors'"}, {300, "'weights'"},
+      {320, "'checksum'"}};
+  for (const auto& [size, field] : cuts)
+    expect(good.substr(0, size), {field, "truncated"});
+  expect(good + "x", {"'checksum'", "1 unexpected bytes"});
+  // Malformed child counts.
+  expect(with_byte(32, 3), {"'child_counts[0]'", "more than branching 2"});
+  expect(with_byte(32, 1), {"'child_counts'", "reach only 8 of node_count 9"});
+  expect(with_byte(40, 1), {"'child_counts[8]'", "past node_count"});
+  std::string deep = good;  // root 2, A 2, B 0, A1 2, A2 0, then a level-3 node with 2
+  for (size_t i = 0; i < 9; ++i) deep[32 + i] = "\2\2\0\2\0\2\0\0\0"[i];
+  expect(deep, {"'child_counts[5]'", "deeper than depth 3"});
+  // Weights: not finite, negative.
+  expect(with_u32(297 + 4, 0x7fc00000u), {"'weights[1]'"});
+  expect(with_u32(297 + 16, 0xbf800000u), {"'weights[4]'"});  // -1.0f
+  // A flipped bit in a descriptor or in the checksum: only the checksum sees it.
+  expect(with_byte(41 + 7, static_cast<char>(good[41 + 7] ^ 0x10)),
+         {"'checksum'", "mismatch"});
+  expect(with_byte(320, static_cast<char>(good[320] ^ 0x01)), {"'checksum'", "mismatch"});
+}
+
+TEST_F(VocabularyFiles, BadVersion1FilesThrowNamingFileAndField) {
+  const std::string good = TinyV1File();
+  ASSERT_EQ(good.size(), 32u + 8 * 40 + 8);
   const std::string bad = Path("bad.bin");
   auto expect = [&](const std::string& bytes, const std::string& field) {
     WriteBytes(bad, bytes);
     ExpectInputError([&] { Vocabulary::Load(bad); }, {bad, field});
   };
-  ExpectInputError([&] { Vocabulary::Load(Path("missing.bin")); }, {"missing.bin"});
-
+  expect(good.substr(0, 100), "'nodes'");  // truncated
   std::string b = good;
-  b[0] = 'X';
-  expect(b, "magic");
-  expect("PTIV", "magic");  // shorter than the magic
+  PutU32At(&b, 32, 5);  // node 1's parent after it
+  expect(b, "'nodes[1].parent'");
   b = good;
-  PutU32At(&b, 8, 2);
-  expect(b, "version");
-  b = good;
-  PutU32At(&b, 12, 1);
-  expect(b, "branching");
-  b = good;
-  PutU32At(&b, 16, 0);
-  expect(b, "depth");
-  b = good;
-  PutU32At(&b, 20, 1000000);  // more nodes than a 4 x 2 tree has
-  expect(b, "node_count");
-  b = good;
-  PutU32At(&b, 24, 0);
-  expect(b, "word_count");
-  b = good;
-  PutU32At(&b, 24, 3);  // in range but not the tree's leaf count
-  expect(b, "word_count");
-  // Truncation anywhere: in the header, in the nodes, in the checksum.
-  for (const size_t size : {size_t{10}, size_t{30}, good.size() / 2, good.size() - 3}) {
-    expect(good.substr(0, size), "truncated");
-  }
-  expect(good + "x", "checksum");  // trailing bytes
-  // Node 1's parent pointing forward.
-  b = good;
-  PutU32At(&b, 32, 5);
-  expect(b, "nodes[1].parent");
-  // Node 1's weight NaN.
-  b = good;
-  PutU32At(&b, 32 + 36, 0x7fc00000u);
-  expect(b, "nodes[1].weight");
-  // A flipped bit in a descriptor: only the checksum sees it.
+  PutU32At(&b, 32 + 36, 0x7fc00000u);  // node 1's weight NaN
+  expect(b, "'nodes[1].weight'");
   b = good;
   b[32 + 4 + 7] ^= 0x10;
-  expect(b, "checksum");
+  expect(b, "'checksum'");
 }
 
 TEST(Vocabulary, ShippedAssetLoadsFast) {
   const std::string path = "assets/vocabulary/orb_vocabulary.bin";
   ASSERT_TRUE(fs::exists(path)) << "run the tests from the repository root";
-  EXPECT_LE(fs::file_size(path), 5u * 1024 * 1024);
+  // The repository tracks no file over 4 MiB; the asset is version 2.
+  EXPECT_LT(fs::file_size(path), 4u * 1024 * 1024);
+  const std::string bytes = ReadBytes(path);
+  ASSERT_GE(bytes.size(), 12u);
+  EXPECT_EQ(bytes.substr(8, 4), std::string("\2\0\0\0", 4));
   const auto start = std::chrono::steady_clock::now();
   const Vocabulary v = Vocabulary::Load(path);
   const double seconds =

@@ -1,0 +1,291 @@
+#include "slam/semantic/object_map.h"
+
+#include <algorithm>
+#include <iterator>
+#include <set>
+#include <tuple>
+
+#include "slam/core/check.h"
+
+namespace ptisim::slam {
+
+bool ObjectMap::Options::Check() const {
+  return association_cells >= 0.0 && distance_ratio > 0.0 && confirm_batches >= 1 &&
+         merge_radius_ratio >= 0.0;
+}
+
+ObjectMap::ObjectMap(const Options& options) : options_(options) {
+  PTISIM_CHECK(options_.Check());
+}
+
+namespace {
+
+// Mean Euclidean distance from `p` to the points of `cloud` (non-empty).
+double MeanDistance(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& cloud) {
+  double sum = 0.0;
+  for (const Eigen::Vector3d& q : cloud) sum += (p - q).norm();
+  return sum / static_cast<double>(cloud.size());
+}
+
+}  // namespace
+
+std::vector<ObjectMap::Match> ObjectMap::Associate(
+    const std::vector<Eigen::Vector3d>& targets, const Rigid3d& ref_from_world,
+    const Camera& camera, const std::vector<BatchObject>& objects,
+    const std::vector<bool>& assigned) const {
+  // The batch centroid's own mean distance to its cloud: the yardstick of the
+  // 3-D test, computed once per object.
+  std::vector<double> own_distance(objects.size(), 0.0);
+  for (size_t i = 0; i < objects.size(); ++i) {
+    if (!assigned[i])
+      own_distance[i] = MeanDistance(objects[i].centroid_ref, objects[i].points_ref);
+  }
+
+  std::vector<Match> pairs;
+  for (size_t t = 0; t < targets.size(); ++t) {
+    // Sec. 3.2.3, 2-D suggestion: "the global centroids of objects are
+    // reprojected into the reference frame image to identify the centroids
+    // within three grids of the RoI".
+    const Eigen::Vector3d target_ref = ref_from_world * targets[t];
+    const std::optional<Eigen::Vector2d> pixel = camera.ImgFromCam(target_ref);
+    if (!pixel) continue;  // behind the reference camera
+    for (size_t i = 0; i < objects.size(); ++i) {
+      if (assigned[i]) continue;
+      if (CellDistance(objects[i].roi, *pixel) > options_.association_cells) continue;
+      // Sec. 3.2.3, 3-D verification: the global centroid's average distance to
+      // the reference point cloud must not exceed twice that of the batch
+      // centroid. A second object 1 m behind or beside the first, which
+      // reprojects into the same RoI in a cluttered view, fails this test.
+      const double target_distance = MeanDistance(target_ref, objects[i].points_ref);
+      if (target_distance > options_.distance_ratio * own_distance[i]) continue;
+      pairs.push_back({static_cast<int>(i), static_cast<int>(t),
+                       (target_ref - objects[i].centroid_ref).norm()});
+    }
+  }
+
+  // One target per batch object and vice versa: conflicts go to the smaller
+  // centroid gap (greedy, ties by index, so the result is deterministic).
+  std::sort(pairs.begin(), pairs.end(), [](const Match& a, const Match& b) {
+    return std::tie(a.distance, a.object, a.target) <
+           std::tie(b.distance, b.object, b.target);
+  });
+  std::vector<bool> object_used(objects.size(), false);
+  std::vector<bool> target_used(targets.size(), false);
+  std::vector<Match> matches;
+  for (const Match& pair : pairs) {
+    if (object_used[pair.object] || target_used[pair.target]) continue;
+    object_used[pair.object] = true;
+    target_used[pair.target] = true;
+    matches.push_back(pair);
+  }
+  return matches;
+}
+
+void ObjectMap::Fuse(const std::vector<ObjectObservation>& observations,
+                     Eigen::Vector3d* centroid_world, double* weight) const {
+  // Eq. 2 puts each observation in the SLAM frame through its keyframe's
+  // current pose; eq. 3 applied observation by observation is the weighted
+  // mean of all of them, which is what we compute, so the result can be redone
+  // whenever a keyframe moves.
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double weight_sum = 0.0;
+  for (const ObjectObservation& observation : observations) {
+    const Rigid3d& world_from_keyframe =
+        world_from_keyframe_.at(observation.reference_keyframe);
+    sum += observation.weight * (world_from_keyframe * observation.centroid_ref);
+    weight_sum += observation.weight;
+  }
+  PTISIM_CHECK(weight_sum > 0.0);
+  *centroid_world = sum / weight_sum;
+  *weight = weight_sum;
+}
+
+void ObjectMap::RefuseAll() {
+  for (MappedObject& object : objects_) {
+    Fuse(object.observations, &object.centroid_world, &object.weight);
+  }
+  for (Candidate& candidate : candidates_) {
+    Fuse(candidate.observations, &candidate.centroid_world, &candidate.weight);
+  }
+}
+
+ObjectMap::BatchResult ObjectMap::AddBatch(uint64_t batch, uint64_t reference_keyframe,
+                                           const Rigid3d& world_from_reference,
+                                           const Camera& camera,
+                                           const std::vector<BatchObject>& objects) {
+  PTISIM_CHECK(camera.Check());
+  PTISIM_CHECK(!last_batch_ || batch > *last_batch_)
+      << "batch " << batch << " after " << *last_batch_;
+  for (const BatchObject& object : objects) {
+    PTISIM_CHECK(object.weight > 0 && !object.points_ref.empty())
+        << "batch objects need points (weight " << object.weight << ")";
+  }
+  last_batch_ = batch;
+  // A keyframe that was a reference before may have moved since: re-fuse.
+  const bool known_keyframe = world_from_keyframe_.count(reference_keyframe) > 0;
+  world_from_keyframe_[reference_keyframe] = world_from_reference;
+  if (known_keyframe) RefuseAll();
+  const Rigid3d ref_from_world = world_from_reference.Inverse();
+
+  const int n = static_cast<int>(objects.size());
+  BatchResult result;
+  result.object_ids.assign(n, 0);
+  std::vector<bool> assigned(n, false);
+  const auto observation_of = [&](int i) {
+    return ObjectObservation{
+        batch, reference_keyframe, objects[i].centroid_ref, objects[i].weight,
+        MeanDistance(objects[i].centroid_ref, objects[i].points_ref)};
+  };
+
+  // 1. Known objects: associate (Sec. 3.2.3) and fuse (eq. 2-3).
+  std::vector<Eigen::Vector3d> targets;
+  for (const MappedObject& object : objects_) targets.push_back(object.centroid_world);
+  for (const Match& match :
+       Associate(targets, ref_from_world, camera, objects, assigned)) {
+    MappedObject& object = objects_[match.target];
+    object.observations.push_back(observation_of(match.object));
+    Fuse(object.observations, &object.centroid_world, &object.weight);
+    assigned[match.object] = true;
+    result.object_ids[match.object] = object.id;
+    ++result.fused;
+  }
+
+  // 2. Candidates seen in the previous batch, by the same rule against their
+  // fused position. Sec. 3.2.3 asks for three *consecutive* batches, so a
+  // candidate that missed a batch (or whose batch index is not the previous
+  // one) cannot be extended; it is dropped below and a re-sighting starts a new
+  // candidate.
+  std::vector<int> candidate_of_object(n, -1);
+  targets.clear();
+  std::vector<int> target_candidate;
+  for (size_t c = 0; c < candidates_.size(); ++c) {
+    if (candidates_[c].last_batch + 1 != batch) continue;
+    targets.push_back(candidates_[c].centroid_world);
+    target_candidate.push_back(static_cast<int>(c));
+  }
+  for (const Match& match :
+       Associate(targets, ref_from_world, camera, objects, assigned)) {
+    Candidate& candidate = candidates_[target_candidate[match.target]];
+    candidate.observations.push_back(observation_of(match.object));
+    Fuse(candidate.observations, &candidate.centroid_world, &candidate.weight);
+    candidate.last_batch = batch;
+    ++candidate.batches;
+    assigned[match.object] = true;
+    candidate_of_object[match.object] = target_candidate[match.target];
+  }
+
+  // 3. Unmatched objects start candidates ("temporarily recorded as potential
+  // new objects").
+  for (int i = 0; i < n; ++i) {
+    if (assigned[i]) continue;
+    Candidate candidate;
+    candidate.observations.push_back(observation_of(i));
+    Fuse(candidate.observations, &candidate.centroid_world, &candidate.weight);
+    candidate.last_batch = batch;
+    candidate.batches = 1;
+    candidate_of_object[i] = static_cast<int>(candidates_.size());
+    candidates_.push_back(std::move(candidate));
+  }
+
+  // 4. Confirm candidates seen in confirm_batches consecutive batches (ids in
+  // input order), drop those not seen in this batch.
+  std::vector<bool> promoted(candidates_.size(), false);
+  for (int i = 0; i < n; ++i) {
+    const int c = candidate_of_object[i];
+    if (c < 0) continue;
+    Candidate& candidate = candidates_[c];
+    if (candidate.batches < options_.confirm_batches) {
+      ++result.candidates;
+      continue;
+    }
+    MappedObject object;
+    object.id = next_id_++;
+    object.centroid_world = candidate.centroid_world;
+    object.weight = candidate.weight;
+    object.observations = std::move(candidate.observations);
+    objects_.push_back(std::move(object));
+    promoted[c] = true;
+    result.object_ids[i] = objects_.back().id;
+    ++result.created;
+  }
+  std::vector<Candidate> alive;
+  for (size_t c = 0; c < candidates_.size(); ++c) {
+    if (!promoted[c] && candidates_[c].last_batch == batch) {
+      alive.push_back(std::move(candidates_[c]));
+    }
+  }
+  candidates_ = std::move(alive);
+  const std::map<int, int> merged = MergeDuplicates();
+  for (int& id : result.object_ids) {
+    const auto it = merged.find(id);
+    if (it != merged.end()) id = it->second;
+  }
+
+  // Forget poses of keyframes no observation refers to any more.
+  std::set<uint64_t> referenced;
+  for (const MappedObject& object : objects_) {
+    for (const ObjectObservation& o : object.observations)
+      referenced.insert(o.reference_keyframe);
+  }
+  for (const Candidate& candidate : candidates_) {
+    for (const ObjectObservation& o : candidate.observations) {
+      referenced.insert(o.reference_keyframe);
+    }
+  }
+  for (auto it = world_from_keyframe_.begin(); it != world_from_keyframe_.end();) {
+    it = referenced.count(it->first) > 0 ? std::next(it) : world_from_keyframe_.erase(it);
+  }
+  return result;
+}
+
+void ObjectMap::Refresh(const PoseLookup& lookup) {
+  for (auto& [keyframe, world_from_keyframe] : world_from_keyframe_) {
+    if (const std::optional<Rigid3d> pose = lookup(keyframe)) world_from_keyframe = *pose;
+  }
+  RefuseAll();
+  MergeDuplicates();
+}
+
+// Our addition to Sec. 3.2.3: the one-to-one association can leave part of a
+// string (a second cluster of its RoI, a view from behind) unmatched, and three
+// such batches make a second copy of the object; a loop closure can also bring
+// two copies together. Copies lie well inside each other's cloud, distinct
+// strings a string length apart.
+std::map<int, int> ObjectMap::MergeDuplicates() {
+  std::map<int, int> merged;
+  if (options_.merge_radius_ratio <= 0.0) return merged;
+  const auto radius = [](const MappedObject& o) {
+    double sum = 0.0, weight = 0.0;
+    for (const ObjectObservation& obs : o.observations) {
+      sum += obs.weight * obs.radius;
+      weight += obs.weight;
+    }
+    return weight > 0.0 ? sum / weight : 0.0;
+  };
+  bool again = true;
+  while (again) {
+    again = false;
+    for (size_t i = 0; i < objects_.size() && !again; ++i) {
+      for (size_t j = i + 1; j < objects_.size() && !again; ++j) {
+        const double limit = options_.merge_radius_ratio *
+                             std::min(radius(objects_[i]), radius(objects_[j]));
+        if ((objects_[i].centroid_world - objects_[j].centroid_world).norm() >= limit)
+          continue;
+        for (ObjectObservation& o : objects_[j].observations)
+          objects_[i].observations.push_back(o);
+        Fuse(objects_[i].observations, &objects_[i].centroid_world, &objects_[i].weight);
+        merged[objects_[j].id] = objects_[i].id;
+        for (auto& [from, to] : merged)
+          if (to == objects_[j].id) to = objects_[i].id;
+        merged_ids_[objects_[j].id] = objects_[i].id;
+        for (auto& [from, to] : merged_ids_)
+          if (to == objects_[j].id) to = objects_[i].id;
+        objects_.erase(objects_.begin() + static_cast<std::ptrdiff_t>(j));
+        again = true;
+      }
+    }
+  }
+  return merged;
+}
+
+}  // namespace ptisim::slam

@@ -1,0 +1,149 @@
+#pragma once
+// The global object database of PTI-SLAM (Section 3.2, eq. 2-3, and Section
+// 3.2.3). Each semantic batch positions objects in its reference keyframe's
+// camera frame; the map associates them with known objects (2-D reprojection
+// gate, then a 3-D distance test), fuses them weighted by point count, and
+// creates new objects only after three consecutive batches. Every observation
+// stays bound to its reference keyframe, so when local BA or a loop closure
+// moves keyframes the objects follow (Refresh).
+//
+// Not thread-safe: the caller serialises access. Deterministic.
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "slam/core/camera.h"
+#include "slam/core/transform.h"
+#include "slam/semantic/grid_roi.h"
+
+namespace ptisim::slam {
+
+// One object positioned by one batch (Sec. 3.2.2 output), in its reference keyframe's
+// frame.
+struct BatchObject {
+  Eigen::Vector3d centroid_ref;  // centroid, reference camera frame (SLAM units)
+  std::vector<Eigen::Vector3d>
+      points_ref;  // its filtered point cloud, reference camera frame
+  GridRoi roi;     // the RoI it came from (reference image)
+  int weight = 0;  // point count: the fusion weight of eq. 3
+};
+
+// A batch observation bound to its keyframe.
+struct ObjectObservation {
+  uint64_t batch = 0;               // batch index
+  uint64_t reference_keyframe = 0;  // keyframe whose camera frame holds centroid_ref
+  Eigen::Vector3d centroid_ref;     // kept in the keyframe frame: re-expressed when the
+                                    // keyframe moves (local BA, loop closure)
+  int weight = 0;                   // point count of the observation
+  double radius = 0.0;              // mean distance of its points to centroid_ref
+};
+
+// A confirmed object of the global map.
+struct MappedObject {
+  int id = 0;                      // 1, 2, ... in creation order
+  Eigen::Vector3d centroid_world;  // eq. 3 fusion of all observations, SLAM world frame
+  double weight = 0.0;             // sum of observation weights
+  std::vector<ObjectObservation> observations;  // every observation, in batch order
+};
+
+class ObjectMap {
+ public:
+  struct Options {
+    double association_cells =
+        3.0;  // reprojected centroid within 3 cells of the RoI (3.2.3)
+    double distance_ratio =
+        2.0;  // mean distance to the cloud <= 2x that of the batch centroid
+    int confirm_batches = 3;  // a new object needs 3 consecutive batches (3.2.3)
+    // Two mapped objects whose centroids come closer than this x the smaller
+    // one's radius (weighted mean distance of its points to their centroid)
+    // are one object seen twice, and merge (our addition; 0 = never). A
+    // string of length L has a radius of about L/4, so 2.5 merges copies
+    // closer than 0.6 L: views from opposite sides of one string came 16 cm
+    // apart on the default orbit, distinct strings are a string length apart.
+    double merge_radius_ratio = 2.5;
+
+    // True when association_cells >= 0, distance_ratio > 0, confirm_batches >= 1.
+    bool Check() const;
+  };
+
+  // world_from_cam of a keyframe as the map has it now; nullopt when unknown.
+  using PoseLookup = std::function<std::optional<Rigid3d>(uint64_t keyframe)>;
+
+  // What AddBatch did with each input object.
+  struct BatchResult {
+    std::vector<int> object_ids;  // per input object: mapped id, 0 when still a candidate
+    int fused = 0;                // objects fused into an existing mapped object
+    int created = 0;     // candidates confirmed by this batch (new mapped objects)
+    int candidates = 0;  // objects that are (still) unconfirmed candidates
+  };
+
+  // Checks the options (a failed check is a programmer error).
+  explicit ObjectMap(const Options& options);
+
+  // Adds the objects of batch `batch` (indices increase by one per batch) whose reference
+  // keyframe is `reference_keyframe` (world_from_cam `world_from_reference`), seen
+  // through the pinhole `camera` (slam/core/camera.h). Associates, fuses (eq. 3), creates
+  // confirmed ones. Call it for every batch, also one without objects: a candidate
+  // missing a batch is dropped. Each object needs weight > 0 and a non-empty point cloud.
+  BatchResult AddBatch(uint64_t batch, uint64_t reference_keyframe,
+                       const Rigid3d& world_from_reference, const Camera& camera,
+                       const std::vector<BatchObject>& objects);
+
+  // Re-expresses every observation through `lookup` and re-fuses (after BA / loop
+  // closure). A keyframe the lookup does not know keeps its last pose.
+  void Refresh(const PoseLookup& lookup);
+
+  // Confirmed objects only, in creation order.
+  const std::vector<MappedObject>& objects() const { return objects_; }
+  // Every id merged away so far -> the id it lives on as.
+  const std::map<int, int>& merged_ids() const { return merged_ids_; }
+  // Unconfirmed candidates alive after the last batch.
+  int pending_candidates() const { return static_cast<int>(candidates_.size()); }
+
+ private:
+  // A potential new object: seen in `batches` consecutive batches up to `last_batch`.
+  struct Candidate {
+    std::vector<ObjectObservation> observations;               // one per batch seen
+    Eigen::Vector3d centroid_world = Eigen::Vector3d::Zero();  // eq. 3 fusion, SLAM world
+    double weight = 0.0;      // sum of observation weights
+    uint64_t last_batch = 0;  // batch it was last seen in
+    int batches = 0;          // consecutive batches seen
+  };
+
+  // One accepted (batch object, target) pair with its centroid gap.
+  struct Match {
+    int object = 0;         // index into the batch objects
+    int target = 0;         // index into the mapped objects or candidates
+    double distance = 0.0;  // |target centroid - batch centroid|, SLAM units
+  };
+
+  // Pairs of unassigned batch objects and `targets` (world centroids) that pass
+  // the Sec. 3.2.3 gates, one target per object and vice versa, smaller distance first.
+  std::vector<Match> Associate(const std::vector<Eigen::Vector3d>& targets,
+                               const Rigid3d& ref_from_world, const Camera& camera,
+                               const std::vector<BatchObject>& objects,
+                               const std::vector<bool>& assigned) const;
+  // Weighted world mean (eq. 3 over all observations) and weight sum.
+  void Fuse(const std::vector<ObjectObservation>& observations,
+            Eigen::Vector3d* centroid_world, double* weight) const;
+  // Re-fuses every mapped object and candidate from the keyframe poses.
+  void RefuseAll();
+  // Merges mapped objects closer than merge_radius_ratio x radius (the later
+  // into the earlier); returns removed id -> kept id.
+  std::map<int, int> MergeDuplicates();
+
+  Options options_;
+  std::vector<MappedObject> objects_;
+  std::vector<Candidate> candidates_;
+  std::map<uint64_t, Rigid3d> world_from_keyframe_;  // last known pose of each keyframe
+  std::optional<uint64_t> last_batch_;               // last batch index added
+  std::map<int, int> merged_ids_;
+  int next_id_ = 1;
+};
+
+}  // namespace ptisim::slam

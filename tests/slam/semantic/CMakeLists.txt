@@ -1,0 +1,4 @@
+ptisim_add_test(slam_semantic_grid_roi_test SRCS grid_roi_test.cc LINK slam_semantic)
+ptisim_add_test(slam_semantic_object_map_test SRCS object_map_test.cc LINK slam_semantic)
+ptisim_add_test(slam_semantic_direct_depth_test SRCS direct_depth_test.cc LINK slam_semantic)
+ptisim_add_test(slam_semantic_batch_positioning_test SRCS batch_positioning_test.cc LINK slam_semantic)

@@ -1,0 +1,407 @@
+#include "tools/ptisim/semantic_results.h"
+
+#include <cstdio>
+#include <map>
+
+#include "slam/core/geodetic.h"
+#include "slam/core/text_file.h"
+#include "slam/eval/paper_reference.h"
+#include "slam/eval/report.h"
+#include "slam/eval/trajectory_error.h"
+
+namespace ptisim::tools {
+namespace {
+
+// An estimate farther than this from every true insulator is a ghost, m.
+constexpr double kGhostRadiusM = 0.3;
+
+Eigen::Vector3d Apply(const slam::Sim3d& b_from_a, const Eigen::Vector3d& p) {
+  return b_from_a.scale * (b_from_a.rotation * p) + b_from_a.translation;
+}
+
+nlohmann::json Stats(const std::vector<double>& values, const std::string& unit) {
+  if (values.empty()) return nlohmann::json{{"count", 0}};
+  return slam::ToJson(slam::Summarize(values), unit);
+}
+
+std::string Fmt(const char* format, double a) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), format, a);
+  return buffer;
+}
+
+std::string ObjectsCsv(const slam::SemanticSnapshot& s,
+                       const std::optional<slam::Survey>& survey) {
+  std::string text = "id,weight,observations,x,y,z,east_m,north_m,up_m,survey_instance\n";
+  char line[256];
+  for (const slam::ObjectSnapshot& o : s.objects) {
+    const Eigen::Vector3d& p = o.object.centroid_world;
+    std::snprintf(line, sizeof(line), "%d,%.0f,%zu,%.6f,%.6f,%.6f", o.object.id,
+                  o.object.weight, o.object.observations.size(), p.x(), p.y(), p.z());
+    text += line;
+    if (s.enu_from_slam) {
+      const Eigen::Vector3d enu = Apply(*s.enu_from_slam, p);
+      std::snprintf(line, sizeof(line), ",%.4f,%.4f,%.4f", enu.x(), enu.y(), enu.z());
+      text += line;
+    } else {
+      text += ",,,";
+    }
+    const bool surveyed = survey && o.survey_index >= 0;
+    text += "," +
+            (surveyed ? std::to_string(survey->objects[o.survey_index].instance)
+                      : std::string()) +
+            "\n";
+  }
+  return text;
+}
+
+std::string BatchesCsv(const slam::SemanticSnapshot& s) {
+  std::string text =
+      "batch,reference_keyframe,t_s,keyframes,roi,roi_cells,touches_border,depth_points,"
+      "weight,object_id,x,y,z,depth_ms,positioning_ms,total_ms,selected_px,searches,"
+      "matches,kept_px\n";
+  char line[384];
+  for (const slam::BatchRecord& b : s.batches) {
+    for (size_t i = 0; i < b.objects.size(); ++i) {
+      const slam::BatchObjectRecord& r = b.objects[i];
+      const Eigen::Vector3d p = b.world_from_reference * r.centroid_ref;
+      std::snprintf(
+          line, sizeof(line),
+          "%llu,%llu,%.6f,%d,%zu,%d,%d,%d,%d,%d,%.6f,%.6f,%.6f,%.2f,%.2f,%.2f,%d,%d,%d,"
+          "%d\n",
+          static_cast<unsigned long long>(b.batch),
+          static_cast<unsigned long long>(b.reference), slam::NsToSeconds(b.t_ns),
+          b.keyframes, i, r.roi_cells, r.touches_border ? 1 : 0, r.depth_points, r.weight,
+          r.object_id, p.x(), p.y(), p.z(), b.depth_ms, b.positioning_ms, b.total_ms,
+          b.depth_stats.selected, b.depth_stats.searched, b.depth_stats.matches,
+          b.depth_stats.kept);
+      text += line;
+    }
+  }
+  return text;
+}
+
+std::string CloudsPly(const slam::SemanticSnapshot& s) {
+  size_t count = 0;
+  for (const slam::ObjectSnapshot& o : s.objects) count += o.cloud_world.size();
+  std::string text = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(count) +
+                     "\nproperty float x\nproperty float y\nproperty float z\n"
+                     "property int object\nend_header\n";
+  char line[128];
+  for (const slam::ObjectSnapshot& o : s.objects) {
+    for (const Eigen::Vector3d& p : o.cloud_world) {
+      std::snprintf(line, sizeof(line), "%.5f %.5f %.5f %d\n", p.x(), p.y(), p.z(),
+                    o.object.id);
+      text += line;
+    }
+  }
+  return text;
+}
+
+// The frames' online ENU poses (Algorithm 1 lines 8 and 15).
+std::vector<slam::StampedPose> GeoPoses(const slam::System& system) {
+  std::vector<slam::StampedPose> enu;
+  for (const slam::FrameRecord& f : system.frames()) {
+    if (f.has_geo) enu.push_back({f.t_ns, f.enu_from_cam_online});
+  }
+  return enu;
+}
+
+// The ENU poses in TUM format, and as WGS84.
+void WriteGeoTrajectory(const std::vector<slam::StampedPose>& enu,
+                        const std::optional<slam::Survey>& survey,
+                        const std::string& dir) {
+  slam::WriteTumTrajectory(dir + "/geo_trajectory.txt", enu);
+  if (!survey) return;
+  const slam::EnuFrame frame(survey->origin);
+  std::string text = "t_s,latitude_deg,longitude_deg,altitude_m\n";
+  char line[128];
+  for (const slam::StampedPose& p : enu) {
+    const slam::Wgs84 w = frame.ToWgs84(p.world_from_cam.translation);
+    std::snprintf(line, sizeof(line), "%.6f,%.9f,%.9f,%.4f\n", slam::NsToSeconds(p.t_ns),
+                  w.latitude_deg, w.longitude_deg, w.altitude_m);
+    text += line;
+  }
+  slam::WriteTextFile(dir + "/geo_wgs84.csv", text);
+}
+
+// Object errors (Tables 3 and 4) and the association check.
+void EvaluateObjectMap(const slam::SemanticSnapshot& s,
+                       const std::optional<slam::Survey>& survey,
+                       const SemanticTruth& truth, nlohmann::json* report) {
+  nlohmann::json& objects = (*report)["objects"];
+  objects["truth_visible"] = static_cast<int>(truth.visible.size());
+  if (!truth.truth_from_slam) return;
+  const slam::Sim3d& align = *truth.truth_from_slam;
+  std::vector<std::pair<int, Eigen::Vector3d>> estimated;
+  for (const slam::ObjectSnapshot& o : s.objects)
+    estimated.push_back({o.object.id, Apply(align, o.object.centroid_world)});
+  const slam::ObjectEvaluation e =
+      slam::EvaluateObjects(estimated, truth.insulators, kGhostRadiusM);
+  int mapped_visible = 0;
+  std::map<int, int> truth_of_object;
+  nlohmann::json rows = nlohmann::json::array();
+  for (const slam::ObjectErrorRow& r : e.rows) {
+    truth_of_object[r.object_id] = r.truth_instance;
+    rows.push_back({{"id", r.object_id},
+                    {"truth_instance", r.truth_instance},
+                    {"truth_name", r.truth_name},
+                    {"error_m", r.error_m},
+                    {"duplicate", r.duplicate}});
+    if (r.truth_instance != 0 && !r.duplicate && truth.visible.count(r.truth_instance))
+      ++mapped_visible;
+  }
+  objects["per_object"] = rows;
+  objects["mapped_visible"] = mapped_visible;
+  objects["duplicates"] = e.duplicates;
+  objects["ghosts"] = e.ghosts;
+  if (e.error.count > 0) objects.update(slam::ToJson(e.error, "m"));
+
+  // Per batch: each fused batch observation against its object's truth; the
+  // unfiltered centroid beside the filtered one (Table 3).
+  std::map<int, Eigen::Vector3d> truth_position;
+  for (const slam::TruthObject& t : truth.insulators)
+    truth_position[t.instance] = t.position;
+  std::vector<double> filtered, unfiltered;
+  int64_t points_before = 0, points_after = 0;
+  for (const slam::BatchRecord& b : s.batches) {
+    for (const slam::BatchObjectRecord& r : b.objects) {
+      const auto t = truth_of_object.find(r.object_id);
+      if (r.object_id == 0 || t == truth_of_object.end() || t->second == 0) continue;
+      const Eigen::Vector3d& p_true = truth_position[t->second];
+      filtered.push_back(
+          (Apply(align, b.world_from_reference * r.centroid_ref) - p_true).norm());
+      unfiltered.push_back(
+          (Apply(align, b.world_from_reference * r.raw_centroid_ref) - p_true).norm());
+      points_before += r.depth_points;
+      points_after += r.weight;
+    }
+  }
+  (*report)["objects"]["per_batch"] = Stats(filtered, "m");
+  (*report)["objects"]["filter"] = {{"unfiltered", Stats(unfiltered, "m")},
+                                    {"filtered", Stats(filtered, "m")},
+                                    {"points_before", points_before},
+                                    {"points_after", points_after}};
+
+  // Automatic association: right when every associated object names its
+  // true instance.
+  nlohmann::json& geo = (*report)["geo"];
+  bool correct = s.match.ok() && survey.has_value();
+  int right = 0, pairs = 0;
+  for (const slam::ObjectSnapshot& o : s.objects) {
+    if (!survey || o.survey_index < 0) continue;
+    ++pairs;
+    const bool ok =
+        truth_of_object[o.object.id] == survey->objects[o.survey_index].instance;
+    right += ok ? 1 : 0;
+    correct = correct && ok;
+  }
+  correct = correct && pairs >= 3;
+  geo["association_correct"] = correct;
+  geo["association_right_pairs"] = right;
+}
+
+// Objects, geo and semantic timings into `report`; evaluation with a truth.
+void AddSemanticReport(const slam::System& system, const slam::SemanticSnapshot& s,
+                       const std::vector<slam::StampedPose>& enu,
+                       const std::optional<slam::Survey>& survey,
+                       const SemanticTruth* truth, nlohmann::json* report) {
+  std::vector<double> batch_ms, depth_ms, positioning_ms, batch_points;
+  for (const slam::BatchRecord& b : s.batches) {
+    batch_ms.push_back(b.total_ms);
+    depth_ms.push_back(b.depth_ms);
+    positioning_ms.push_back(b.positioning_ms);
+    int points = 0;
+    for (const slam::BatchObjectRecord& r : b.objects) points += r.weight;
+    batch_points.push_back(points);
+  }
+  nlohmann::json& timing = (*report)["timing"];
+  timing["semantic_batch_ms"] = Stats(batch_ms, "ms");
+  timing["depth_ms"] = Stats(depth_ms, "ms");
+  timing["positioning_ms"] = Stats(positioning_ms, "ms");
+  timing["segmentation_ms"] = Stats(s.segmentation_ms, "ms");
+  // ToJson names the fields by unit; report.json promises plain "median".
+  for (const char* key :
+       {"semantic_batch_ms", "depth_ms", "positioning_ms", "segmentation_ms"}) {
+    if (timing[key].contains("median_ms"))
+      timing[key]["median"] = timing[key]["median_ms"];
+  }
+  nlohmann::json& objects = (*report)["objects"];
+  objects["count"] = static_cast<int>(s.objects.size());
+  objects["pending_candidates"] = s.pending_candidates;
+  objects["batches"] = static_cast<int>(s.batches.size());
+  objects["keyframes_skipped"] = s.keyframes_skipped;
+  objects["points_per_batch"] = Stats(batch_points, "points");
+  nlohmann::json& geo = (*report)["geo"];
+  geo["association_pairs"] = static_cast<int>(s.match.pairs.size());
+  geo["association_ambiguous"] = s.match.ambiguous;
+  if (!s.match.reason.empty()) geo["association_reason"] = s.match.reason;
+  geo["refined"] = s.geo_refined;
+  geo["frames"] = static_cast<int>(enu.size());
+  geo["semantic_keyframes_dropped"] = system.Stats().semantic_dropped;
+  if (truth == nullptr) return;
+
+  EvaluateObjectMap(s, survey, *truth, report);
+  // Geo-positioning error (Table 9): the online ENU positions against the
+  // truth at the same instants, no alignment.
+  std::map<slam::TimestampNs, Eigen::Vector3d> truth_at;
+  for (const slam::StampedPose& p : truth->poses)
+    truth_at[p.t_ns] = p.world_from_cam.translation;
+  std::vector<double> errors;
+  for (const slam::StampedPose& p : enu) {
+    const auto it = truth_at.find(p.t_ns);
+    if (it != truth_at.end())
+      errors.push_back((p.world_from_cam.translation - it->second).norm());
+  }
+  if (!errors.empty()) geo.update(slam::ToJson(slam::Summarize(errors), "m"));
+}
+
+}  // namespace
+
+InsulatorVisibility::InsulatorVisibility(const std::vector<slam::TruthObject>& insulators)
+    : slot_(1 << 16, -1) {
+  for (const slam::TruthObject& t : insulators) {
+    if (t.instance <= 0 || t.instance >= (1 << 16)) continue;
+    slot_[t.instance] = static_cast<int>(ids_.size());
+    ids_.push_back(t.instance);
+  }
+  frames_.assign(ids_.size(), 0);
+}
+
+void InsulatorVisibility::Add(const cv::Mat& instance) {
+  std::vector<int> pixels(ids_.size(), 0);
+  std::vector<cv::Rect> box(ids_.size());
+  for (int y = 0; y < instance.rows; ++y) {
+    const uint16_t* row = instance.ptr<uint16_t>(y);
+    for (int x = 0; x < instance.cols; ++x) {
+      const int slot = slot_[row[x]];
+      if (slot < 0) continue;
+      ++pixels[slot];
+      box[slot] |= cv::Rect(x, y, 1, 1);
+    }
+  }
+  const int min_pixels = instance.rows * instance.cols / 1000;
+  for (size_t i = 0; i < ids_.size(); ++i) {
+    const cv::Rect& b = box[i];
+    const bool inside =
+        b.x > 0 && b.y > 0 && b.br().x < instance.cols && b.br().y < instance.rows;
+    if (pixels[i] >= min_pixels && inside) ++frames_[i];
+  }
+}
+
+std::set<int> InsulatorVisibility::Visible(int min_frames) const {
+  std::set<int> visible;
+  for (size_t i = 0; i < ids_.size(); ++i)
+    if (frames_[i] >= min_frames) visible.insert(ids_[i]);
+  return visible;
+}
+
+nlohmann::json SemanticReport(const slam::System& system,
+                              const std::optional<slam::Survey>& survey,
+                              const SemanticTruth* truth) {
+  nlohmann::json report;
+  if (!system.semantic_enabled()) return report;
+  AddSemanticReport(system, system.Semantic(), GeoPoses(system), survey, truth, &report);
+  return report;
+}
+
+void WriteSemanticResults(const slam::System& system, const std::string& dir,
+                          const std::optional<slam::Survey>& survey,
+                          const SemanticTruth* truth, nlohmann::json* report) {
+  if (!system.semantic_enabled()) return;
+  const slam::SemanticSnapshot s = system.Semantic();
+  slam::WriteTextFile(dir + "/objects.csv", ObjectsCsv(s, survey));
+  slam::WriteTextFile(dir + "/batches.csv", BatchesCsv(s));
+  slam::WriteTextFile(dir + "/objects.ply", CloudsPly(s));
+  const std::vector<slam::StampedPose> enu = GeoPoses(system);
+  WriteGeoTrajectory(enu, survey, dir);
+  AddSemanticReport(system, s, enu, survey, truth, report);
+}
+
+std::string FormatSemanticTables(const nlohmann::json& report) {
+  if (!report.contains("objects")) return "";
+  const nlohmann::json& o = report["objects"];
+  std::string text;
+  text += "objects: " + std::to_string(o.value("count", 0)) + " mapped";
+  if (o.contains("truth_visible")) {
+    text += ", " + std::to_string(o.value("mapped_visible", 0)) + " of " +
+            std::to_string(o.value("truth_visible", 0)) + " visible insulators, " +
+            std::to_string(o.value("duplicates", 0)) + " duplicates, " +
+            std::to_string(o.value("ghosts", 0)) + " ghosts";
+  }
+  text += "; " + std::to_string(o.value("batches", 0)) + " batches\n";
+  const auto row = [](const char* label, const nlohmann::json& j,
+                      const std::string& unit) {
+    if (!j.contains("rmse_" + unit)) return std::string();
+    return std::string(label) + Fmt(" %8.4f", j["rmse_" + unit].get<double>()) +
+           Fmt(" %8.4f", j["mean_" + unit].get<double>()) +
+           Fmt(" %8.4f", j["median_" + unit].get<double>()) +
+           Fmt(" %8.4f", j["max_" + unit].get<double>()) +
+           Fmt(" %8.4f", j["min_" + unit].get<double>()) +
+           Fmt(" %8.4f", j["sd_" + unit].get<double>()) + "\n";
+  };
+  if (o.contains("rmse_m")) {
+    text +=
+        "Table 4 (fused object error, m)     RMSE     mean   median      max      min    "
+        "   SD\n";
+    text += row("  ours, fused objects          ", o, "m");
+    text += row("  ours, single batches         ", o["per_batch"], "m");
+    text += "  paper (21 KFs, 12 batches)   " +
+            Fmt(" %8.4f", slam::paper::kTable4.rmse_m) +
+            Fmt(" %8.4f", slam::paper::kTable4.mean_m) +
+            Fmt(" %8.4f", slam::paper::kTable4.median_m) + "        -        -" +
+            Fmt(" %8.4f", slam::paper::kTable4.sd_m) + "\n";
+  }
+  if (o.contains("filter") && o["filter"]["filtered"].contains("mean_m")) {
+    const nlohmann::json& f = o["filter"];
+    text += "Table 3 (statistical filter): centroid error " +
+            Fmt("%.4f", f["unfiltered"]["mean_m"].get<double>()) + " -> " +
+            Fmt("%.4f", f["filtered"]["mean_m"].get<double>()) +
+            " m (mean per batch), points " +
+            std::to_string(f["points_before"].get<int64_t>()) + " -> " +
+            std::to_string(f["points_after"].get<int64_t>()) + "; paper " +
+            Fmt("%.2f", slam::paper::kTable3.unfiltered_error_m) + " -> " +
+            Fmt("%.2f", slam::paper::kTable3.filtered_error_m) + " m, " +
+            std::to_string(slam::paper::kTable3.unfiltered_points) + " -> " +
+            std::to_string(slam::paper::kTable3.filtered_points) + "\n";
+  }
+  const nlohmann::json& g = report.value("geo", nlohmann::json::object());
+  if (g.contains("association_correct")) {
+    text += std::string("geo: automatic association ") +
+            (g["association_correct"].get<bool>() ? "right" : "WRONG or incomplete") +
+            " (" + std::to_string(g.value("association_pairs", 0)) + " pairs)" +
+            (g.value("refined", false) ? ", refined by the 12-observation rule" : "") +
+            "\n";
+  }
+  if (g.contains("rmse_m")) {
+    text +=
+        "Table 9 (geo-positioning error, m)   RMSE     mean      max      min       SD\n";
+    text += "  ours                        " + Fmt(" %8.4f", g["rmse_m"].get<double>()) +
+            Fmt(" %8.4f", g["mean_m"].get<double>()) +
+            Fmt(" %8.4f", g["max_m"].get<double>()) +
+            Fmt(" %8.4f", g["min_m"].get<double>()) +
+            Fmt(" %8.4f", g["sd_m"].get<double>()) + "\n";
+    text += "  paper (object-based)        " +
+            Fmt(" %8.4f", slam::paper::kTable9.rmse_m) +
+            Fmt(" %8.4f", slam::paper::kTable9.mean_m) +
+            Fmt(" %8.4f", slam::paper::kTable9.max_m) +
+            Fmt(" %8.4f", slam::paper::kTable9.min_m) +
+            Fmt(" %8.4f", slam::paper::kTable9.sd_m) + "\n";
+  }
+  const nlohmann::json& t = report["timing"];
+  if (t.contains("semantic_batch_ms") && t["semantic_batch_ms"].contains("median")) {
+    text += "Table 8 (ms, median): track " +
+            Fmt("%.1f", t["track_ms"].value("median", 0.0)) + ", segmentation " +
+            Fmt("%.1f", t["segmentation_ms"].value("median", 0.0)) + ", semantic batch " +
+            Fmt("%.1f", t["semantic_batch_ms"]["median"].get<double>()) + " (depth " +
+            Fmt("%.1f", t["depth_ms"].value("median", 0.0)) + ", positioning " +
+            Fmt("%.1f", t["positioning_ms"].value("median", 0.0)) + "); paper track " +
+            Fmt("%.0f", slam::paper::kTable8.track_ms) + ", segmentation " +
+            Fmt("%.0f", slam::paper::kTable8.segmentation_ms) +
+            ", semantic positioning " +
+            Fmt("%.0f", slam::paper::kTable8.semantic_positioning_ms) + "\n";
+  }
+  return text;
+}
+
+}  // namespace ptisim::tools
