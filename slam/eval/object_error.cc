@@ -5,35 +5,10 @@
 #include <map>
 #include <sstream>
 
+#include "slam/core/csv.h"
 #include "slam/core/error.h"
 
 namespace ptisim::slam {
-namespace {
-
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream stream(line);
-  std::string field;
-  while (std::getline(stream, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
-
-double ParseNumber(const std::string& text, const InputLocation& where) {
-  size_t used = 0;
-  double value = 0.0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(value))
-    throw InputError(where, "'" + text + "' is not a finite number");
-  return value;
-}
-
-}  // namespace
-
 std::vector<TruthObject> ParseTruthObjects(const std::string& text,
                                            const std::string& file,
                                            const std::string& class_name) {
@@ -46,7 +21,7 @@ std::vector<TruthObject> ParseTruthObjects(const std::string& text,
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
-    const std::vector<std::string> fields = SplitCsvLine(line);
+    const std::vector<std::string> fields = SplitCsvFields(line);
     if (header.empty()) {
       header = fields;
       const std::vector<std::string> expected = {"instance", "name",    "class",
@@ -66,11 +41,11 @@ std::vector<TruthObject> ParseTruthObjects(const std::string& text,
     if (!class_name.empty() && fields[2] != class_name) continue;
     TruthObject o;
     o.instance = static_cast<int>(
-        ParseNumber(fields[0], InputLocation{file, line_number, 1, "instance"}));
+        ParseCsvNumber(fields[0], InputLocation{file, line_number, 1, "instance"}));
     o.name = fields[1];
     o.class_name = fields[2];
     for (int axis = 0; axis < 3; ++axis) {
-      o.position[axis] = ParseNumber(
+      o.position[axis] = ParseCsvNumber(
           fields[3 + axis], InputLocation{file, line_number, 4 + axis, header[3 + axis]});
     }
     objects.push_back(o);

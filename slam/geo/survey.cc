@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "slam/core/check.h"
+#include "slam/core/csv.h"
 #include "slam/core/error.h"
 #include "slam/core/text_file.h"
 
@@ -37,15 +38,6 @@ const char* const kFieldNames[kColumns] = {
   throw InputError(where, what);
 }
 
-std::vector<std::string> SplitCommas(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
-
 std::string Trim(const std::string& s) {
   const size_t first = s.find_first_not_of(" \t\r");
   if (first == std::string::npos) return "";
@@ -56,14 +48,11 @@ std::string Trim(const std::string& s) {
 // A finite double, the whole field (locale-independent).
 double ParseNumber(const std::string& text, const std::string& file, int line,
                    int column) {
-  const std::string s = Trim(text);
-  double value = 0.0;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-  if (s.empty() || ec != std::errc() || end != s.data() + s.size())
-    Fail(file, line, kFieldNames[column], "'" + s + "' is not a number");
-  if (!std::isfinite(value))
-    Fail(file, line, kFieldNames[column], "'" + s + "' is not finite");
-  return value;
+  InputLocation where;
+  where.file = file;
+  where.line = line;
+  where.field = kFieldNames[column];
+  return ParseCsvNumber(text, where);
 }
 
 int ParseInstance(const std::string& text, const std::string& file, int line) {
@@ -148,7 +137,7 @@ Survey ParseSurvey(const std::string& text, const std::string& file_name) {
       have_header = true;
       continue;
     }
-    const std::vector<std::string> fields = SplitCommas(line);
+    const std::vector<std::string> fields = SplitCsvFields(line);
     if (static_cast<int>(fields.size()) != kColumns)
       Fail(file_name, line_no, "",
            "expected " + std::to_string(kColumns) + " columns, got " +

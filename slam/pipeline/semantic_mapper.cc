@@ -394,12 +394,11 @@ SemanticSnapshot SemanticMapper::Snapshot() const {
       survey_of_object[CurrentId(id)] = survey_index;
   }
   // Objects merged since a batch named them live on under another id.
-  const auto current_id = [&](int id) { return CurrentId(id); };
   auto lock = map_->Lock();
   for (BatchRecord& b : s.batches) {
     if (const std::optional<Rigid3d> pose = map_->KeyframePose(b.reference))
       b.world_from_reference = pose->Inverse();
-    for (BatchObjectRecord& r : b.objects) r.object_id = current_id(r.object_id);
+    for (BatchObjectRecord& r : b.objects) r.object_id = CurrentId(r.object_id);
   }
   for (const MappedObject& o : objects_.objects()) {
     ObjectSnapshot snapshot;
@@ -407,7 +406,7 @@ SemanticSnapshot SemanticMapper::Snapshot() const {
     const auto it = survey_of_object.find(o.id);
     if (it != survey_of_object.end()) snapshot.survey_index = it->second;
     for (const BoundCloud& c : clouds_) {
-      if (current_id(c.object_id) != o.id) continue;
+      if (CurrentId(c.object_id) != o.id) continue;
       const std::optional<Rigid3d> cam_from_world = map_->KeyframePose(c.reference);
       if (!cam_from_world) continue;
       const Rigid3d world_from_cam = cam_from_world->Inverse();
