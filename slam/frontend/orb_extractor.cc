@@ -1,6 +1,7 @@
 #include "slam/frontend/orb_extractor.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <opencv2/features2d.hpp>
@@ -16,56 +17,105 @@ constexpr int kHalfPatch = 15;      // radius of the orientation disc
 constexpr int kEdgeThreshold = 19;  // no corner closer than this to a level's border
 
 // Orientation by intensity centroid (Rublee et al.) over a disc of radius 15.
+// The moments are sums of integers, so integer accumulation is exact.
 float IntensityCentroidAngleDeg(const cv::Mat& image, cv::Point2f pt) {
-  const int cx = cvRound(pt.x), cy = cvRound(pt.y);
-  double m01 = 0.0, m10 = 0.0;
-  for (int v = -kHalfPatch; v <= kHalfPatch; ++v) {
-    const int half_width =
-        static_cast<int>(std::sqrt(kHalfPatch * kHalfPatch - v * v + 0.5));
-    const uint8_t* row = image.ptr<uint8_t>(cy + v);
-    for (int u = -half_width; u <= half_width; ++u) {
-      const double value = row[cx + u];
-      m10 += u * value;
-      m01 += v * value;
+  static const std::array<int, kHalfPatch + 1> kHalfWidth = [] {
+    std::array<int, kHalfPatch + 1> widths{};
+    for (int v = 0; v <= kHalfPatch; ++v) {
+      widths[v] = static_cast<int>(std::sqrt(kHalfPatch * kHalfPatch - v * v + 0.5));
     }
+    return widths;
+  }();
+  const int cx = cvRound(pt.x), cy = cvRound(pt.y);
+  int m01 = 0, m10 = 0;
+  for (int v = -kHalfPatch; v <= kHalfPatch; ++v) {
+    const int half_width = kHalfWidth[std::abs(v)];
+    const uint8_t* row = image.ptr<uint8_t>(cy + v) + cx;
+    int row_sum = 0;
+    for (int u = -half_width; u <= half_width; ++u) {
+      m10 += u * row[u];
+      row_sum += row[u];
+    }
+    m01 += v * row_sum;
   }
-  float angle = static_cast<float>(std::atan2(m01, m10) * 180.0 / CV_PI);
+  float angle = static_cast<float>(
+      std::atan2(static_cast<double>(m01), static_cast<double>(m10)) * 180.0 / CV_PI);
   if (angle < 0.0f) angle += 360.0f;
   return angle;
 }
 
-// Picks up to `quota` corners spread over a grid of cells: round after round,
-// each cell gives its next strongest corner. Weak corners (below the normal
-// FAST threshold) are only taken as the single pick of a cell with no strong
-// corner, which is what retrying FAST with a low threshold in such a cell does.
-std::vector<cv::KeyPoint> DistributeOverCells(std::vector<cv::KeyPoint> corners,
-                                              cv::Size size, int cell_px, int quota,
-                                              int strong_threshold) {
-  const int cols = std::max(1, (size.width + cell_px - 1) / cell_px);
-  const int rows = std::max(1, (size.height + cell_px - 1) / cell_px);
+// Strongest first; ties broken by position so the order is total.
+bool StrongerCorner(const cv::KeyPoint& a, const cv::KeyPoint& b) {
+  if (a.response != b.response) return a.response > b.response;
+  if (a.pt.y != b.pt.y) return a.pt.y < b.pt.y;
+  return a.pt.x < b.pt.x;
+}
+
+// FAST corners with non-maximum suppression inside `region` of `image`, in
+// image pixels.
+std::vector<cv::KeyPoint> FastCorners(const cv::Mat& image, const cv::Rect& region,
+                                      int threshold) {
+  std::vector<cv::KeyPoint> corners;
+  cv::FAST(image(region), corners, threshold, true);
+  for (cv::KeyPoint& kp : corners) {
+    kp.pt.x += static_cast<float>(region.x);
+    kp.pt.y += static_cast<float>(region.y);
+  }
+  return corners;
+}
+
+// Corners of one pyramid level spread over a grid of cells. Every cell keeps
+// its corners above `strong_threshold`, strongest first; a cell with none
+// retries FAST at `weak_threshold` and keeps only its single best corner.
+//
+// The retry runs on the cell grown by 4 pixels (the FAST circle's radius 3 plus
+// the suppression neighbour) and clipped to `inner`, so it finds exactly the
+// corners that a low-threshold pass over the whole of `inner` would find in
+// that cell: a strong corner never loses suppression to a weak neighbour, and
+// FAST scores do not depend on the threshold.
+std::vector<std::vector<cv::KeyPoint>> CornersPerCell(const cv::Mat& image,
+                                                      const cv::Rect& inner, int cell_px,
+                                                      int strong_threshold,
+                                                      int weak_threshold) {
+  const int cols = std::max(1, (image.cols + cell_px - 1) / cell_px);
+  const int rows = std::max(1, (image.rows + cell_px - 1) / cell_px);
   std::vector<std::vector<cv::KeyPoint>> cells(static_cast<size_t>(cols * rows));
-  for (const cv::KeyPoint& kp : corners) {
-    const int c = std::min(cols - 1, static_cast<int>(kp.pt.x) / cell_px);
-    const int r = std::min(rows - 1, static_cast<int>(kp.pt.y) / cell_px);
+  for (const cv::KeyPoint& kp : FastCorners(image, inner, strong_threshold)) {
+    const int c = static_cast<int>(kp.pt.x) / cell_px;
+    const int r = static_cast<int>(kp.pt.y) / cell_px;
     cells[static_cast<size_t>(r * cols + c)].push_back(kp);
   }
-  for (auto& cell : cells) {
-    std::sort(cell.begin(), cell.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
-      if (a.response != b.response) return a.response > b.response;
-      if (a.pt.y != b.pt.y) return a.pt.y < b.pt.y;
-      return a.pt.x < b.pt.x;
-    });
-    const bool has_strong = !cell.empty() && cell.front().response >= strong_threshold;
-    if (has_strong) {
-      cell.erase(std::remove_if(cell.begin(), cell.end(),
-                                [&](const cv::KeyPoint& kp) {
-                                  return kp.response < strong_threshold;
-                                }),
-                 cell.end());
-    } else if (cell.size() > 1) {
-      cell.resize(1);
+  constexpr int kRetryMargin = 4;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      std::vector<cv::KeyPoint>& cell = cells[static_cast<size_t>(r * cols + c)];
+      if (!cell.empty()) {
+        std::sort(cell.begin(), cell.end(), StrongerCorner);
+        continue;
+      }
+      const cv::Rect cell_rect(c * cell_px, r * cell_px, cell_px, cell_px);
+      const cv::Rect grown(cell_rect.x - kRetryMargin, cell_rect.y - kRetryMargin,
+                           cell_px + 2 * kRetryMargin, cell_px + 2 * kRetryMargin);
+      const cv::Rect region = grown & inner;
+      if (region.empty()) continue;
+      const cv::KeyPoint* best = nullptr;
+      const std::vector<cv::KeyPoint> weak = FastCorners(image, region, weak_threshold);
+      for (const cv::KeyPoint& kp : weak) {
+        if (!cell_rect.contains(
+                cv::Point(static_cast<int>(kp.pt.x), static_cast<int>(kp.pt.y))))
+          continue;
+        if (best == nullptr || StrongerCorner(kp, *best)) best = &kp;
+      }
+      if (best != nullptr) cell.push_back(*best);
     }
   }
+  return cells;
+}
+
+// Picks up to `quota` corners round after round, each cell giving its next
+// strongest corner, so that corners spread over the image.
+std::vector<cv::KeyPoint> PickRoundRobin(
+    const std::vector<std::vector<cv::KeyPoint>>& cells, int quota) {
   std::vector<cv::KeyPoint> picked;
   picked.reserve(static_cast<size_t>(quota));
   for (size_t rank = 0; static_cast<int>(picked.size()) < quota; ++rank) {
@@ -127,19 +177,13 @@ OrbFeatures OrbExtractor::Extract(const cv::Mat& gray) const {
         break;
       cv::resize(gray, level_image, size, 0, 0, cv::INTER_LINEAR);
     }
-    // Corners at the low threshold once; strong ones are a subset.
     const cv::Rect inner(kEdgeThreshold, kEdgeThreshold,
                          level_image.cols - 2 * kEdgeThreshold,
                          level_image.rows - 2 * kEdgeThreshold);
-    std::vector<cv::KeyPoint> corners;
-    cv::FAST(level_image(inner), corners, options_.min_fast_threshold, true);
-    for (cv::KeyPoint& kp : corners) {
-      kp.pt.x += inner.x;
-      kp.pt.y += inner.y;
-    }
-    std::vector<cv::KeyPoint> keypoints =
-        DistributeOverCells(std::move(corners), level_image.size(), options_.cell_size_px,
-                            features_per_level_[level], options_.fast_threshold);
+    std::vector<cv::KeyPoint> keypoints = PickRoundRobin(
+        CornersPerCell(level_image, inner, options_.cell_size_px, options_.fast_threshold,
+                       options_.min_fast_threshold),
+        features_per_level_[level]);
     for (cv::KeyPoint& kp : keypoints) {
       kp.angle = IntensityCentroidAngleDeg(level_image, kp.pt);
       kp.octave = 0;

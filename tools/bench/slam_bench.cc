@@ -9,6 +9,7 @@
 #include <algorithm>
 
 #include <benchmark/benchmark.h>
+#include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "slam/frontend/orb_extractor.h"
@@ -57,13 +58,31 @@ void BM_OrbExtraction(benchmark::State& state) {
 }
 BENCHMARK(BM_OrbExtraction)->Unit(benchmark::kMillisecond);
 
+// Baseline in the same run: OpenCV's own ORB with the same feature count,
+// levels and scale, but no spreading over cells.
+void BM_OrbExtractionOpenCvBaseline(benchmark::State& state) {
+  const Frames& f = Orbit();
+  const slam::OrbExtractor::Options options;
+  cv::Ptr<cv::ORB> orb = cv::ORB::create(
+      options.num_features, static_cast<float>(options.scale_factor), options.num_levels);
+  size_t k = 0;
+  for (auto _ : state) {
+    std::vector<cv::KeyPoint> keypoints;
+    cv::Mat descriptors;
+    orb->detectAndCompute(f.gray[k++ % f.gray.size()], cv::noArray(), keypoints,
+                          descriptors);
+    benchmark::DoNotOptimize(descriptors.data);
+  }
+}
+BENCHMARK(BM_OrbExtractionOpenCvBaseline)->Unit(benchmark::kMillisecond);
+
 // One iteration = one frame tracked; the clock counts Track()'s own time.
 void BM_TrackFrame(benchmark::State& state) {
   const Frames& f = Orbit();
   auto system = std::make_unique<slam::System>(f.camera, slam::SystemOptions{},
                                                tools::LoadVocabulary(""));
   size_t k = 0;
-  std::vector<double> track_ms;
+  std::vector<double> track_ms, extract_ms;
   for (auto _ : state) {
     if (k == f.gray.size()) {
       state.PauseTiming();
@@ -75,12 +94,16 @@ void BM_TrackFrame(benchmark::State& state) {
     const slam::TrackResult r = system->Track(f.gray[k], f.t_ns[k]);
     ++k;
     track_ms.push_back(r.track_ms);
+    extract_ms.push_back(r.extract_ms);
     state.SetIterationTime(r.track_ms / 1000.0);
   }
   // The figure the issue asks for is the median per frame.
-  std::nth_element(track_ms.begin(), track_ms.begin() + track_ms.size() / 2,
-                   track_ms.end());
-  state.counters["median_ms"] = track_ms[track_ms.size() / 2];
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  state.counters["median_ms"] = median(track_ms);
+  state.counters["extract_median_ms"] = median(extract_ms);
 }
 BENCHMARK(BM_TrackFrame)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(300);
 

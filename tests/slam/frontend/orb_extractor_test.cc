@@ -1,6 +1,7 @@
 #include "slam/frontend/orb_extractor.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <set>
@@ -47,6 +48,41 @@ TEST(OrbExtractor, SpreadsFeaturesUniformly) {
     (kp.pt.x < 320 ? level0_left : level0_right)++;
   }
   EXPECT_GT(level0_right, level0_left / 2) << level0_left << " vs " << level0_right;
+}
+
+TEST(OrbExtractor, CellsWithoutStrongCornersKeepTheirBestWeakOne) {
+  // The low-threshold retry runs per cell; it must pick what a low-threshold
+  // FAST pass over the whole level would have found best in that cell.
+  cv::Mat image = TexturedImage(640, 480, 4);
+  cv::Mat right = image(cv::Rect(320, 0, 320, 480));
+  right.convertTo(right, CV_8U, 0.12, 100);
+  const OrbExtractor::Options options;
+  const OrbFeatures features = OrbExtractor(options).Extract(image);
+
+  constexpr int kBorder = 19;  // the extractor's edge threshold
+  const cv::Rect inner(kBorder, kBorder, 640 - 2 * kBorder, 480 - 2 * kBorder);
+  std::vector<cv::KeyPoint> low;
+  cv::FAST(image(inner), low, options.min_fast_threshold, true);
+  const auto cell_of = [&](cv::Point2f pt) {
+    return static_cast<int>(pt.y) / options.cell_size_px * 1000 +
+           static_cast<int>(pt.x) / options.cell_size_px;
+  };
+  int weak_picks = 0;
+  for (const cv::KeyPoint& kp : features.keypoints) {
+    if (kp.octave != 0 || kp.response >= options.fast_threshold) continue;
+    ++weak_picks;
+    const cv::KeyPoint* best = nullptr;
+    for (const cv::KeyPoint& c : low) {
+      const cv::Point2f pt(c.pt.x + kBorder, c.pt.y + kBorder);
+      if (cell_of(pt) != cell_of(kp.pt)) continue;
+      EXPECT_LT(c.response, options.fast_threshold)
+          << "a weak pick in a cell with a strong corner";
+      if (best == nullptr || c.response > best->response) best = &c;
+    }
+    ASSERT_NE(best, nullptr);
+    EXPECT_EQ(best->response, kp.response);
+  }
+  EXPECT_GT(weak_picks, 20);
 }
 
 TEST(OrbExtractor, IsDeterministicAndRotationInvariant) {
