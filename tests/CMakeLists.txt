@@ -1,3 +1,4 @@
+ptisim_add_test_pch()
 ptisim_add_library(ptisim_testing
   SRCS testing/synthetic_scenes.cc
   PUBLIC_LINK sim_scene)

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "slam/core/angles.h"
 #include "slam/core/check.h"
 
 namespace ptisim::sim {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
 // Peak of the minimum-jerk speed profile relative to the mean speed.
 constexpr double kMinimumJerkPeak = 1.875;
 

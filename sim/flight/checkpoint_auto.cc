@@ -7,14 +7,13 @@
 
 #include "sim/flight/attitude.h"
 #include "sim/flight/messages.h"
+#include "slam/core/angles.h"
 
 namespace ptisim::sim {
 namespace {
 
 using flight_internal::Num;
 using flight_internal::Vec;
-
-constexpr double kDegToRad = M_PI / 180.0;
 
 // The tower frame of scenes/README.md: crossarms along +x, the line along
 // +y, origin at the base centre. Its "front" is -y (across the line). The

@@ -2,12 +2,11 @@
 
 #include <cmath>
 
+#include "slam/core/angles.h"
 #include "slam/core/check.h"
 
 namespace ptisim::sim {
-namespace {
-constexpr double kDegToRad = M_PI / 180.0;
-}  // namespace
+namespace {}  // namespace
 
 bool CircumvolantOptions::Check() const {
   const double duration =

@@ -2,12 +2,11 @@
 
 #include <cmath>
 
+#include "slam/core/angles.h"
 #include "slam/core/check.h"
 
 namespace ptisim::sim {
-namespace {
-constexpr double kDegToRad = M_PI / 180.0;
-}  // namespace
+namespace {}  // namespace
 
 bool HandheldOptions::Check() const {
   return distance_m > 0.0 && amplitude_m >= 0.0 && period_s > 0.0 && ramp_s >= 0.0 &&

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "sim/flight/messages.h"
+#include "slam/core/angles.h"
 #include "slam/core/random.h"
 
 namespace ptisim::sim {
@@ -10,7 +11,6 @@ namespace {
 
 using flight_internal::Num;
 
-constexpr double kDegToRad = M_PI / 180.0;
 // Peak of d/ds sin^4(pi s) over [0, 1]: 4 pi sin^3 cos at s = 1/3.
 const double kSin4PeakSlope = 4.0 * M_PI * std::pow(std::sqrt(3.0) / 2.0, 3) * 0.5;
 

@@ -4,13 +4,13 @@
 #include <cmath>
 #include <utility>
 
+#include "slam/core/angles.h"
 #include "slam/core/error.h"
 #include "slam/core/random.h"
 
 namespace ptisim::sim {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
 constexpr uint64_t kLightingStream = 0x6c69676874ULL;  // "light": lighting's sub-seed
 
 // Counter channels of the seeded noise (one independent stream each).
@@ -64,14 +64,10 @@ Eigen::Vector3f Extinction(double elevation_deg) {
           static_cast<float>(std::exp(-0.24 * excess))};
 }
 
-// Rec.709 luminance of linear RGB.
-float Luminance(const Eigen::Vector3f& rgb) {
-  return 0.2126f * rgb.x() + 0.7152f * rgb.y() + 0.0722f * rgb.z();
-}
-
 // Moves `colour` towards its own luminance (grey) by `amount` in [0, 1].
 Eigen::Vector3f Desaturate(const Eigen::Vector3f& colour, float amount) {
-  return (1.0f - amount) * colour + amount * Eigen::Vector3f::Constant(Luminance(colour));
+  return (1.0f - amount) * colour +
+         amount * Eigen::Vector3f::Constant(Luminance<float>(colour));
 }
 
 bool NonNegative3(const Eigen::Vector3f& v) { return v.allFinite() && v.minCoeff() >= 0; }

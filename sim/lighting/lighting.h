@@ -32,6 +32,13 @@
 
 namespace ptisim::sim {
 
+// Rec. 709 relative luminance of linear RGB, computed in T (float for
+// shading, double for the per-frame statistics).
+template <typename T>
+T Luminance(const Eigen::Vector3f& rgb) {
+  return T(0.2126) * T(rgb.x()) + T(0.7152) * T(rgb.y()) + T(0.0722) * T(rgb.z());
+}
+
 enum class LightingProfile { kNormal, kLightChange, kAgainstSun, kFlashes };
 
 // "normal", "light_change", "against_sun", "flashes".

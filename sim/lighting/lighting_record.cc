@@ -5,13 +5,6 @@
 #include "sim/lighting/lighting.h"
 
 namespace ptisim::sim {
-namespace {
-
-double Luminance(const Eigen::Vector3f& rgb) {
-  return 0.2126 * rgb.x() + 0.7152 * rgb.y() + 0.0722 * rgb.z();
-}
-
-}  // namespace
 
 std::string LightingRecord::CsvHeader() {
   return "t_s,sun_azimuth_deg,sun_elevation_deg,sun_luminance,sky_luminance,"
@@ -32,8 +25,8 @@ LightingRecord MakeLightingRecord(double t_s, const SunSky& sun_sky,
   r.t_s = t_s;
   r.sun_azimuth_deg = SunAzimuthDeg(sun_sky);
   r.sun_elevation_deg = sun_sky.SunElevationDeg();
-  r.sun_luminance = Luminance(sun_sky.sun_irradiance);
-  r.sky_luminance = Luminance(sun_sky.sky_zenith);
+  r.sun_luminance = Luminance<double>(sun_sky.sun_irradiance);
+  r.sky_luminance = Luminance<double>(sun_sky.sky_zenith);
   r.cloud_coverage = sun_sky.cloud_coverage;
   r.exposure_gain = exposure_gain;
   return r;

@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "slam/core/angles.h"
+
 namespace ptisim::sim {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
 constexpr double kJ2000 = 2451545.0;  // Julian day of 2000-01-01 12:00 TT
 
 double Wrap360(double deg) {

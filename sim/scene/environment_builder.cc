@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "sim/scene/mesh_builder.h"
 #include "sim/scene/scene_assembler.h"
 #include "sim/scene/scene_spec.h"
 
@@ -13,26 +14,23 @@ namespace {
 
 using Eigen::Vector3f;
 
-Vector3f V(double x, double y, double z) {
-  return Vector3f(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
-}
-
 // Horizontal square of side `size` centred on the origin at height z.
 void AddSquare(MeshBuilder* m, double size, double z) {
   const double h = 0.5 * size;
-  m->AddQuad(V(-h, -h, z), V(h, -h, z), V(h, h, z), V(-h, h, z));
+  m->AddQuad(Vec3f(-h, -h, z), Vec3f(h, -h, z), Vec3f(h, h, z), Vec3f(-h, h, z));
 }
 
 // Four walls of thickness `thick` along the edge of a square of side `size`.
 void AddParapet(MeshBuilder* wall, MeshBuilder* coping, double size, double height) {
   const double h = 0.5 * size, thick = 0.25;
-  const Vector3f lo[4] = {V(-h, -h, 0), V(-h, h - thick, 0), V(-h, -h + thick, 0),
-                          V(h - thick, -h + thick, 0)};
-  const Vector3f hi[4] = {V(h, -h + thick, height), V(h, h, height),
-                          V(-h + thick, h - thick, height), V(h, h - thick, height)};
+  const Vector3f lo[4] = {Vec3f(-h, -h, 0), Vec3f(-h, h - thick, 0),
+                          Vec3f(-h, -h + thick, 0), Vec3f(h - thick, -h + thick, 0)};
+  const Vector3f hi[4] = {Vec3f(h, -h + thick, height), Vec3f(h, h, height),
+                          Vec3f(-h + thick, h - thick, height),
+                          Vec3f(h, h - thick, height)};
   for (int i = 0; i < 4; ++i) {
     wall->AddBox(lo[i], hi[i]);
-    coping->AddBox(lo[i] + V(-0.03, -0.03, height), hi[i] + V(0.03, 0.03, 0.06));
+    coping->AddBox(lo[i] + Vec3f(-0.03, -0.03, height), hi[i] + Vec3f(0.03, 0.03, 0.06));
   }
 }
 
@@ -52,7 +50,7 @@ void AddRoofClutter(const SceneSpec& spec, SceneAssembler* a) {
   // The stair house sits in one corner.
   const double s = std::max(1.0, 0.14 * spec.ground.size_m);
   if (half > keep_clear + s)
-    house.AddBox(V(half - s, half - 0.8 * s, 0), V(half, half, 2.6));
+    house.AddBox(Vec3f(half - s, half - 0.8 * s, 0), Vec3f(half, half, 2.6));
   for (int i = 0, placed = 0;
        placed < spec.ground.clutter && i < 50 * spec.ground.clutter; ++i) {
     const double x = rng.Uniform(-half, half), y = rng.Uniform(-half, half);
@@ -61,20 +59,21 @@ void AddRoofClutter(const SceneSpec& spec, SceneAssembler* a) {
     const double yaw = rng.Uniform(0.0, 90.0);
     switch (placed % 4) {
       case 0:
-        units.AddOrientedBox(V(x, y, 0.45),
-                             V(rng.Uniform(0.4, 0.8), rng.Uniform(0.3, 0.6), 0.45),
+        units.AddOrientedBox(Vec3f(x, y, 0.45),
+                             Vec3f(rng.Uniform(0.4, 0.8), rng.Uniform(0.3, 0.6), 0.45),
                              static_cast<float>(yaw));
         break;
       case 1:
-        vents.AddCylinder(V(x, y, 0), V(x, y, rng.Uniform(0.4, 1.1)),
+        vents.AddCylinder(Vec3f(x, y, 0), Vec3f(x, y, rng.Uniform(0.4, 1.1)),
                           rng.Uniform(0.08, 0.2), 16);
         break;
       case 2:
-        slabs.AddOrientedBox(V(x, y, 0.06), V(0.3, 0.3, 0.06), static_cast<float>(yaw));
+        slabs.AddOrientedBox(Vec3f(x, y, 0.06), Vec3f(0.3, 0.3, 0.06),
+                             static_cast<float>(yaw));
         break;
       default:
-        units.AddOrientedBox(V(x, y, 0.25),
-                             V(rng.Uniform(0.2, 0.4), rng.Uniform(0.2, 0.4), 0.25),
+        units.AddOrientedBox(Vec3f(x, y, 0.25),
+                             Vec3f(rng.Uniform(0.2, 0.4), rng.Uniform(0.2, 0.4), 0.25),
                              static_cast<float>(yaw));
     }
     ++placed;
@@ -92,11 +91,12 @@ void AddFieldClutter(const SceneSpec& spec, SceneAssembler* a) {
     const double r = rng.Uniform(4.0, 0.8 * half), phi = rng.Uniform(0, 2 * M_PI);
     const double x = r * std::cos(phi), y = r * std::sin(phi);
     if (i % 5 == 4) {
-      sheds.AddOrientedBox(V(x, y, 1.2), V(rng.Uniform(1.5, 3), rng.Uniform(1.5, 3), 1.2),
+      sheds.AddOrientedBox(Vec3f(x, y, 1.2),
+                           Vec3f(rng.Uniform(1.5, 3), rng.Uniform(1.5, 3), 1.2),
                            static_cast<float>(rng.Uniform(0, 90)));
     } else {
       const double s = rng.Uniform(0.15, 0.5);
-      stones.AddOrientedBox(V(x, y, 0.5 * s), V(s, 0.8 * s, 0.5 * s),
+      stones.AddOrientedBox(Vec3f(x, y, 0.5 * s), Vec3f(s, 0.8 * s, 0.5 * s),
                             static_cast<float>(rng.Uniform(0, 90)));
     }
   }
@@ -120,10 +120,10 @@ void AddGround(const SceneSpec& spec, SceneAssembler* a) {
     AddSquare(&gravel, g.gravel_bed_m, 0.015);
     MeshBuilder kerb = a->NewMesh("gravel_kerb", id, ObjectClass::kGround, "concrete");
     const double h = 0.5 * g.gravel_bed_m;
-    kerb.AddBox(V(-h - 0.08, -h - 0.08, 0), V(h + 0.08, -h, 0.05));
-    kerb.AddBox(V(-h - 0.08, h, 0), V(h + 0.08, h + 0.08, 0.05));
-    kerb.AddBox(V(-h - 0.08, -h, 0), V(-h, h, 0.05));
-    kerb.AddBox(V(h, -h, 0), V(h + 0.08, h, 0.05));
+    kerb.AddBox(Vec3f(-h - 0.08, -h - 0.08, 0), Vec3f(h + 0.08, -h, 0.05));
+    kerb.AddBox(Vec3f(-h - 0.08, h, 0), Vec3f(h + 0.08, h + 0.08, 0.05));
+    kerb.AddBox(Vec3f(-h - 0.08, -h, 0), Vec3f(-h, h, 0.05));
+    kerb.AddBox(Vec3f(h, -h, 0), Vec3f(h + 0.08, h, 0.05));
   }
   if (g.parapet_height_m > 0) {
     MeshBuilder wall = a->NewMesh("parapet", id, ObjectClass::kGround, "brick");
@@ -155,9 +155,10 @@ void AddBackground(const SceneSpec& spec, SceneAssembler* a) {
     MeshBuilder walls =
         a->NewMesh("building_" + std::to_string(i), id, ObjectClass::kBackground, facade);
     // Facing the tower: yaw so the local +x face looks at the origin.
-    const Vector3f centre = V((dist + 0.5 * depth) * std::cos(phi),
-                              (dist + 0.5 * depth) * std::sin(phi), 0.5 * (base_z + top));
-    walls.AddOrientedBox(centre, V(0.5 * depth, 0.5 * w, 0.5 * (top - base_z)),
+    const Vector3f centre =
+        Vec3f((dist + 0.5 * depth) * std::cos(phi), (dist + 0.5 * depth) * std::sin(phi),
+              0.5 * (base_z + top));
+    walls.AddOrientedBox(centre, Vec3f(0.5 * depth, 0.5 * w, 0.5 * (top - base_z)),
                          static_cast<float>(phi * 180.0 / M_PI));
   }
 }

@@ -52,6 +52,12 @@ class MeshBuilder {
   float uv_tile_m_;
 };
 
+// A float point from double coordinates (builders compute in double).
+inline Eigen::Vector3f Vec3f(double x, double y, double z) {
+  return Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y),
+                         static_cast<float>(z));
+}
+
 // A unit vector perpendicular to `v`.
 Eigen::Vector3f AnyPerpendicular(const Eigen::Vector3f& v);
 

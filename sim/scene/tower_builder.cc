@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/scene/mesh_builder.h"
 #include "sim/scene/scene_assembler.h"
 #include "sim/scene/scene_spec.h"
 
@@ -15,17 +16,13 @@ namespace {
 using Eigen::Vector2f;
 using Eigen::Vector3f;
 
-Vector3f V(double x, double y, double z) {
-  return Vector3f(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
-}
-
 // The four legs of a square frustum: corner k of the body at height z.
 struct Body {
   double base_half, top_half, height;
   Vector3f Corner(int k, double z) const {
     const double h = base_half + (top_half - base_half) * (z / height);
     static const int sx[4] = {1, -1, -1, 1}, sy[4] = {1, 1, -1, -1};
-    return V(sx[k] * h, sy[k] * h, z);
+    return Vec3f(sx[k] * h, sy[k] * h, z);
   }
   double HalfWidth(double z) const {
     return base_half + (top_half - base_half) * (z / height);
@@ -46,8 +43,9 @@ void AddBody(const TowerSpec& t, const Body& body, MeshBuilder* steel) {
     for (int k = 0; k < 4; ++k) {
       const Vector3f a0 = body.Corner(k, z0), a1 = body.Corner(k, z1);
       const Vector3f b0 = body.Corner((k + 1) % 4, z0), b1 = body.Corner((k + 1) % 4, z1);
-      const Vector3f out = V(a0.x(), a0.y(), 0.0).normalized();
-      const Vector3f face_out = (0.5f * (a0 + b0)).cwiseProduct(V(1, 1, 0)).normalized();
+      const Vector3f out = Vec3f(a0.x(), a0.y(), 0.0).normalized();
+      const Vector3f face_out =
+          (0.5f * (a0 + b0)).cwiseProduct(Vec3f(1, 1, 0)).normalized();
       steel->AddAngleMember(a0, a1, leg, thick, out);
       steel->AddAngleMember(a0, b1, brace, thick, face_out);
       steel->AddAngleMember(b0, a1, brace, thick, face_out);
@@ -68,12 +66,13 @@ std::vector<Vector3f> AddCrossarm(const TowerSpec& t, const Body& body,
   const double rise = std::min(c.depth_m * 0.9, body.height - z + c.depth_m);
   for (int side : {-1, 1}) {
     const double root_x = side * body.HalfWidth(z);
-    const Vector3f tip = V(side * c.span_m, 0.0, z);
-    const Vector3f root_front = V(root_x, -half_depth, z),
-                   root_back = V(root_x, half_depth, z);
-    const Vector3f root_top = V(side * body.HalfWidth(std::min(z + rise, body.height)),
-                                0.0, std::min(z + rise, body.height));
-    const Vector3f down = V(0, 0, -1), up = V(0, 0, 1);
+    const Vector3f tip = Vec3f(side * c.span_m, 0.0, z);
+    const Vector3f root_front = Vec3f(root_x, -half_depth, z),
+                   root_back = Vec3f(root_x, half_depth, z);
+    const Vector3f root_top =
+        Vec3f(side * body.HalfWidth(std::min(z + rise, body.height)), 0.0,
+              std::min(z + rise, body.height));
+    const Vector3f down = Vec3f(0, 0, -1), up = Vec3f(0, 0, 1);
     steel->AddAngleMember(root_front, tip, chord, thick, down);
     steel->AddAngleMember(root_back, tip, chord, thick, down);
     steel->AddAngleMember(root_top, tip, chord, thick, up);
@@ -87,15 +86,15 @@ std::vector<Vector3f> AddCrossarm(const TowerSpec& t, const Body& body,
       const Vector3f u = root_top + s * (tip - root_top);
       if (i < bays) {
         steel->AddAngleMember(f, b, brace, thick, down);
-        steel->AddAngleMember(f, u, brace, thick, V(0, -1, 0));
-        steel->AddAngleMember(b, u, brace, thick, V(0, 1, 0));
+        steel->AddAngleMember(f, u, brace, thick, Vec3f(0, -1, 0));
+        steel->AddAngleMember(b, u, brace, thick, Vec3f(0, 1, 0));
       }
       if (i > 0) {
         const float sp = static_cast<float>(i - 1) / bays;
         steel->AddAngleMember(root_front + sp * (tip - root_front), u, brace, thick,
-                              V(0, -1, 0));
+                              Vec3f(0, -1, 0));
         steel->AddAngleMember(root_back + sp * (tip - root_back), u, brace, thick,
-                              V(0, 1, 0));
+                              Vec3f(0, 1, 0));
       }
     }
     tips.push_back(tip);
@@ -105,15 +104,15 @@ std::vector<Vector3f> AddCrossarm(const TowerSpec& t, const Body& body,
 
 // Square pyramid from the body top to the apex (ground-wire peak).
 void AddPeak(const TowerSpec& t, const Body& body, MeshBuilder* steel) {
-  const Vector3f apex = V(0, 0, t.peak_height_m);
+  const Vector3f apex = Vec3f(0, 0, t.peak_height_m);
   const float leg = static_cast<float>(t.leg_m),
               thick = static_cast<float>(t.thickness_m);
   for (int k = 0; k < 4; ++k) {
     const Vector3f a = body.Corner(k, body.height),
                    b = body.Corner((k + 1) % 4, body.height);
-    steel->AddAngleMember(a, apex, leg, thick, V(a.x(), a.y(), 0).normalized());
+    steel->AddAngleMember(a, apex, leg, thick, Vec3f(a.x(), a.y(), 0).normalized());
     steel->AddAngleMember(a, 0.5f * (b + apex), static_cast<float>(t.brace_m), thick,
-                          (0.5f * (a + b)).cwiseProduct(V(1, 1, 0)).normalized());
+                          (0.5f * (a + b)).cwiseProduct(Vec3f(1, 1, 0)).normalized());
   }
 }
 
@@ -175,7 +174,7 @@ StringEnd AddInsulatorString(const std::string& name, const InsulatorSpec& ins,
   if (ins.fittings) {
     MeshBuilder clamp = a->NewMesh(name + "_clamp", a->NewInstance(),
                                    ObjectClass::kFitting, "fitting_steel");
-    const Vector3f across = V(0, 1, 0);
+    const Vector3f across = Vec3f(0, 1, 0);
     clamp.AddCylinder(disc_top, bottom + 0.03f * s * axis, 0.012f * s, 8);
     bottom += 0.05f * s * axis;
     clamp.AddCylinder(bottom - 0.09f * s * across, bottom + 0.09f * s * across, 0.03f * s,
@@ -186,7 +185,7 @@ StringEnd AddInsulatorString(const std::string& name, const InsulatorSpec& ins,
 
 Vector3f TiltedDown(double tilt_deg) {
   const double t = tilt_deg * M_PI / 180.0;
-  return V(0.0, std::sin(t), -std::cos(t));  // swings along the conductor (y)
+  return Vec3f(0.0, std::sin(t), -std::cos(t));  // swings along the conductor (y)
 }
 
 void AddConductor(const ConductorSpec& c, const StringEnd& end, int index,
@@ -194,7 +193,7 @@ void AddConductor(const ConductorSpec& c, const StringEnd& end, int index,
   MeshBuilder wire = a->NewMesh("conductor_" + std::to_string(index), a->NewInstance(),
                                 ObjectClass::kConductor, "aluminium");
   for (int dir : {-1, 1}) {
-    const Vector3f far = end.bottom + V(0.0, dir * c.length_m, -0.1 * c.sag_m);
+    const Vector3f far = end.bottom + Vec3f(0.0, dir * c.length_m, -0.1 * c.sag_m);
     wire.AddTube(CatenaryPoints(end.bottom, far, static_cast<float>(c.sag_m), 24),
                  static_cast<float>(c.radius_m), 8);
     if (c.dampers) {
@@ -203,13 +202,16 @@ void AddConductor(const ConductorSpec& c, const StringEnd& end, int index,
           a->NewMesh("damper_" + std::to_string(index) + (dir < 0 ? "a" : "b"),
                      a->NewInstance(), ObjectClass::kFitting, "fitting_steel");
       const Vector3f at =
-          end.bottom + V(0.0, dir * std::min(1.2, 0.15 * c.length_m), 0.0);
+          end.bottom + Vec3f(0.0, dir * std::min(1.2, 0.15 * c.length_m), 0.0);
       const float w = static_cast<float>(std::max(0.08, 20 * c.radius_m));
-      damper.AddCylinder(at, at - V(0, 0, 0.6 * w), 0.15f * w, 8);
-      const Vector3f m = at - V(0, 0, 0.6 * w);
-      damper.AddCylinder(m - V(0, 1.6 * w, 0), m + V(0, 1.6 * w, 0), 0.05f * w, 6);
-      damper.AddCylinder(m - V(0, 1.6 * w, 0), m - V(0, 0.8 * w, 0), 0.3f * w, 10);
-      damper.AddCylinder(m + V(0, 0.8 * w, 0), m + V(0, 1.6 * w, 0), 0.3f * w, 10);
+      damper.AddCylinder(at, at - Vec3f(0, 0, 0.6 * w), 0.15f * w, 8);
+      const Vector3f m = at - Vec3f(0, 0, 0.6 * w);
+      damper.AddCylinder(m - Vec3f(0, 1.6 * w, 0), m + Vec3f(0, 1.6 * w, 0), 0.05f * w,
+                         6);
+      damper.AddCylinder(m - Vec3f(0, 1.6 * w, 0), m - Vec3f(0, 0.8 * w, 0), 0.3f * w,
+                         10);
+      damper.AddCylinder(m + Vec3f(0, 0.8 * w, 0), m + Vec3f(0, 1.6 * w, 0), 0.3f * w,
+                         10);
     }
   }
 }
@@ -217,20 +219,22 @@ void AddConductor(const ConductorSpec& c, const StringEnd& end, int index,
 void AddStand(const StandSpec& st, const InsulatorSpec& ins, SceneAssembler* a) {
   MeshBuilder steel = a->NewMesh(st.name, a->NewInstance(), ObjectClass::kTower, "steel");
   const Vector3f base = st.base.cast<float>();
-  const Vector3f top = base + V(0, 0, st.height_m + 0.05);
+  const Vector3f top = base + Vec3f(0, 0, st.height_m + 0.05);
   const double yaw = st.yaw_deg * M_PI / 180.0;
-  const Vector3f dir = V(-std::sin(yaw), std::cos(yaw), 0.0);
+  const Vector3f dir = Vec3f(-std::sin(yaw), std::cos(yaw), 0.0);
   const float w = 0.045f;
-  steel.AddBox(base + V(-0.18, -0.18, 0), base + V(0.18, 0.18, 0.03));  // foot plate
+  steel.AddBox(base + Vec3f(-0.18, -0.18, 0),
+               base + Vec3f(0.18, 0.18, 0.03));  // foot plate
   for (int k = 0; k < 4; ++k) {
     const float sx = (k == 0 || k == 3) ? 1.0f : -1.0f, sy = (k < 2) ? 1.0f : -1.0f;
-    steel.AddAngleMember(base + V(sx * 0.12, sy * 0.12, 0.03), top + V(sx * w, sy * w, 0),
-                         0.025f, 0.003f, V(sx, sy, 0).normalized());
+    steel.AddAngleMember(base + Vec3f(sx * 0.12, sy * 0.12, 0.03),
+                         top + Vec3f(sx * w, sy * w, 0), 0.025f, 0.003f,
+                         Vec3f(sx, sy, 0).normalized());
   }
   const Vector3f arm_end = top + static_cast<float>(st.arm_m) * dir;
-  steel.AddAngleMember(top, arm_end, 0.03f, 0.003f, V(0, 0, 1));
-  steel.AddAngleMember(top - V(0, 0, 0.25), arm_end, 0.02f, 0.003f, V(0, 0, -1));
-  AddInsulatorString(st.name + "_insulator", ins, arm_end, V(0, 0, -1), a);
+  steel.AddAngleMember(top, arm_end, 0.03f, 0.003f, Vec3f(0, 0, 1));
+  steel.AddAngleMember(top - Vec3f(0, 0, 0.25), arm_end, 0.02f, 0.003f, Vec3f(0, 0, -1));
+  AddInsulatorString(st.name + "_insulator", ins, arm_end, Vec3f(0, 0, -1), a);
 }
 
 }  // namespace
@@ -250,9 +254,10 @@ void AddTower(const SceneSpec& spec, SceneAssembler* a) {
   if (t.peak_string && t.peak_height_m > t.body_height_m) {
     // A short arm off the peak carries the third phase (T-type top string).
     const double z = t.body_height_m + 0.5 * (t.peak_height_m - t.body_height_m);
-    const Vector3f root = V(0, 0, z), tip = V(0.0, -0.6 * t.crossarms.front().span_m, z);
+    const Vector3f root = Vec3f(0, 0, z),
+                   tip = Vec3f(0.0, -0.6 * t.crossarms.front().span_m, z);
     steel.AddAngleMember(root, tip, static_cast<float>(t.leg_m),
-                         static_cast<float>(t.thickness_m), V(0, 0, 1));
+                         static_cast<float>(t.thickness_m), Vec3f(0, 0, 1));
     hang_points.push_back(tip);
   }
   int index = 0;
@@ -267,7 +272,8 @@ void AddTower(const SceneSpec& spec, SceneAssembler* a) {
     ConductorSpec shield = spec.conductors;
     shield.radius_m *= 0.6;
     shield.dampers = false;
-    AddConductor(shield, StringEnd{V(0, 0, t.peak_height_m), V(0, 0, -1)}, index, a);
+    AddConductor(shield, StringEnd{Vec3f(0, 0, t.peak_height_m), Vec3f(0, 0, -1)}, index,
+                 a);
   }
   for (const StandSpec& st : spec.stands) AddStand(st, t.insulator, a);
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "slam/core/angles.h"
 #include "slam/core/check.h"
 
 namespace ptisim::slam {
@@ -25,7 +26,6 @@ Rigid3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
 
 Rigid3d FromYawPitchRoll(const Eigen::Vector3d& position, double yaw_deg,
                          double pitch_deg, double roll_deg) {
-  constexpr double kDegToRad = M_PI / 180.0;
   // Body frame (x forward, y left, z up) from ENU by yaw about z, then pitch
   // about the body's left axis (nose up positive), then roll about forward.
   const Eigen::Matrix3d world_from_body =

@@ -9,13 +9,14 @@
 #include <Eigen/LU>
 
 #include "slam/core/check.h"
+#include "slam/core/indices.h"
 #include "slam/core/random.h"
 #include "slam/geometry/triangulation.h"
 
 namespace ptisim::slam {
 namespace {
 
-constexpr int kSampleSize = 3;
+constexpr int kSim3SampleSize = 3;
 
 // S12 mapping the selected point2_cam2 onto point1_cam1 in the least-squares
 // sense (Umeyama, "Least-squares estimation of transformation parameters
@@ -68,7 +69,7 @@ int ScoreSim3(const Sim3RansacOptions& options, const Camera& camera, const Sim3
 // Draws needed so that one all-inlier 3-set is drawn with `probability`
 // when a fraction `inlier_ratio` of matches are inliers (Fischler & Bolles).
 int RequiredIterations(double inlier_ratio, double probability, int max_iterations) {
-  const double all_inlier = std::pow(inlier_ratio, kSampleSize);
+  const double all_inlier = std::pow(inlier_ratio, kSim3SampleSize);
   if (all_inlier >= 1.0 - 1e-12) return 1;
   if (!(all_inlier > 0.0)) return max_iterations;
   const double needed =
@@ -76,18 +77,10 @@ int RequiredIterations(double inlier_ratio, double probability, int max_iteratio
   return static_cast<int>(std::clamp(needed, 1.0, static_cast<double>(max_iterations)));
 }
 
-std::vector<int> InlierIndices(const std::vector<bool>& inlier) {
-  std::vector<int> indices;
-  for (size_t i = 0; i < inlier.size(); ++i) {
-    if (inlier[i]) indices.push_back(static_cast<int>(i));
-  }
-  return indices;
-}
-
 }  // namespace
 
 bool Sim3RansacOptions::Check() const {
-  return max_iterations > 0 && min_inliers >= kSampleSize && probability > 0.0 &&
+  return max_iterations > 0 && min_inliers >= kSim3SampleSize && probability > 0.0 &&
          probability < 1.0 && std::isfinite(chi2_threshold) && chi2_threshold > 0.0;
 }
 
@@ -102,14 +95,14 @@ std::optional<Sim3Result> EstimateSim3Ransac(const Sim3RansacOptions& options,
   Rng rng(options.seed);
   std::vector<int> permutation(n);
   std::iota(permutation.begin(), permutation.end(), 0);
-  std::vector<int> sample(kSampleSize);
+  std::vector<int> sample(kSim3SampleSize);
   std::optional<Sim3d> best;
   std::vector<bool> best_inlier, inlier;
   int best_count = 0;
   int required = options.max_iterations;
   for (int iteration = 0; iteration < required; ++iteration) {
     // Partial Fisher-Yates: the first 3 entries become a uniform 3-subset.
-    for (int j = 0; j < kSampleSize; ++j) {
+    for (int j = 0; j < kSim3SampleSize; ++j) {
       std::swap(permutation[j], permutation[rng.UniformInt(j, n - 1)]);
       sample[j] = permutation[j];
     }
@@ -130,11 +123,11 @@ std::optional<Sim3Result> EstimateSim3Ransac(const Sim3RansacOptions& options,
                                     options.max_iterations);
     }
   }
-  if (!best || best_count < kSampleSize) return std::nullopt;
+  if (!best || best_count < kSim3SampleSize) return std::nullopt;
 
   // Refit on all inliers; keep each refit that does not lose inliers.
   for (int round = 0; round < 3; ++round) {
-    const std::optional<Sim3d> refit = FitSim3(matches, InlierIndices(best_inlier));
+    const std::optional<Sim3d> refit = FitSim3(matches, TrueIndices(best_inlier));
     if (!refit) break;
     const int count = ScoreSim3(options, camera, *refit, matches, &inlier);
     if (count < best_count) break;

@@ -6,7 +6,9 @@
 #include <numeric>
 #include <utility>
 
+#include "slam/core/angles.h"
 #include "slam/core/check.h"
+#include "slam/core/indices.h"
 #include "slam/core/random.h"
 #include "slam/geometry/triangulation.h"
 #include "slam/geometry/two_view_models.h"
@@ -14,8 +16,7 @@
 namespace ptisim::slam {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
-constexpr int kSampleSize = 8;  // F needs 8 pairs; H uses the first 4 of them
+constexpr int kTwoViewSampleSize = 8;  // F needs 8 pairs; H uses the first 4 of them
 // ORB-SLAM's reprojection gate for initial points: 4 sigma^2 (2 sigma radius).
 constexpr double kInitChi2 = 4.0;
 
@@ -27,14 +28,6 @@ struct RansacModels {
   ModelScore f_score;
 };
 
-std::vector<int> InlierIndices(const std::vector<bool>& inlier) {
-  std::vector<int> indices;
-  for (size_t i = 0; i < inlier.size(); ++i) {
-    if (inlier[i]) indices.push_back(static_cast<int>(i));
-  }
-  return indices;
-}
-
 // Least-squares re-estimate on the current inliers, kept while the score
 // grows (a few rounds): the minimal-set model carries the noise of 4 or 8
 // pairs, the refit that of all inliers.
@@ -43,7 +36,7 @@ void RefitOnInliers(const Estimate& estimate, const Score& score, size_t min_pai
                     std::optional<Eigen::Matrix3d>* model, ModelScore* best) {
   if (!*model) return;
   for (int round = 0; round < 3; ++round) {
-    const std::vector<int> indices = InlierIndices(best->inlier);
+    const std::vector<int> indices = TrueIndices(best->inlier);
     if (indices.size() < min_pairs) return;
     const std::optional<Eigen::Matrix3d> refit = estimate(indices);
     if (!refit) return;
@@ -63,11 +56,11 @@ RansacModels RunRansac(const TwoViewOptions& options,
   Rng rng(options.seed);
   std::vector<int> permutation(n);
   std::iota(permutation.begin(), permutation.end(), 0);
-  std::vector<int> sample(kSampleSize), sample_h(4);
+  std::vector<int> sample(kTwoViewSampleSize), sample_h(4);
   RansacModels best;
   for (int iteration = 0; iteration < options.ransac_iterations; ++iteration) {
     // Partial Fisher-Yates: the first 8 entries become a uniform 8-subset.
-    for (int j = 0; j < kSampleSize; ++j) {
+    for (int j = 0; j < kTwoViewSampleSize; ++j) {
       std::swap(permutation[j], permutation[rng.UniformInt(j, n - 1)]);
       sample[j] = permutation[j];
     }
@@ -98,7 +91,7 @@ RansacModels RunRansac(const TwoViewOptions& options,
       [&](const Eigen::Matrix3d& f) {
         return ScoreFundamental(f, pixels1, pixels2, options.sigma_px);
       },
-      kSampleSize, &best.f21, &best.f_score);
+      kTwoViewSampleSize, &best.f21, &best.f_score);
   return best;
 }
 
@@ -254,7 +247,7 @@ std::optional<TwoViewResult> InitializeTwoView(
     return std::nullopt;
   };
   const int n = static_cast<int>(pixels1.size());
-  if (n < std::max(kSampleSize, options.min_triangulated)) {
+  if (n < std::max(kTwoViewSampleSize, options.min_triangulated)) {
     return refuse(TwoViewStatus::kTooFewMatches);
   }
 
@@ -277,7 +270,7 @@ std::optional<TwoViewResult> InitializeTwoView(
       // The four hypotheses share one E (and one Sampson error): refine any.
       const Rigid3d refined =
           RefineRelativePose(hypotheses[0], k, pixels1, pixels2,
-                             InlierIndices(chosen.inlier), options.sigma_px);
+                             TrueIndices(chosen.inlier), options.sigma_px);
       // Inliers of the refined epipolar geometry: the 7-dof F may fit the
       // noise better, but the 5-dof motion is the better estimate.
       chosen = ScoreFundamental(FundamentalFromMotion(refined, k), pixels1, pixels2,

@@ -268,7 +268,7 @@ std::map<int, int> ObjectMap::MergeDuplicates() {
     for (size_t i = 0; i < objects_.size() && !again; ++i) {
       for (size_t j = i + 1; j < objects_.size() && !again; ++j) {
         const double limit = options_.merge_radius_ratio *
-                             std::min(radius(objects_[i]), radius(objects_[j]));
+                             std::max(radius(objects_[i]), radius(objects_[j]));
         if ((objects_[i].centroid_world - objects_[j].centroid_world).norm() >= limit)
           continue;
         for (ObjectObservation& o : objects_[j].observations)

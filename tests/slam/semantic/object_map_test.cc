@@ -370,5 +370,21 @@ TEST(ObjectMap, ASecondCopyInsideTheFirstOnesCloudMerges) {
   EXPECT_EQ(apart.objects().size(), 2u);  // merging off: the copy stays
 }
 
+TEST(ObjectMap, ASmallPartialCopyInsideALargeObjectMerges) {
+  // A copy made of a string's top only: a tight cloud (radius about 0.015 m)
+  // 0.1 m from the whole string's centroid (radius about 0.077 m). It lies
+  // inside the large cloud, though farther than 2.5 x its own radius.
+  const Rigid3d pose = CameraAt(0.0);
+  const Eigen::Vector3d whole(0, 0, 5), top(0, -0.1, 5), other(0.5, 0, 5);
+  ObjectMap map(ConfirmAfter(1));
+  map.AddBatch(0, 1, pose, kCamera, {MakeObject(pose, whole, 400, 0.1)});
+  map.AddBatch(1, 2, pose, kCamera,
+               {MakeObject(pose, whole, 400, 0.1), MakeObject(pose, top, 20, 0.02),
+                MakeObject(pose, other, 20, 0.02)});
+  ASSERT_EQ(map.objects().size(), 2u);  // the top merged; the distinct one stays
+  EXPECT_EQ(map.merged_ids().at(2), 1);
+  ExpectNear(map.objects()[1].centroid_world, other);
+}
+
 }  // namespace
 }  // namespace ptisim::slam

@@ -1,5 +1,17 @@
 # Every third-party package, found once. All come from Debian (tools/setup).
 
+# ptisim_import_target(NAME INCLUDES dirs... LIBS libs...): an imported target
+# for a package whose config gives plain variables only.
+function(ptisim_import_target name)
+  cmake_parse_arguments(ARG "" "" "INCLUDES;LIBS" ${ARGN})
+  if(NOT TARGET ${name})
+    add_library(${name} INTERFACE IMPORTED GLOBAL)
+    set_target_properties(${name} PROPERTIES
+      INTERFACE_INCLUDE_DIRECTORIES "${ARG_INCLUDES}"
+      INTERFACE_LINK_LIBRARIES "${ARG_LIBS}")
+  endif()
+endfunction()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc features2d calib3d)
 find_package(embree 3 REQUIRED)
@@ -17,30 +29,17 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree search filters)
 # The segmentation component would pull in VTK (and its MPI) through PCL's
 # config: its library is taken directly.
 find_library(PTISIM_PCL_SEGMENTATION NAMES pcl_segmentation REQUIRED)
-if(NOT TARGET ptisim::pcl)
-  add_library(ptisim::pcl INTERFACE IMPORTED)
-  set_target_properties(ptisim::pcl PROPERTIES
-    INTERFACE_INCLUDE_DIRECTORIES "${PCL_INCLUDE_DIRS}"
-    INTERFACE_LINK_LIBRARIES "${PCL_LIBRARIES};${PTISIM_PCL_SEGMENTATION}")
-endif()
+ptisim_import_target(ptisim::pcl INCLUDES ${PCL_INCLUDE_DIRS}
+                     LIBS ${PCL_LIBRARIES} ${PTISIM_PCL_SEGMENTATION})
 
 # GeographicLib ships a Find module in a Debian-specific folder.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
-if(NOT TARGET GeographicLib::GeographicLib)
-  add_library(GeographicLib::GeographicLib INTERFACE IMPORTED)
-  set_target_properties(GeographicLib::GeographicLib PROPERTIES
-    INTERFACE_INCLUDE_DIRECTORIES "${GeographicLib_INCLUDE_DIRS}"
-    INTERFACE_LINK_LIBRARIES "${GeographicLib_LIBRARIES}")
-endif()
+ptisim_import_target(GeographicLib::GeographicLib INCLUDES ${GeographicLib_INCLUDE_DIRS}
+                     LIBS ${GeographicLib_LIBRARIES})
 
 # OpenCV's CMake config exposes plain variables; wrap them in one target.
-if(NOT TARGET ptisim::opencv)
-  add_library(ptisim::opencv INTERFACE IMPORTED)
-  set_target_properties(ptisim::opencv PROPERTIES
-    INTERFACE_INCLUDE_DIRECTORIES "${OpenCV_INCLUDE_DIRS}"
-    INTERFACE_LINK_LIBRARIES "${OpenCV_LIBS}")
-endif()
+ptisim_import_target(ptisim::opencv INCLUDES ${OpenCV_INCLUDE_DIRS} LIBS ${OpenCV_LIBS})
 
 if(PTISIM_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -41,15 +41,36 @@ endfunction()
 # ptisim_add_test(NAME SRCS a_test.cc LINK libs... [LABELS l])
 # One ctest name per test file, run from the repository root so tests can
 # read scenes/ and assets/.
+#
+# Under ASan + UBSan the "heavy" tests (whole rendered flights through SLAM)
+# are not built: tools/test runs them in the Release pass only.
 function(ptisim_add_test name)
   cmake_parse_arguments(ARG "" "" "SRCS;LINK;LABELS" ${ARGN})
+  string(TOLOWER "${PTISIM_SANITIZE}" sanitize)
+  if("heavy" IN_LIST ARG_LABELS AND PTISIM_SANITIZE AND NOT sanitize STREQUAL "thread")
+    return()
+  endif()
   add_executable(${name} ${ARG_SRCS})
   target_link_libraries(${name} PRIVATE ${ARG_LINK} GTest::gtest GTest::gtest_main)
   ptisim_apply_flags(${name})
+  # One precompiled header (GoogleTest, Eigen, OpenCV core) for every test.
+  if(TARGET ptisim_test_pch)
+    target_precompile_headers(${name} REUSE_FROM ptisim_test_pch)
+  endif()
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   if(ARG_LABELS)
     set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
   endif()
+endfunction()
+
+# ptisim_add_test_pch(): the precompiled header the tests share; call once
+# before the first ptisim_add_test.
+function(ptisim_add_test_pch)
+  add_library(ptisim_test_pch OBJECT ${PROJECT_SOURCE_DIR}/tests/testing/test_pch.cc)
+  target_link_libraries(ptisim_test_pch PRIVATE GTest::gtest Eigen3::Eigen ptisim::opencv)
+  ptisim_apply_flags(ptisim_test_pch)
+  target_precompile_headers(ptisim_test_pch PRIVATE <gtest/gtest.h> <Eigen/Core>
+                            <Eigen/Geometry> <opencv2/core.hpp>)
 endfunction()
 
 # ptisim_add_benchmark(NAME SRCS ... LINK ...)
