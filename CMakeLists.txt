@@ -10,15 +10,17 @@ option(PTISIM_WERROR "Treat compiler warnings as errors" OFF)
 option(PTISIM_SANITIZE "Build with sanitizers: ON = AddressSanitizer + UBSan, thread = ThreadSanitizer" OFF)
 option(PTISIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PTISIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
-option(PTISIM_UNITY_BUILD "Compile each module as a few large translation units (faster builds)" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-# Unity builds: the heavy headers (Eigen, OpenCV, Ceres, PCL) are parsed and
-# their templates instantiated once per batch of files instead of per file.
-set(CMAKE_UNITY_BUILD ${PTISIM_UNITY_BUILD})
+# Unity builds by default: the heavy headers (Eigen, OpenCV, Ceres, PCL) are
+# parsed and their templates instantiated once per batch of files instead of
+# per file. -DCMAKE_UNITY_BUILD=OFF builds file by file.
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
 # Never tune for the build machine's CPU: Debian's PCL is built for generic x86-64 and Eigen's
 # alignment must match it.
 

@@ -6,7 +6,6 @@
 #include "slam/core/check.h"
 
 namespace ptisim::sim {
-namespace {}  // namespace
 
 bool CircumvolantOptions::Check() const {
   const double duration =

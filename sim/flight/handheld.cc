@@ -6,7 +6,6 @@
 #include "slam/core/check.h"
 
 namespace ptisim::sim {
-namespace {}  // namespace
 
 bool HandheldOptions::Check() const {
   return distance_m > 0.0 && amplitude_m >= 0.0 && period_s > 0.0 && ramp_s >= 0.0 &&

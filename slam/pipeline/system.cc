@@ -67,6 +67,7 @@ void System::MappingLoop() {
     if (options_.loop_closing) {
       loop_queue_.Push(*id);
     } else {
+      ReleaseSemantic(*id);
       std::lock_guard<std::mutex> lock(idle_mutex_);
       --in_flight_;
       idle_cv_.notify_all();
@@ -82,6 +83,7 @@ void System::LoopClosingLoop() {
       stats_.loop_ms.push_back(r.ms);
       if (r.closed) ++stats_.loops_closed;
     }
+    ReleaseSemantic(*id);
     std::lock_guard<std::mutex> lock(idle_mutex_);
     --in_flight_;
     idle_cv_.notify_all();
@@ -147,6 +149,18 @@ void System::PushSemantic(const std::vector<SegmentationJob>& jobs) {
       ++stats_.semantic_dropped;
     }
   }
+}
+
+void System::ReleaseSemantic(KeyframeId id) {
+  std::vector<SegmentationJob> job;
+  {
+    std::lock_guard<std::mutex> lock(settling_mutex_);
+    const auto it = settling_.find(id);
+    if (it == settling_.end()) return;
+    job.push_back(std::move(it->second));
+    settling_.erase(it);
+  }
+  PushSemantic(job);
 }
 
 void System::ResetMap() {
@@ -229,6 +243,14 @@ TrackResult System::Track(const cv::Mat& gray, TimestampNs t_ns) {
       }
     }
   }
+  // The semantic stage reads keyframe poses: it starts after mapping and loop
+  // closing settled them. Lockstep waits for that here, so every run reads
+  // the same poses; realtime holds the jobs back and the loop-closing thread
+  // (or mapping, without loop closing) releases them, so tracking never waits.
+  if (options_.mode == PipelineMode::kRealtime) {
+    std::lock_guard<std::mutex> lock(settling_mutex_);
+    for (SegmentationJob& job : semantic_jobs) settling_[job.id] = std::move(job);
+  }
   for (KeyframeId id : result.new_keyframes) {
     {
       std::lock_guard<std::mutex> lock(idle_mutex_);
@@ -237,13 +259,9 @@ TrackResult System::Track(const cv::Mat& gray, TimestampNs t_ns) {
     mapping_queue_.Push(id);
   }
   if (options_.mode == PipelineMode::kLockstep) {
-    // The semantic stage reads keyframe poses: it starts after mapping and
-    // loop closing settled them, so every run reads the same poses.
     WaitIdle();
     PushSemantic(semantic_jobs);
     WaitSemanticIdle();
-  } else {
-    PushSemantic(semantic_jobs);
   }
 
   frames_.push_back(record);

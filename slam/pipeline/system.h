@@ -12,6 +12,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -126,6 +127,9 @@ class System {
   void WaitIdle();          // mapping and loop closing
   void WaitSemanticIdle();  // segmentation and semantic positioning
   void PushSemantic(const std::vector<SegmentationJob>& jobs);
+  // Realtime: pushes the semantic job of keyframe `id`, held back until the
+  // keyframe has been through mapping and loop closing.
+  void ReleaseSemantic(KeyframeId id);
   void ResetMap();
 
   Camera camera_;
@@ -151,6 +155,9 @@ class System {
   BoundedQueue<SegmentationJob> segmentation_queue_;
   BoundedQueue<SemanticKeyframe> semantic_queue_;
   int semantic_in_flight_ = 0;  // guarded by idle_mutex_
+  // Realtime: semantic jobs of keyframes still in mapping or loop closing.
+  std::mutex settling_mutex_;
+  std::map<KeyframeId, SegmentationJob> settling_;  // guarded by settling_mutex_
   std::thread segmentation_thread_, semantic_thread_;
   // The last frames' images, for keyframes made of an earlier frame.
   static constexpr size_t kRecentFrames = 128;

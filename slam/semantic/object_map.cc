@@ -249,8 +249,9 @@ void ObjectMap::Refresh(const PoseLookup& lookup) {
 // Our addition to Sec. 3.2.3: the one-to-one association can leave part of a
 // string (a second cluster of its RoI, a view from behind) unmatched, and three
 // such batches make a second copy of the object; a loop closure can also bring
-// two copies together. Copies lie well inside each other's cloud, distinct
-// strings a string length apart.
+// two copies together. A copy lies inside the larger object's cloud: its
+// centroid distance plus its own radius stays below ratio x the larger radius.
+// Distinct strings are a string length apart.
 std::map<int, int> ObjectMap::MergeDuplicates() {
   std::map<int, int> merged;
   if (options_.merge_radius_ratio <= 0.0) return merged;
@@ -267,9 +268,10 @@ std::map<int, int> ObjectMap::MergeDuplicates() {
     again = false;
     for (size_t i = 0; i < objects_.size() && !again; ++i) {
       for (size_t j = i + 1; j < objects_.size() && !again; ++j) {
-        const double limit = options_.merge_radius_ratio *
-                             std::max(radius(objects_[i]), radius(objects_[j]));
-        if ((objects_[i].centroid_world - objects_[j].centroid_world).norm() >= limit)
+        const double ri = radius(objects_[i]), rj = radius(objects_[j]);
+        const double distance =
+            (objects_[i].centroid_world - objects_[j].centroid_world).norm();
+        if (distance + std::min(ri, rj) >= options_.merge_radius_ratio * std::max(ri, rj))
           continue;
         for (ObjectObservation& o : objects_[j].observations)
           objects_[i].observations.push_back(o);

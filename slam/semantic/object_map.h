@@ -59,14 +59,14 @@ class ObjectMap {
     double distance_ratio =
         2.0;  // mean distance to the cloud <= 2x that of the batch centroid
     int confirm_batches = 3;  // a new object needs 3 consecutive batches (3.2.3)
-    // Two mapped objects whose centroids come closer than this x the larger
-    // one's radius (weighted mean distance of its points to their centroid)
-    // are one object seen twice, and merge (our addition; 0 = never). A
-    // string of length L has a radius of about L/4, so 2.5 merges copies
-    // closer than 0.6 L: views from opposite sides of one string came 16 cm
-    // apart on the default orbit, distinct strings are a string length apart.
-    // The larger radius, because a copy is often a small part of the string
-    // (its top, seen in a few batches) lying inside the whole one's cloud.
+    // A mapped object lying inside a larger one (centroid distance plus its
+    // own radius below this x the larger radius; radius = weighted mean
+    // distance of the points to their centroid) is the same object seen
+    // twice, and merges into it (our addition; 0 = never). A string of length
+    // L has a radius of about L/4, so 2.5 merges copies of one string up to
+    // 0.6 L apart: views from opposite sides of one string came 16 cm apart on
+    // the default orbit, and a copy is often a small part of the string (its
+    // top, seen in a few batches). Distinct strings are a string length apart.
     double merge_radius_ratio = 2.5;
 
     // True when association_cells >= 0, distance_ratio > 0, confirm_batches >= 1.
@@ -135,7 +135,7 @@ class ObjectMap {
             Eigen::Vector3d* centroid_world, double* weight) const;
   // Re-fuses every mapped object and candidate from the keyframe poses.
   void RefuseAll();
-  // Merges mapped objects closer than merge_radius_ratio x the larger radius (the later
+  // Merges mapped objects lying inside a larger one (see merge_radius_ratio; the later
   // into the earlier); returns removed id -> kept id.
   std::map<int, int> MergeDuplicates();
 

@@ -346,7 +346,7 @@ TEST(ObjectMap, NearbyObjectsAreAssignedOneToOne) {
 TEST(ObjectMap, ASecondCopyInsideTheFirstOnesCloudMerges) {
   const Rigid3d pose = CameraAt(0.0);
   // Radius (mean distance of the 11 x 11 grid to its centre) of a 0.1 m
-  // half-size object: about 0.077 m.
+  // half-size object: 0.084 m.
   const Eigen::Vector3d a(0, 0, 5), copy(0.04, 0, 5), other(0.5, 0, 5);
   ObjectMap map(ConfirmAfter(1));
   map.AddBatch(0, 1, pose, kCamera, {MakeObject(pose, a, 100, 0.1)});
@@ -371,9 +371,9 @@ TEST(ObjectMap, ASecondCopyInsideTheFirstOnesCloudMerges) {
 }
 
 TEST(ObjectMap, ASmallPartialCopyInsideALargeObjectMerges) {
-  // A copy made of a string's top only: a tight cloud (radius about 0.015 m)
-  // 0.1 m from the whole string's centroid (radius about 0.077 m). It lies
-  // inside the large cloud, though farther than 2.5 x its own radius.
+  // A copy made of a string's top only: a tight cloud (radius 0.017 m) 0.1 m
+  // from the whole string's centroid (radius 0.084 m). It lies inside the
+  // large cloud, though farther than 2.5 x its own radius.
   const Rigid3d pose = CameraAt(0.0);
   const Eigen::Vector3d whole(0, 0, 5), top(0, -0.1, 5), other(0.5, 0, 5);
   ObjectMap map(ConfirmAfter(1));
@@ -384,6 +384,19 @@ TEST(ObjectMap, ASmallPartialCopyInsideALargeObjectMerges) {
   ASSERT_EQ(map.objects().size(), 2u);  // the top merged; the distinct one stays
   EXPECT_EQ(map.merged_ids().at(2), 1);
   ExpectNear(map.objects()[1].centroid_world, other);
+}
+
+TEST(ObjectMap, AnInflatedObjectDoesNotSwallowTheNextString) {
+  // Two whole strings 0.7 m apart; one cloud is inflated by outliers to a
+  // radius of 0.29 m (2.5 x that reaches past the other's centroid). The other
+  // (radius 0.084 m) does not lie inside it: both stay.
+  const Rigid3d pose = CameraAt(0.0);
+  const Eigen::Vector3d inflated(0, 0, 5), next(0.7, 0, 5);
+  ObjectMap map(ConfirmAfter(1));
+  map.AddBatch(0, 1, pose, kCamera,
+               {MakeObject(pose, inflated, 400, 0.35), MakeObject(pose, next, 400, 0.1)});
+  ASSERT_EQ(map.objects().size(), 2u);
+  EXPECT_TRUE(map.merged_ids().empty());
 }
 
 }  // namespace
