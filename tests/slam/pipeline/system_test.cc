@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "slam/eval/trajectory_error.h"
+#include "tests/slam/testing/trajectory_expect.h"
 #include "tools/ptisim/simulation.h"
 #include "tools/ptisim/slam_results.h"
 
@@ -88,16 +89,8 @@ TEST(System, LockstepRunsAreBitIdentical) {
   const RenderedOrbit& orbit = Orbit();
   const std::unique_ptr<System> a = RunSlam(orbit, 160);
   const std::unique_ptr<System> b = RunSlam(orbit, 160);
-  const std::vector<StampedPose> ta = a->FrameTrajectory(), tb = b->FrameTrajectory();
-  ASSERT_EQ(ta.size(), tb.size());
-  ASSERT_GT(ta.size(), 100u);
-  for (size_t i = 0; i < ta.size(); ++i) {
-    EXPECT_EQ(ta[i].t_ns, tb[i].t_ns);
-    EXPECT_EQ(ta[i].world_from_cam.translation, tb[i].world_from_cam.translation) << i;
-    EXPECT_EQ(ta[i].world_from_cam.rotation.coeffs(),
-              tb[i].world_from_cam.rotation.coeffs())
-        << i;
-  }
+  testing::ExpectBitIdenticalTrajectories(a->FrameTrajectory(), b->FrameTrajectory(),
+                                          100);
   EXPECT_EQ(a->Stats().points, b->Stats().points);
 }
 

@@ -15,6 +15,7 @@
 #include "slam/eval/trajectory_error.h"
 #include "slam/pipeline/system.h"
 #include "tests/slam/testing/textured_world.h"
+#include "tests/slam/testing/trajectory_expect.h"
 
 namespace ptisim::slam {
 namespace {
@@ -186,17 +187,8 @@ TEST(SystemThreads, LockstepRunsAreBitIdentical) {
   const SlamRun b = RunSlam(PipelineMode::kLockstep, frames);
   ExpectEveryKeyframeThroughEveryStage(a);
   EXPECT_EQ(a.system->Stats().semantic_dropped, 0);  // lockstep waits instead
-  const std::vector<StampedPose> ta = a.system->FrameTrajectory();
-  const std::vector<StampedPose> tb = b.system->FrameTrajectory();
-  ASSERT_EQ(ta.size(), tb.size());
-  ASSERT_GT(ta.size(), 80u);
-  for (size_t i = 0; i < ta.size(); ++i) {
-    EXPECT_EQ(ta[i].t_ns, tb[i].t_ns);
-    EXPECT_EQ(ta[i].world_from_cam.translation, tb[i].world_from_cam.translation) << i;
-    EXPECT_EQ(ta[i].world_from_cam.rotation.coeffs(),
-              tb[i].world_from_cam.rotation.coeffs())
-        << i;
-  }
+  testing::ExpectBitIdenticalTrajectories(a.system->FrameTrajectory(),
+                                          b.system->FrameTrajectory(), 80);
   EXPECT_EQ(a.system->Stats().points, b.system->Stats().points);
   // The semantic threads read the poses mapping settled: the same batches.
   const SemanticSnapshot sa = a.system->Semantic(), sb = b.system->Semantic();
@@ -216,7 +208,8 @@ TEST(SystemThreads, LockstepRunsAreBitIdentical) {
   for (size_t i = 0; i < sa.objects.size(); ++i)
     EXPECT_EQ(sa.objects[i].object.centroid_world, sb.objects[i].object.centroid_world);
   std::printf("lockstep: %zu poses, %d keyframes created, %zu batches, %zu objects\n",
-              ta.size(), a.keyframes_created, sa.batches.size(), sa.objects.size());
+              a.system->FrameTrajectory().size(), a.keyframes_created, sa.batches.size(),
+              sa.objects.size());
 }
 
 }  // namespace
