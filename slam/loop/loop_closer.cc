@@ -50,6 +50,7 @@ LoopCloser::Result LoopCloser::Process(KeyframeId id) {
     auto lock = map_->Lock();
     const Keyframe* kf = map_->keyframe(id);
     if (kf == nullptr) return result;
+    result.t_ns = kf->t_ns;
     const std::vector<KeyframeId> candidates = DetectCandidates(id);
     if (!database_->Contains(id)) database_->Add(id, kf->features.bow);
     if (!candidates.empty()) {
@@ -204,6 +205,8 @@ bool LoopCloser::ComputeSim3(KeyframeId current,
     if (total >= options_.min_loop_matches) {
       loop_keyframe_ = candidate;
       result->loop_keyframe = candidate;
+      result->scale = current_from_loop.scale;
+      result->scale_held = refined.scale_held;
       return true;
     }
   }

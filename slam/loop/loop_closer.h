@@ -39,7 +39,10 @@ class LoopCloser {
     bool candidate = false;  // a consistent candidate was found
     bool closed = false;     // the loop was corrected
     KeyframeId loop_keyframe = kNoId;
+    TimestampNs t_ns = 0;  // of `keyframe`
     int loop_matches = 0;
+    double scale = 1.0;       // of the refined current_from_loop similarity
+    bool scale_held = false;  // unobservable, kept at the RANSAC estimate
     double ms = 0.0;
   };
 

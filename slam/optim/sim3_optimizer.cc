@@ -5,12 +5,16 @@
 // EdgeSim3ProjectXYZ and EdgeInverseSim3ProjectXYZ). Five iterations, then
 // matches with chi2 > 10 in either image are removed and the rest refined.
 // Parameters: log-scale, Eigen quaternion (EigenQuaternionManifold),
-// translation; Jacobians by automatic differentiation.
+// translation; Jacobians by automatic differentiation. Unlike ORB-SLAM, the
+// scale is held at the input when reprojection cannot observe it (camera
+// centres nearly coinciding), instead of letting the solver wander.
 
 #include "slam/optim/sim3_optimizer.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <vector>
 
 #include <ceres/autodiff_cost_function.h>
 #include <ceres/loss_function.h>
@@ -94,7 +98,7 @@ double RmsPx(const internal::Pinhole& pinhole, const std::vector<Sim3Match>& mat
 // One LM run over the flagged matches; updates the parameter blocks.
 int RunSolver(const Sim3OptimizerOptions& options, const internal::Pinhole& pinhole,
               const std::vector<Sim3Match>& matches,
-              const std::vector<unsigned char>& use, int max_iterations,
+              const std::vector<unsigned char>& use, int max_iterations, bool fix_scale,
               double* log_scale, Eigen::Quaterniond* rotation,
               Eigen::Vector3d* translation) {
   ceres::HuberLoss huber(options.huber_delta);
@@ -118,7 +122,7 @@ int RunSolver(const Sim3OptimizerOptions& options, const internal::Pinhole& pinh
   }
   if (problem.NumResidualBlocks() == 0) return 0;
   problem.SetManifold(rotation->coeffs().data(), &quaternion_manifold);
-  if (options.fix_scale) problem.SetParameterBlockConstant(log_scale);
+  if (fix_scale) problem.SetParameterBlockConstant(log_scale);
   ceres::Solver::Summary summary;
   ceres::Solve(internal::SolverOptions(max_iterations, ceres::DENSE_NORMAL_CHOLESKY),
                &problem, &summary);
@@ -126,12 +130,68 @@ int RunSolver(const Sim3OptimizerOptions& options, const internal::Pinhole& pinh
   return internal::NumIterations(summary);
 }
 
+// True when the camera centres are too close, against the scene depth, for
+// reprojection to observe the scale (the centre of camera 2 in camera 1 is the
+// translation of cam1_from_cam2).
+bool ScaleUnobservable(const Sim3OptimizerOptions& options,
+                       const std::vector<Sim3Match>& matches,
+                       const Sim3d& cam1_from_cam2) {
+  if (matches.empty()) return false;
+  std::vector<double> depths;
+  depths.reserve(matches.size());
+  for (const Sim3Match& m : matches) depths.push_back(m.point1_cam1.z());
+  const auto middle = depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2);
+  std::nth_element(depths.begin(), middle, depths.end());
+  return cam1_from_cam2.translation.norm() < options.min_baseline_ratio * *middle;
+}
+
+// The two LM runs of ORB-SLAM around outlier removal, from `initial`. On
+// failure the summary says so and `result` is untouched.
+Sim3OptimizerSummary Refine(const Sim3OptimizerOptions& options,
+                            const internal::Pinhole& pinhole,
+                            const std::vector<Sim3Match>& matches, const Sim3d& initial,
+                            bool fix_scale, Sim3d* result) {
+  Sim3OptimizerSummary summary;
+  double log_scale = std::log(initial.scale);
+  Eigen::Quaterniond rotation = initial.rotation.normalized();
+  Eigen::Vector3d translation = initial.translation;
+  const auto current = [&] { return Sim3d(std::exp(log_scale), rotation, translation); };
+
+  // Matches that project behind a camera cannot be linearised: out from the start.
+  std::vector<unsigned char> use(matches.size());
+  Classify(pinhole, matches, initial, INFINITY, &use);
+  summary.iterations +=
+      RunSolver(options, pinhole, matches, use, options.initial_iterations, fix_scale,
+                &log_scale, &rotation, &translation);
+  const int num_before = static_cast<int>(std::count(use.begin(), use.end(), 1));
+  const int num_kept =
+      Classify(pinhole, matches, current(), options.chi2_threshold, &use);
+  if (num_kept < options.min_inliers) {
+    summary.inlier.assign(matches.size(), false);
+    return summary;
+  }
+  // ORB-SLAM refines with 10 iterations when it removed outliers, else 5.
+  const int refine_iterations =
+      num_kept < num_before ? options.refine_iterations : options.initial_iterations;
+  summary.iterations += RunSolver(options, pinhole, matches, use, refine_iterations,
+                                  fix_scale, &log_scale, &rotation, &translation);
+
+  *result = current();
+  summary.success = true;
+  summary.num_inliers = Classify(pinhole, matches, *result, options.chi2_threshold, &use);
+  summary.inlier.assign(use.begin(), use.end());
+  summary.initial_rms_px = RmsPx(pinhole, matches, use, initial);
+  summary.final_rms_px = RmsPx(pinhole, matches, use, *result);
+  return summary;
+}
+
 }  // namespace
 
 bool Sim3OptimizerOptions::Check() const {
   return initial_iterations > 0 && refine_iterations > 0 && min_inliers >= 0 &&
          std::isfinite(chi2_threshold) && chi2_threshold > 0.0 &&
-         std::isfinite(huber_delta) && huber_delta > 0.0;
+         std::isfinite(huber_delta) && huber_delta > 0.0 && min_baseline_ratio >= 0.0 &&
+         max_scale_ratio > 1.0;
 }
 
 Sim3OptimizerSummary OptimizeSim3(const Sim3OptimizerOptions& options,
@@ -145,39 +205,18 @@ Sim3OptimizerSummary OptimizeSim3(const Sim3OptimizerOptions& options,
     PTISIM_CHECK(m.sigma2_1_px2 > 0 && m.sigma2_2_px2 > 0);
   const internal::Pinhole pinhole(camera);
   const Sim3d initial = *cam1_from_cam2;
-  Sim3OptimizerSummary summary;
 
-  double log_scale = std::log(initial.scale);
-  Eigen::Quaterniond rotation = initial.rotation.normalized();
-  Eigen::Vector3d translation = initial.translation;
-  const auto current = [&] { return Sim3d(std::exp(log_scale), rotation, translation); };
-
-  // Matches that project behind a camera cannot be linearised: out from the start.
-  std::vector<unsigned char> use(matches.size());
-  Classify(pinhole, matches, initial, INFINITY, &use);
-  summary.iterations +=
-      RunSolver(options, pinhole, matches, use, options.initial_iterations, &log_scale,
-                &rotation, &translation);
-  const int num_before = static_cast<int>(std::count(use.begin(), use.end(), 1));
-  const int num_kept =
-      Classify(pinhole, matches, current(), options.chi2_threshold, &use);
-  if (num_kept < options.min_inliers) {
-    summary.inlier.assign(matches.size(), false);
-    return summary;
-  }
-  // ORB-SLAM refines with 10 iterations when it removed outliers, else 5.
-  const int refine_iterations =
-      num_kept < num_before ? options.refine_iterations : options.initial_iterations;
-  summary.iterations += RunSolver(options, pinhole, matches, use, refine_iterations,
-                                  &log_scale, &rotation, &translation);
-
-  *cam1_from_cam2 = current();
-  summary.success = true;
-  summary.num_inliers =
-      Classify(pinhole, matches, *cam1_from_cam2, options.chi2_threshold, &use);
-  summary.inlier.assign(use.begin(), use.end());
-  summary.initial_rms_px = RmsPx(pinhole, matches, use, initial);
-  summary.final_rms_px = RmsPx(pinhole, matches, use, *cam1_from_cam2);
+  const bool hold = options.fix_scale || ScaleUnobservable(options, matches, initial);
+  Sim3d refined = initial;
+  Sim3OptimizerSummary summary =
+      Refine(options, pinhole, matches, initial, hold, &refined);
+  const bool wandered =
+      summary.success && std::abs(std::log(refined.scale / initial.scale)) >
+                             std::log(options.max_scale_ratio);
+  if (!hold && wandered)
+    summary = Refine(options, pinhole, matches, initial, true, &refined);
+  if (summary.success) *cam1_from_cam2 = refined;
+  summary.scale_held = !options.fix_scale && (hold || wandered);
   return summary;
 }
 

@@ -81,7 +81,10 @@ void System::LoopClosingLoop() {
     {
       std::lock_guard<std::mutex> lock(stats_mutex_);
       stats_.loop_ms.push_back(r.ms);
-      if (r.closed) ++stats_.loops_closed;
+      if (r.closed) {
+        ++stats_.loops_closed;
+        stats_.loop_closures.push_back(r);
+      }
     }
     ReleaseSemantic(*id);
     std::lock_guard<std::mutex> lock(idle_mutex_);

@@ -75,7 +75,8 @@ struct SystemStats {
   int relocalisations = 0;
   int resets = 0;
   int loops_closed = 0;
-  int keyframes = 0;  // in the map at the end
+  std::vector<LoopCloser::Result> loop_closures;  // the closed ones, in order
+  int keyframes = 0;                              // in the map at the end
   int points = 0;
   int semantic_dropped = 0;  // keyframes the semantic threads could not take (realtime)
   std::vector<double> track_ms, extract_ms, mapping_ms, local_ba_ms, loop_ms;

@@ -92,7 +92,16 @@ nlohmann::json WriteSlamResults(const slam::System& system, const std::string& d
                         {"resets", stats.resets},
                         {"keyframes", stats.keyframes},
                         {"map_points", stats.points}};
-  report["loops"] = {{"closed", stats.loops_closed}};
+  report["loops"] = {{"closed", stats.loops_closed},
+                     {"closures", nlohmann::json::array()}};
+  for (const slam::LoopCloser::Result& r : stats.loop_closures) {
+    report["loops"]["closures"].push_back({{"t_s", slam::NsToSeconds(r.t_ns)},
+                                           {"keyframe", r.keyframe},
+                                           {"loop_keyframe", r.loop_keyframe},
+                                           {"matches", r.loop_matches},
+                                           {"scale", r.scale},
+                                           {"scale_held", r.scale_held}});
+  }
   report["timing"] = {{"track_ms", TimingJson(stats.track_ms)},
                       {"extract_ms", TimingJson(stats.extract_ms)},
                       {"mapping_ms", TimingJson(stats.mapping_ms)},
@@ -134,6 +143,13 @@ void PrintSlamSummary(const nlohmann::json& report, const std::string& ate_table
       t["frames"].get<int>(), t["tracked_frames"].get<int>(), t["lost_frames"].get<int>(),
       t["relocalisations"].get<int>(), t["resets"].get<int>(), t["keyframes"].get<int>(),
       t["map_points"].get<int>(), report["loops"]["closed"].get<int>());
+  for (const auto& c : report["loops"]["closures"]) {
+    std::printf("loop: at %.2f s keyframe %d with %d, %d matches, Sim(3) scale %.4f%s\n",
+                c["t_s"].get<double>(), c["keyframe"].get<int>(),
+                c["loop_keyframe"].get<int>(), c["matches"].get<int>(),
+                c["scale"].get<double>(),
+                c["scale_held"].get<bool>() ? " (held: unobservable)" : "");
+  }
   const auto& track = report["timing"]["track_ms"];
   if (track.contains("median")) {
     std::printf(

@@ -20,9 +20,11 @@ struct LoopPair {
 
 // Two keyframes seeing the same points; keyframe 2's map has drifted to
 // scale 1/1.4 of keyframe 1's, so cam1_from_cam2 is a similarity of scale 1.4.
-LoopPair MakeLoopPair(int num_points, double noise_px, uint64_t seed) {
+LoopPair MakeLoopPair(int num_points, double noise_px, uint64_t seed,
+                      double arc_deg = testing::SyntheticSceneOptions().arc_deg) {
   testing::SyntheticSceneOptions o;
   o.num_cameras = 2;
+  o.arc_deg = arc_deg;
   o.num_points = num_points;
   o.noise_px = noise_px;
   o.max_octave = 3;
@@ -68,6 +70,67 @@ TEST(OptimizeSim3, RecoversPerturbedSimilarity) {
   EXPECT_LT((estimate.translation - pair.cam1_from_cam2.translation).norm(), 1e-6);
   EXPECT_GT(summary.initial_rms_px, 5.0);
   EXPECT_LT(summary.final_rms_px, 1e-6);
+  EXPECT_FALSE(summary.scale_held);
+}
+
+// The loop keyframe seen again from its own place: camera 2 turned 3 degrees
+// about camera 1's centre, its map at scale 1/1.4. Points 2-6 m ahead.
+LoopPair MakeCoincidentPair(int num_points, double noise_px, uint64_t seed) {
+  Rng rng(seed);
+  LoopPair pair;
+  pair.camera = Camera::FromFov(640, 480, 70.0);
+  const Eigen::Quaterniond cam1_from_cam2(
+      Eigen::AngleAxisd(3.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()));
+  constexpr double kMap2Scale = 1.0 / 1.4;
+  pair.cam1_from_cam2 = Sim3d(1.0 / kMap2Scale, cam1_from_cam2, Eigen::Vector3d::Zero());
+  while (static_cast<int>(pair.matches.size()) < num_points) {
+    const Eigen::Vector3d x1(rng.Uniform(-2, 2), rng.Uniform(-1.5, 1.5),
+                             rng.Uniform(2, 6));
+    const Eigen::Vector3d x2 = cam1_from_cam2.conjugate() * x1;
+    const auto pixel1 = pair.camera.ImgFromCam(x1);
+    const auto pixel2 = pair.camera.ImgFromCam(x2);
+    if (!pixel1 || !pixel2 || !pair.camera.InImage(*pixel1, 1.0) ||
+        !pair.camera.InImage(*pixel2, 1.0))
+      continue;
+    const Eigen::Vector2d noise1(rng.Normal(0.0, noise_px), rng.Normal(0.0, noise_px));
+    const Eigen::Vector2d noise2(rng.Normal(0.0, noise_px), rng.Normal(0.0, noise_px));
+    pair.matches.push_back(
+        {x1, kMap2Scale * x2, *pixel1 + noise1, *pixel2 + noise2, 1.0, 1.0});
+  }
+  return pair;
+}
+
+// Reprojection cannot tell the scale there, so the 3-D/3-D estimate's scale
+// is kept and the rest refined.
+TEST(OptimizeSim3, CoincidingCentresKeepTheInputScale) {
+  const LoopPair pair = MakeCoincidentPair(150, 0.5, 11);
+  Rng rng(12);
+  const Sim3d start(
+      pair.cam1_from_cam2.scale * 1.05,
+      testing::RandomRotation(1.0 * M_PI / 180.0, &rng) * pair.cam1_from_cam2.rotation,
+      Eigen::Vector3d(0.01, -0.005, 0.008));
+  Sim3d estimate = start;
+  const Sim3OptimizerSummary summary =
+      OptimizeSim3(Sim3OptimizerOptions(), pair.camera, pair.matches, &estimate);
+  EXPECT_TRUE(summary.success);
+  EXPECT_TRUE(summary.scale_held);
+  EXPECT_EQ(estimate.scale, start.scale);
+  EXPECT_LT(estimate.rotation.angularDistance(pair.cam1_from_cam2.rotation), 2e-3);
+  EXPECT_LT(summary.final_rms_px, summary.initial_rms_px);
+
+  // Free, the scale wanders (this is the degenerate case the hold is for)...
+  Sim3OptimizerOptions free;
+  free.min_baseline_ratio = 0.0;
+  free.max_scale_ratio = 1e9;
+  Sim3d wandering = start;
+  EXPECT_FALSE(OptimizeSim3(free, pair.camera, pair.matches, &wandering).scale_held);
+  EXPECT_GT(std::abs(std::log(wandering.scale / start.scale)), std::log(1.5));
+  // ... and without the baseline rule, the wander check alone holds it.
+  Sim3OptimizerOptions wander_only;
+  wander_only.min_baseline_ratio = 0.0;
+  Sim3d caught = start;
+  EXPECT_TRUE(OptimizeSim3(wander_only, pair.camera, pair.matches, &caught).scale_held);
+  EXPECT_EQ(caught.scale, start.scale);
 }
 
 TEST(OptimizeSim3, FlagsWrongMatches) {
