@@ -54,6 +54,8 @@ semantic:                 # segmentation + semantic positioning threads (Section
   filter_neighbours: 80   # statistical outlier removal (Section 3.2.2)
   filter_stddev: 0.5
   confirm_batches: 3      # a new object needs this many consecutive batches
+  cull_unfound_batches: 20  # an object in view this many batches and never observed
+                            #   again is removed as a ghost (ours; 0 = never)
   geo_source: object_map  # object_map (Umeyama on all associated mapped objects, each
                           #   batch) | algorithm1 (the paper's per-batch fit + refit)
   geo_refit_after: 12     # Algorithm 1: continuous observations before the refit

@@ -83,6 +83,7 @@ ceres::Solver::Summary RunSolver(const BundleAdjustmentOptions& options,
   std::deque<internal::BaReprojectionCost> costs;
   ceres::HuberLoss huber(options.huber_delta);
   internal::PoseManifold pose_manifold;
+  internal::ScaleAnchorManifold anchor_manifold;
   ceres::Problem ceres_problem(internal::BorrowingProblemOptions());
   for (size_t i = 0; i < problem->observations.size(); ++i) {
     if (!use[i]) continue;
@@ -103,7 +104,13 @@ ceres::Solver::Summary RunSolver(const BundleAdjustmentOptions& options,
   for (size_t c = 0; c < poses.size(); ++c) {
     double* pose = poses[c].data();
     if (!ceres_problem.HasParameterBlock(pose)) continue;
-    ceres_problem.SetManifold(pose, &pose_manifold);
+    const bool anchor = static_cast<int>(c) == problem->scale_anchor &&
+                        !problem->camera_fixed[c] && poses[c].tail<3>().norm() > 0.0;
+    if (anchor) {
+      ceres_problem.SetManifold(pose, &anchor_manifold);
+    } else {
+      ceres_problem.SetManifold(pose, &pose_manifold);
+    }
     ordering->AddElementToGroup(pose, 1);
     if (problem->camera_fixed[c]) {
       ceres_problem.SetParameterBlockConstant(pose);
@@ -138,6 +145,8 @@ void CheckProblem(const BaProblem& problem) {
   bool any_fixed = false;
   for (bool fixed : problem.camera_fixed) any_fixed = any_fixed || fixed;
   PTISIM_CHECK(any_fixed) << "BundleAdjust needs at least one fixed camera (gauge)";
+  PTISIM_CHECK(problem.scale_anchor >= -1 && problem.scale_anchor < num_cameras)
+      << "scale anchor " << problem.scale_anchor;
   for (const BaObservation& obs : problem.observations) {
     PTISIM_CHECK(obs.camera >= 0 && obs.camera < num_cameras) << "camera " << obs.camera;
     PTISIM_CHECK(obs.point >= 0 && obs.point < num_points) << "point " << obs.point;

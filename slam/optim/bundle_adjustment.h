@@ -26,6 +26,11 @@ struct BaProblem {
   std::vector<bool> camera_fixed;             // one per camera; at least one true
   std::vector<Eigen::Vector3d> points_world;  // map points, world (m), all optimised
   std::vector<BaObservation> observations;    // keypoint measurements
+  // With one fixed camera at the world origin, a monocular problem can still
+  // shrink or grow as a whole (the scale gauge). A free camera given here
+  // keeps the norm of its translation, i.e. its distance to the origin, which
+  // removes exactly that freedom; -1: none.
+  int scale_anchor = -1;
 };
 
 struct BundleAdjustmentOptions {

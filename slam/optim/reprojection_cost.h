@@ -13,6 +13,7 @@
 #include <ceres/manifold.h>
 #include <ceres/product_manifold.h>
 #include <ceres/sized_cost_function.h>
+#include <ceres/sphere_manifold.h>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -72,6 +73,9 @@ using PoseBlock = Eigen::Matrix<double, 7, 1>;
 // measured 20% faster than separate rotation and translation blocks).
 using PoseManifold =
     ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>;
+// The same with the translation on its sphere: the norm is held (a scale anchor).
+using ScaleAnchorManifold =
+    ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::SphereManifold<3>>;
 
 // The block of a pose (quaternion normalised).
 inline PoseBlock ToPoseBlock(const Rigid3d& cam_from_world) {

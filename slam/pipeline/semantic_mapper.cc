@@ -360,7 +360,9 @@ void SemanticMapper::UpdateGeo(const BatchRecord& record,
 int SemanticMapper::CurrentId(int id) const {
   const std::map<int, int>& merged = objects_.merged_ids();
   const auto it = merged.find(id);
-  return it == merged.end() ? id : it->second;
+  const int current = it == merged.end() ? id : it->second;
+  const std::vector<int>& culled = objects_.culled_ids();
+  return std::find(culled.begin(), culled.end(), current) != culled.end() ? 0 : current;
 }
 
 void SemanticMapper::Refresh() {
@@ -384,6 +386,7 @@ SemanticSnapshot SemanticMapper::Snapshot() const {
   s.batches = batches_;
   s.segmentation_ms = segmentation_ms_;
   s.pending_candidates = objects_.pending_candidates();
+  s.culled = static_cast<int>(objects_.culled_ids().size());
   s.keyframes_skipped = keyframes_skipped_;
   s.match = match_;
   s.enu_from_slam = EnuFromSlam();

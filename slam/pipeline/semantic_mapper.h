@@ -126,6 +126,7 @@ struct SemanticSnapshot {
   std::vector<BatchRecord> batches;
   std::vector<double> segmentation_ms;
   int pending_candidates = 0;
+  int culled = 0;  // objects removed as never re-observed (ObjectMap::culled_ids)
   int keyframes_skipped = 0;  // too close to the previous one (min_baseline_x_depth)
   ObjectMatch match;          // the latest SLAM-to-survey association
   std::optional<Sim3d> enu_from_slam;  // Algorithm 1's transform in use
@@ -173,7 +174,7 @@ class SemanticMapper {
                                   const std::vector<GridRoi>& rois,
                                   const cv::Mat& depth_mask) const;
   ObjectMap::PoseLookup Lookup() const;
-  int CurrentId(int id) const;  // an object's id after merges
+  int CurrentId(int id) const;  // an object's id after merges; 0 once culled
   void UpdateGeo(const BatchRecord& record, const Rigid3d& world_from_reference);
 
   Camera camera_;   // as tracked

@@ -79,6 +79,8 @@ void ReadSemantic(const YamlMap& m, SemanticOptions* o) {
       m.Number("filter_stddev", o->positioning.stddev_multiplier, 0.0, 10.0);
   o->objects.confirm_batches =
       m.Int("confirm_batches", o->objects.confirm_batches, 1, 100);
+  o->objects.cull_unfound_batches =
+      m.Int("cull_unfound_batches", o->objects.cull_unfound_batches, 0, 10000);
   o->geo_source = ParseGeoSource(
       m.Choice("geo_source", GeoSourceName(o->geo_source), {"algorithm1", "object_map"}));
   o->geo.refit_after = m.Int("geo_refit_after", o->geo.refit_after, 1, 1000);

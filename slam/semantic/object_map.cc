@@ -11,7 +11,7 @@ namespace ptisim::slam {
 
 bool ObjectMap::Options::Check() const {
   return association_cells >= 0.0 && distance_ratio > 0.0 && confirm_batches >= 1 &&
-         merge_radius_ratio >= 0.0;
+         merge_radius_ratio >= 0.0 && cull_unfound_batches >= 0;
 }
 
 ObjectMap::ObjectMap(const Options& options) : options_(options) {
@@ -19,6 +19,11 @@ ObjectMap::ObjectMap(const Options& options) : options_(options) {
 }
 
 namespace {
+
+// An object counts as visible in a batch when its centroid projects at least
+// this fraction of the image width inside the border (RoIs touching the
+// border are not positioned, Sec. 4.4).
+constexpr double kVisibleMargin = 0.1;
 
 // Mean Euclidean distance from `p` to the points of `cloud` (non-empty).
 double MeanDistance(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& cloud) {
@@ -32,7 +37,7 @@ double MeanDistance(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>
 std::vector<ObjectMap::Match> ObjectMap::Associate(
     const std::vector<Eigen::Vector3d>& targets, const Rigid3d& ref_from_world,
     const Camera& camera, const std::vector<BatchObject>& objects,
-    const std::vector<bool>& assigned) const {
+    const std::vector<bool>& assigned, std::vector<Match>* compatible) const {
   // The batch centroid's own mean distance to its cloud: the yardstick of the
   // 3-D test, computed once per object.
   std::vector<double> own_distance(objects.size(), 0.0);
@@ -69,6 +74,7 @@ std::vector<ObjectMap::Match> ObjectMap::Associate(
     return std::tie(a.distance, a.object, a.target) <
            std::tie(b.distance, b.object, b.target);
   });
+  if (compatible != nullptr) *compatible = pairs;
   std::vector<bool> object_used(objects.size(), false);
   std::vector<bool> target_used(targets.size(), false);
   std::vector<Match> matches;
@@ -140,14 +146,55 @@ ObjectMap::BatchResult ObjectMap::AddBatch(uint64_t batch, uint64_t reference_ke
   // 1. Known objects: associate (Sec. 3.2.3) and fuse (eq. 2-3).
   std::vector<Eigen::Vector3d> targets;
   for (const MappedObject& object : objects_) targets.push_back(object.centroid_world);
-  for (const Match& match :
-       Associate(targets, ref_from_world, camera, objects, assigned)) {
+  std::vector<Match> compatible;
+  const std::vector<Match> fused =
+      Associate(targets, ref_from_world, camera, objects, assigned, &compatible);
+  // A mapped object that passed both gates for a batch object fused into
+  // another, and took no batch object itself, is a second copy of that object
+  // (our addition): it merges into the earlier of the two after this batch.
+  std::vector<std::pair<int, int>> copies;  // (id kept, id merged away)
+  {
+    std::vector<int> target_of_object(objects.size(), -1);
+    std::vector<bool> target_fused(objects_.size(), false);
+    for (const Match& match : fused) {
+      target_of_object[match.object] = match.target;
+      target_fused[match.target] = true;
+    }
+    for (const Match& pair : compatible) {
+      const int other = target_of_object[pair.object];
+      if (other < 0 || other == pair.target || target_fused[pair.target]) continue;
+      const int a = objects_[other].id, b = objects_[pair.target].id;
+      copies.push_back({std::min(a, b), std::max(a, b)});
+    }
+  }
+  for (const Match& match : fused) {
     MappedObject& object = objects_[match.target];
     object.observations.push_back(observation_of(match.object));
     Fuse(object.observations, &object.centroid_world, &object.weight);
     assigned[match.object] = true;
     result.object_ids[match.object] = object.id;
     ++result.fused;
+  }
+
+  // Visibility bookkeeping of the objects that existed before this batch.
+  for (MappedObject& object : objects_) {
+    const Eigen::Vector3d c = ref_from_world * object.centroid_world;
+    const std::optional<Eigen::Vector2d> pixel = camera.ImgFromCam(c);
+    if (!pixel || !camera.InImage(*pixel, kVisibleMargin * camera.width)) continue;
+    ++object.visible;
+    for (const Match& match : fused) object.found += &objects_[match.target] == &object;
+  }
+
+  // Objects in view that long and never observed again were never there.
+  if (options_.cull_unfound_batches > 0) {
+    const auto unfound = [&](const MappedObject& object) {
+      return object.found == 0 && object.visible >= options_.cull_unfound_batches;
+    };
+    for (const MappedObject& object : objects_) {
+      if (unfound(object)) culled_ids_.push_back(object.id);
+    }
+    objects_.erase(std::remove_if(objects_.begin(), objects_.end(), unfound),
+                   objects_.end());
   }
 
   // 2. Candidates seen in the previous batch, by the same rule against their
@@ -215,7 +262,18 @@ ObjectMap::BatchResult ObjectMap::AddBatch(uint64_t batch, uint64_t reference_ke
     }
   }
   candidates_ = std::move(alive);
-  const std::map<int, int> merged = MergeDuplicates();
+  std::map<int, int> merged;
+  for (const auto& [keep, drop] : copies) {
+    const auto index_of = [&](int id) {
+      for (size_t k = 0; k < objects_.size(); ++k)
+        if (objects_[k].id == id) return static_cast<int>(k);
+      return -1;
+    };
+    const int i = index_of(CurrentId(keep)), j = index_of(CurrentId(drop));
+    if (i >= 0 && j >= 0 && i != j) MergeInto(std::min(i, j), std::max(i, j), &merged);
+  }
+  for (const auto& [from, to] : MergeDuplicates()) merged[from] = to;
+  for (auto& [from, to] : merged) to = CurrentId(to);
   for (int& id : result.object_ids) {
     const auto it = merged.find(id);
     if (it != merged.end()) id = it->second;
@@ -252,6 +310,32 @@ void ObjectMap::Refresh(const PoseLookup& lookup) {
 // two copies together. A copy lies inside the larger object's cloud: its
 // centroid distance plus its own radius stays below ratio x the larger radius.
 // Distinct strings are a string length apart.
+void ObjectMap::MergeInto(size_t keep, size_t drop, std::map<int, int>* merged) {
+  PTISIM_CHECK(keep < drop && drop < objects_.size());
+  MappedObject& kept = objects_[keep];
+  const MappedObject& copy = objects_[drop];
+  for (const ObjectObservation& o : copy.observations) kept.observations.push_back(o);
+  std::stable_sort(kept.observations.begin(), kept.observations.end(),
+                   [](const ObjectObservation& a, const ObjectObservation& b) {
+                     return a.batch < b.batch;
+                   });
+  Fuse(kept.observations, &kept.centroid_world, &kept.weight);
+  // Both copies were visible in the same batches; either may have been found.
+  kept.visible = std::max(kept.visible, copy.visible);
+  kept.found = std::min(kept.visible, kept.found + copy.found);
+  for (std::map<int, int>* ids : {merged, &merged_ids_}) {
+    (*ids)[copy.id] = kept.id;
+    for (auto& [from, to] : *ids)
+      if (to == copy.id) to = kept.id;
+  }
+  objects_.erase(objects_.begin() + static_cast<std::ptrdiff_t>(drop));
+}
+
+int ObjectMap::CurrentId(int id) const {
+  const auto it = merged_ids_.find(id);
+  return it == merged_ids_.end() ? id : it->second;
+}
+
 std::map<int, int> ObjectMap::MergeDuplicates() {
   std::map<int, int> merged;
   if (options_.merge_radius_ratio <= 0.0) return merged;
@@ -273,16 +357,7 @@ std::map<int, int> ObjectMap::MergeDuplicates() {
             (objects_[i].centroid_world - objects_[j].centroid_world).norm();
         if (distance + std::min(ri, rj) >= options_.merge_radius_ratio * std::max(ri, rj))
           continue;
-        for (ObjectObservation& o : objects_[j].observations)
-          objects_[i].observations.push_back(o);
-        Fuse(objects_[i].observations, &objects_[i].centroid_world, &objects_[i].weight);
-        merged[objects_[j].id] = objects_[i].id;
-        for (auto& [from, to] : merged)
-          if (to == objects_[j].id) to = objects_[i].id;
-        merged_ids_[objects_[j].id] = objects_[i].id;
-        for (auto& [from, to] : merged_ids_)
-          if (to == objects_[j].id) to = objects_[i].id;
-        objects_.erase(objects_.begin() + static_cast<std::ptrdiff_t>(j));
+        MergeInto(i, j, &merged);
         again = true;
       }
     }

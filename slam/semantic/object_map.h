@@ -49,6 +49,12 @@ struct MappedObject {
   Eigen::Vector3d centroid_world;  // eq. 3 fusion of all observations, SLAM world frame
   double weight = 0.0;             // sum of observation weights
   std::vector<ObjectObservation> observations;  // every observation, in batch order
+  // Batches since confirmation whose reference image should show the object
+  // (centroid in front, projecting inside the image away from its border),
+  // and how many of them did observe it (the found / visible ratio of map
+  // point culling, applied to objects).
+  int visible = 0;
+  int found = 0;
 };
 
 class ObjectMap {
@@ -68,8 +74,18 @@ class ObjectMap {
     // the default orbit, and a copy is often a small part of the string (its
     // top, seen in a few batches). Distinct strings are a string length apart.
     double merge_radius_ratio = 2.5;
+    // A confirmed object that stays unobserved through this many batches in
+    // which it is in view after its confirmation is removed as a ghost (our
+    // addition; 0 = never). On the default orbit a ghost behind the tower,
+    // made of three consecutive wrong-depth clouds, was in view in 28 later
+    // batches and found in none; every real string was re-observed within
+    // its first two later batches in view, though one was then missed 35
+    // times in a row (the centre string, behind the tower): hence "never
+    // found" and not a found ratio.
+    int cull_unfound_batches = 20;
 
-    // True when association_cells >= 0, distance_ratio > 0, confirm_batches >= 1.
+    // True when association_cells >= 0, distance_ratio > 0, confirm_batches >= 1,
+    // merge_radius_ratio >= 0, cull_unfound_batches >= 0.
     bool Check() const;
   };
 
@@ -104,6 +120,8 @@ class ObjectMap {
   const std::vector<MappedObject>& objects() const { return objects_; }
   // Every id merged away so far -> the id it lives on as.
   const std::map<int, int>& merged_ids() const { return merged_ids_; }
+  // Ids removed as ghosts (see cull_unfound_batches), in removal order.
+  const std::vector<int>& culled_ids() const { return culled_ids_; }
   // Unconfirmed candidates alive after the last batch.
   int pending_candidates() const { return static_cast<int>(candidates_.size()); }
 
@@ -126,10 +144,12 @@ class ObjectMap {
 
   // Pairs of unassigned batch objects and `targets` (world centroids) that pass
   // the Sec. 3.2.3 gates, one target per object and vice versa, smaller distance first.
+  // `compatible`, when given, gets every pair that passed the gates.
   std::vector<Match> Associate(const std::vector<Eigen::Vector3d>& targets,
                                const Rigid3d& ref_from_world, const Camera& camera,
                                const std::vector<BatchObject>& objects,
-                               const std::vector<bool>& assigned) const;
+                               const std::vector<bool>& assigned,
+                               std::vector<Match>* compatible = nullptr) const;
   // Weighted world mean (eq. 3 over all observations) and weight sum.
   void Fuse(const std::vector<ObjectObservation>& observations,
             Eigen::Vector3d* centroid_world, double* weight) const;
@@ -138,6 +158,12 @@ class ObjectMap {
   // Merges mapped objects lying inside a larger one (see merge_radius_ratio; the later
   // into the earlier); returns removed id -> kept id.
   std::map<int, int> MergeDuplicates();
+  // Moves objects_[drop]'s observations into objects_[keep] (keep < drop),
+  // re-fuses, erases the copy and records copy id -> kept id in `merged`
+  // and merged_ids_.
+  void MergeInto(size_t keep, size_t drop, std::map<int, int>* merged);
+  // The id an object lives on as after merges.
+  int CurrentId(int id) const;
 
   Options options_;
   std::vector<MappedObject> objects_;
@@ -145,6 +171,7 @@ class ObjectMap {
   std::map<uint64_t, Rigid3d> world_from_keyframe_;  // last known pose of each keyframe
   std::optional<uint64_t> last_batch_;               // last batch index added
   std::map<int, int> merged_ids_;
+  std::vector<int> culled_ids_;
   int next_id_ = 1;
 };
 

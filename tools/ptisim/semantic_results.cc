@@ -141,13 +141,18 @@ void EvaluateObjectMap(const slam::SemanticSnapshot& s,
   int mapped_visible = 0;
   std::map<int, int> truth_of_object;
   nlohmann::json rows = nlohmann::json::array();
+  std::map<int, const slam::MappedObject*> object_of_id;
+  for (const slam::ObjectSnapshot& o : s.objects) object_of_id[o.object.id] = &o.object;
   for (const slam::ObjectErrorRow& r : e.rows) {
     truth_of_object[r.object_id] = r.truth_instance;
+    const slam::MappedObject* object = object_of_id.at(r.object_id);
     rows.push_back({{"id", r.object_id},
                     {"truth_instance", r.truth_instance},
                     {"truth_name", r.truth_name},
                     {"error_m", r.error_m},
-                    {"duplicate", r.duplicate}});
+                    {"duplicate", r.duplicate},
+                    {"visible_batches", object->visible},
+                    {"found_batches", object->found}});
     if (r.truth_instance != 0 && !r.duplicate && truth.visible.count(r.truth_instance))
       ++mapped_visible;
   }
@@ -229,6 +234,7 @@ void AddSemanticReport(const slam::System& system, const slam::SemanticSnapshot&
   nlohmann::json& objects = (*report)["objects"];
   objects["count"] = static_cast<int>(s.objects.size());
   objects["pending_candidates"] = s.pending_candidates;
+  objects["culled"] = s.culled;
   objects["batches"] = static_cast<int>(s.batches.size());
   objects["keyframes_skipped"] = s.keyframes_skipped;
   objects["points_per_batch"] = Stats(batch_points, "points");

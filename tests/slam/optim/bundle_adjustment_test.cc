@@ -140,6 +140,30 @@ TEST(BundleAdjust, FullBaWithFirstCameraFixedRecoversStructureUpToScale) {
   }
 }
 
+// One fixed camera leaves a scale about it free; a scale anchor takes that
+// freedom away and nothing else: the anchor keeps its distance to the origin
+// exactly and the solution is still the truth up to a scale about camera 0.
+TEST(BundleAdjust, ScaleAnchorHoldsOnlyTheScale) {
+  const SyntheticScene scene = Scene(0.0, 3);
+  BaProblem problem = ToProblem(scene, 1);
+  PerturbProblem(0.5 * M_PI / 180.0, 0.05, 4, &problem);
+  problem.scale_anchor = 3;
+  const double anchor_norm = problem.cam_from_world[3].translation.norm();
+  BundleAdjustmentOptions options;
+  options.max_iterations = 50;
+  const BaSummary summary = BundleAdjust(options, scene.camera, &problem);
+  EXPECT_LT(summary.final_rms_px, 1e-5);
+  EXPECT_NEAR(problem.cam_from_world[3].translation.norm(), anchor_norm, 1e-9);
+  const Eigen::Vector3d c0 = scene.cam_from_world[0].Inverse().translation;
+  const Eigen::Vector3d c1_true = scene.cam_from_world[1].Inverse().translation;
+  const Eigen::Vector3d c1 = problem.cam_from_world[1].Inverse().translation;
+  const double scale = (c1 - c0).norm() / (c1_true - c0).norm();
+  for (size_t i = 0; i < scene.points_world.size(); ++i) {
+    const Eigen::Vector3d expected = c0 + scale * (scene.points_world[i] - c0);
+    EXPECT_LT((problem.points_world[i] - expected).norm(), 1e-5) << "point " << i;
+  }
+}
+
 TEST(BundleAdjust, RemovesInjectedOutliersAndPointsBehind) {
   const SyntheticScene scene = Scene(0.5, 5);
   BaProblem problem = ToProblem(scene, 2);

@@ -152,6 +152,57 @@ TEST(ObjectMap, ThreeBatchRuleRejectsGhostAndConfirmsObject) {
   EXPECT_EQ(map.objects()[0].observations.size(), 4u);
 }
 
+// An object confirmed by three batches and then never observed again while
+// in view is a ghost (three consistent wrong depths) and goes; one observed
+// once more stays however long it is missed afterwards (a string behind the
+// tower). Objects out of view are not counted as missed.
+TEST(ObjectMap, AnObjectNeverObservedAgainInViewIsCulled) {
+  ObjectMap::Options options;
+  options.cull_unfound_batches = 5;
+  ObjectMap map(options);
+  const Eigen::Vector3d ghost(0, 0, 5), real(1.5, 0, 5), away(30, 0, 5);
+  const Rigid3d pose = CameraAt(0.0);
+  uint64_t batch = 0;
+  for (; batch < 3; ++batch) {
+    map.AddBatch(batch, batch + 1, pose, kCamera,
+                 {MakeObject(pose, ghost), MakeObject(pose, real)});
+  }
+  ASSERT_EQ(map.objects().size(), 2u);
+  const int ghost_id = map.objects()[0].id;
+  map.AddBatch(batch, batch + 1, pose, kCamera, {MakeObject(pose, real)});
+  ++batch;
+  // Out of view for longer than the bar: nothing changes.
+  const Rigid3d turned = CameraAt(0.0, M_PI);
+  for (int k = 0; k < 10; ++k, ++batch)
+    map.AddBatch(batch, batch + 1, turned, kCamera, {});
+  ASSERT_EQ(map.objects().size(), 2u);
+  EXPECT_EQ(map.objects()[0].visible, 1);
+  // In view and unobserved: the ghost goes on its fifth batch in view.
+  for (int k = 0; k < 3; ++k, ++batch) map.AddBatch(batch, batch + 1, pose, kCamera, {});
+  EXPECT_EQ(map.objects().size(), 2u);
+  map.AddBatch(batch, batch + 1, pose, kCamera, {});
+  ++batch;
+  ASSERT_EQ(map.objects().size(), 1u);
+  EXPECT_EQ(map.culled_ids(), std::vector<int>{ghost_id});
+  for (int k = 0; k < 20; ++k, ++batch) map.AddBatch(batch, batch + 1, pose, kCamera, {});
+  ASSERT_EQ(map.objects().size(), 1u);
+  ExpectNear(map.objects()[0].centroid_world, real);
+  EXPECT_EQ(map.objects()[0].found, 1);
+  EXPECT_EQ(map.objects()[0].visible, 25);
+}
+
+TEST(ObjectMap, CullingCanBeTurnedOff) {
+  ObjectMap::Options options;
+  options.cull_unfound_batches = 0;
+  ObjectMap map(options);
+  const Rigid3d pose = CameraAt(0.0);
+  for (uint64_t b = 0; b < 3; ++b)
+    map.AddBatch(b, b + 1, pose, kCamera, {MakeObject(pose, Eigen::Vector3d(0, 0, 5))});
+  for (uint64_t b = 3; b < 100; ++b) map.AddBatch(b, b + 1, pose, kCamera, {});
+  EXPECT_EQ(map.objects().size(), 1u);
+  EXPECT_TRUE(map.culled_ids().empty());
+}
+
 TEST(ObjectMap, CandidateMissingABatchStartsOver) {
   ObjectMap map{ObjectMap::Options()};
   const Eigen::Vector3d real(0.2, -0.1, 4);
@@ -341,6 +392,29 @@ TEST(ObjectMap, NearbyObjectsAreAssignedOneToOne) {
   const BatchObject far = MakeObject(pose, Eigen::Vector3d(-0.12, 0, 5));
   EXPECT_EQ(single.AddBatch(1, 2, pose, kCamera, {far, near}).object_ids,
             (std::vector<int>{2, 1}));
+}
+
+// Two mapped copies of one string (the containment merge off): a batch object
+// that passes both gates goes to the closer copy, and the other copy, which
+// took nothing in that batch, merges into the earlier one.
+TEST(ObjectMap, ACopyThatPassesTheGatesForAnotherObjectsObservationMerges) {
+  const Rigid3d pose = CameraAt(0.0);
+  ObjectMap map(ConfirmAfter(1, 0.0));
+  map.AddBatch(0, 1, pose, kCamera,
+               {MakeObject(pose, Eigen::Vector3d(0, 0, 5), 100),
+                MakeObject(pose, Eigen::Vector3d(0.12, 0, 5), 50)});
+  ASSERT_EQ(map.objects().size(), 2u);
+  const ObjectMap::BatchResult r = map.AddBatch(
+      1, 2, pose, kCamera, {MakeObject(pose, Eigen::Vector3d(0.1, 0, 5), 60)});
+  EXPECT_EQ(r.object_ids, std::vector<int>{1});
+  ASSERT_EQ(map.objects().size(), 1u);
+  EXPECT_EQ(map.objects()[0].id, 1);
+  EXPECT_EQ(map.merged_ids().at(2), 1);
+  EXPECT_DOUBLE_EQ(map.objects()[0].weight, 210.0);
+  ExpectNear(map.objects()[0].centroid_world,
+             Eigen::Vector3d((50 * 0.12 + 60 * 0.1) / 210.0, 0, 5));
+  ASSERT_EQ(map.objects()[0].observations.size(), 3u);
+  EXPECT_EQ(map.objects()[0].observations[2].batch, 1u);
 }
 
 TEST(ObjectMap, ASecondCopyInsideTheFirstOnesCloudMerges) {
