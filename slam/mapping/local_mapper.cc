@@ -9,6 +9,12 @@
 #include "slam/geometry/triangulation.h"
 
 namespace ptisim::slam {
+namespace {
+
+// Smallest distance to the origin of a local BA scale anchor, map units.
+constexpr double kMinAnchorDistance = 1e-2;
+
+}  // namespace
 bool LocalMapper::Options::Check() const {
   return triangulation_neighbours > 0 && fusion_neighbours > 0 &&
          min_baseline_ratio >= 0 && redundancy_ratio > 0 && redundancy_ratio <= 1 &&
@@ -230,14 +236,25 @@ bool LocalMapper::LocalBundleAdjustment(KeyframeId current) {
     bool any_fixed = false;
     for (bool fixed : problem.camera_fixed) any_fixed = any_fixed || fixed;
     if (!any_fixed) problem.camera_fixed[camera_ids.size() - 1] = true;
-    // With a single fixed keyframe (the young map) the window can shrink or
-    // grow as a whole, and did: on light_change seed 3 the first 8 s drifted
-    // to 0.26 m ATE and tracking was lost (0.009 m with this). The oldest free
-    // keyframe other than the new one then keeps its distance to the origin,
-    // which fixes only that scale freedom.
-    if (std::count(problem.camera_fixed.begin(), problem.camera_fixed.end(), true) == 1) {
+    // When the only fixed keyframe is the map's first (at the origin: the
+    // young map) the window can shrink or grow as a whole, and did: on
+    // light_change seed 3 the first 8 s drifted to 0.26 m ATE and tracking was
+    // lost (0.009 m over those 8 s with this, 2.4 cm over the whole flight).
+    // The oldest free keyframe other than the new one then keeps its distance
+    // to the origin, which fixes only that scale freedom.
+    size_t fixed_count = 0, fixed_index = 0;
+    for (size_t c = 0; c < camera_ids.size(); ++c) {
+      if (!problem.camera_fixed[c]) continue;
+      ++fixed_count;
+      fixed_index = c;
+    }
+    if (fixed_count == 1 && map_->keyframe(camera_ids[fixed_index])->fixed) {
       for (size_t c = 1; c < camera_ids.size(); ++c) {
-        if (problem.camera_fixed[c]) continue;
+        // A keyframe almost at the origin would hold nothing (the first
+        // keyframe's median depth is 1 map unit).
+        if (problem.camera_fixed[c] ||
+            problem.cam_from_world[c].translation.norm() < kMinAnchorDistance)
+          continue;
         if (problem.scale_anchor < 0 ||
             camera_ids[c] < camera_ids[static_cast<size_t>(problem.scale_anchor)])
           problem.scale_anchor = static_cast<int>(c);

@@ -177,6 +177,7 @@ Sim3OptimizerSummary Refine(const Sim3OptimizerOptions& options,
                                   fix_scale, &log_scale, &rotation, &translation);
 
   *result = current();
+  if (fix_scale) result->scale = initial.scale;  // exp(log(s)) need not be s
   summary.success = true;
   summary.num_inliers = Classify(pinhole, matches, *result, options.chi2_threshold, &use);
   summary.inlier.assign(use.begin(), use.end());

@@ -308,10 +308,12 @@ void SemanticMapper::UpdateGeo(const BatchRecord& record,
                                const Rigid3d& world_from_reference) {
   if (!geo_) return;
   const std::vector<MappedObject>& objects = objects_.objects();
-  // (Re-)associate whenever the map has gained objects or has none yet that fit.
+  // (Re-)associate whenever the set of mapped objects has changed or none fit yet.
   // A failed re-association (say an ambiguity while a copy of an object has
   // not merged yet) keeps the last good one.
-  if (objects.size() >= 3 && (objects.size() != matched_objects_ || !match_.ok())) {
+  std::vector<int> ids;
+  for (const MappedObject& o : objects) ids.push_back(o.id);
+  if (objects.size() >= 3 && (ids != matched_ids_ || !match_.ok())) {
     std::vector<Eigen::Vector3d> slam_world, survey_enu;
     for (const MappedObject& o : objects) slam_world.push_back(o.centroid_world);
     for (const SurveyedObject& s : survey_->objects) survey_enu.push_back(s.enu_m);
@@ -322,7 +324,7 @@ void SemanticMapper::UpdateGeo(const BatchRecord& record,
       for (const auto& [slam_index, survey_index] : match_.pairs)
         match_ids_.push_back({objects[slam_index].id, survey_index});
     }
-    matched_objects_ = objects.size();
+    matched_ids_ = ids;
   }
   if (!match_.ok()) return;
   std::map<int, int> survey_of_object;  // object id -> survey index
@@ -351,6 +353,7 @@ void SemanticMapper::UpdateGeo(const BatchRecord& record,
     const MappedObject* fused = nullptr;
     for (const MappedObject& o : objects)
       if (o.id == r.object_id) fused = &o;
+    if (fused == nullptr) continue;
     observation.objects.push_back(
         {it->second, world_from_reference * r.centroid_ref, fused->centroid_world});
   }
@@ -376,7 +379,7 @@ void SemanticMapper::Reset() {
   clouds_.clear();
   match_ = ObjectMatch();
   match_ids_.clear();
-  matched_objects_ = 0;
+  matched_ids_.clear();
   object_map_fit_.reset();
   if (survey_) geo_.emplace(options_.geo, *survey_);
 }

@@ -191,7 +191,7 @@ class SemanticMapper {
   std::vector<double> segmentation_ms_;
   ObjectMatch match_;
   std::vector<std::pair<int, int>> match_ids_;  // match_ as (object id, survey index)
-  size_t matched_objects_ = 0;                  // objects the latest association saw
+  std::vector<int> matched_ids_;                // objects the latest association saw
   std::optional<GeoPositioner> geo_;            // with a survey only
   std::optional<Sim3d> object_map_fit_;         // GeoSource::kObjectMap's transform
   uint64_t next_batch_ = 0;

@@ -176,13 +176,19 @@ ObjectMap::BatchResult ObjectMap::AddBatch(uint64_t batch, uint64_t reference_ke
     ++result.fused;
   }
 
-  // Visibility bookkeeping of the objects that existed before this batch.
-  for (MappedObject& object : objects_) {
-    const Eigen::Vector3d c = ref_from_world * object.centroid_world;
-    const std::optional<Eigen::Vector2d> pixel = camera.ImgFromCam(c);
-    if (!pixel || !camera.InImage(*pixel, kVisibleMargin * camera.width)) continue;
+  // Visibility bookkeeping of the objects that existed before this batch; an
+  // object observed now counts as visible and found wherever it projects, so
+  // it is never culled in a batch that observed it.
+  std::vector<bool> observed(objects_.size(), false);
+  for (const Match& match : fused) observed[match.target] = true;
+  for (size_t k = 0; k < objects_.size(); ++k) {
+    MappedObject& object = objects_[k];
+    const std::optional<Eigen::Vector2d> pixel =
+        camera.ImgFromCam(ref_from_world * object.centroid_world);
+    const bool in_view = pixel && camera.InImage(*pixel, kVisibleMargin * camera.width);
+    if (!in_view && !observed[k]) continue;
     ++object.visible;
-    for (const Match& match : fused) object.found += &objects_[match.target] == &object;
+    object.found += observed[k];
   }
 
   // Objects in view that long and never observed again were never there.
@@ -304,12 +310,6 @@ void ObjectMap::Refresh(const PoseLookup& lookup) {
   MergeDuplicates();
 }
 
-// Our addition to Sec. 3.2.3: the one-to-one association can leave part of a
-// string (a second cluster of its RoI, a view from behind) unmatched, and three
-// such batches make a second copy of the object; a loop closure can also bring
-// two copies together. A copy lies inside the larger object's cloud: its
-// centroid distance plus its own radius stays below ratio x the larger radius.
-// Distinct strings are a string length apart.
 void ObjectMap::MergeInto(size_t keep, size_t drop, std::map<int, int>* merged) {
   PTISIM_CHECK(keep < drop && drop < objects_.size());
   MappedObject& kept = objects_[keep];
@@ -336,6 +336,12 @@ int ObjectMap::CurrentId(int id) const {
   return it == merged_ids_.end() ? id : it->second;
 }
 
+// Our addition to Sec. 3.2.3: the one-to-one association can leave part of a
+// string (a second cluster of its RoI, a view from behind) unmatched, and three
+// such batches make a second copy of the object; a loop closure can also bring
+// two copies together. A copy lies inside the larger object's cloud: its
+// centroid distance plus its own radius stays below ratio x the larger radius.
+// Distinct strings are a string length apart.
 std::map<int, int> ObjectMap::MergeDuplicates() {
   std::map<int, int> merged;
   if (options_.merge_radius_ratio <= 0.0) return merged;

@@ -191,6 +191,21 @@ TEST(ObjectMap, AnObjectNeverObservedAgainInViewIsCulled) {
   EXPECT_EQ(map.objects()[0].visible, 25);
 }
 
+// Observed near the image border (outside the margin that counts an object
+// as in view) is still observed: such an object is never culled.
+TEST(ObjectMap, AnObjectObservedNearTheBorderIsFound) {
+  ObjectMap::Options options;
+  options.cull_unfound_batches = 5;
+  ObjectMap map(options);
+  const Rigid3d pose = CameraAt(0.0);
+  const Eigen::Vector3d edge(3.0, 0, 5);  // 20 px inside the right border
+  for (uint64_t b = 0; b < 30; ++b)
+    map.AddBatch(b, b + 1, pose, kCamera, {MakeObject(pose, edge, 0, 0.1)});
+  ASSERT_EQ(map.objects().size(), 1u);
+  EXPECT_EQ(map.objects()[0].visible, 27);
+  EXPECT_EQ(map.objects()[0].found, 27);
+}
+
 TEST(ObjectMap, CullingCanBeTurnedOff) {
   ObjectMap::Options options;
   options.cull_unfound_batches = 0;
