@@ -26,6 +26,7 @@ mapping:
   fusion_neighbours: 20
   redundancy_ratio: 0.9   # keyframe culling: the 90 % rule
   cull_min_age: 8         # keyframes younger than this many are never culled
+  scale_anchor: false     # local BA holds the young map's scale (ours; off: see README)
   ba_iterations: 10
 loop:
   enabled: true

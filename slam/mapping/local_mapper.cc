@@ -236,8 +236,8 @@ bool LocalMapper::LocalBundleAdjustment(KeyframeId current) {
     bool any_fixed = false;
     for (bool fixed : problem.camera_fixed) any_fixed = any_fixed || fixed;
     if (!any_fixed) problem.camera_fixed[camera_ids.size() - 1] = true;
-    // When the only fixed keyframe is the map's first (at the origin: the
-    // young map) the window can shrink or grow as a whole, and did: on
+    // With Options::scale_anchor: when the only fixed keyframe is the map's first (at the
+    // origin: the young map) the window can shrink or grow as a whole, and did: on
     // light_change seed 3 the first 8 s drifted to 0.26 m ATE and tracking was
     // lost (0.009 m over those 8 s with this, 2.4 cm over the whole flight).
     // The oldest free keyframe other than the new one then keeps its distance
@@ -248,7 +248,8 @@ bool LocalMapper::LocalBundleAdjustment(KeyframeId current) {
       ++fixed_count;
       fixed_index = c;
     }
-    if (fixed_count == 1 && map_->keyframe(camera_ids[fixed_index])->fixed) {
+    if (options_.scale_anchor && fixed_count == 1 &&
+        map_->keyframe(camera_ids[fixed_index])->fixed) {
       for (size_t c = 1; c < camera_ids.size(); ++c) {
         // A keyframe almost at the origin would hold nothing (the first
         // keyframe's median depth is 1 map unit).

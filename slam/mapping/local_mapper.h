@@ -29,6 +29,11 @@ class LocalMapper {
     // on the default orbit: inliers fell from ~250 to ~50 in 25 s).
     int cull_min_age = 8;
     BundleAdjustmentOptions ba;  // local BA (single-threaded Ceres)
+    // Hold the young map's scale in local BA (see LocalBundleAdjustment).
+    // Off by default: over 10 seeds it gave light_change 8 clean runs
+    // against 6 without, but rapid_rotation 3 against 7, seed 2 failing
+    // (ATE 2.68 m against 0.80 cm). Why rapid rotation suffers: not found.
+    bool scale_anchor = false;
     bool Check() const;
   };
 
