@@ -66,6 +66,12 @@ ObjectMap::Options ConfirmAfter(
   return options;
 }
 
+ObjectMap::Options CullAfter(int batches) {
+  ObjectMap::Options options;
+  options.cull_unfound_batches = batches;
+  return options;
+}
+
 void ExpectNear(const Eigen::Vector3d& actual, const Eigen::Vector3d& expected,
                 double tolerance = 1e-12) {
   EXPECT_NEAR((actual - expected).norm(), 0.0, tolerance)
@@ -157,9 +163,7 @@ TEST(ObjectMap, ThreeBatchRuleRejectsGhostAndConfirmsObject) {
 // once more stays however long it is missed afterwards (a string behind the
 // tower). Objects out of view are not counted as missed.
 TEST(ObjectMap, AnObjectNeverObservedAgainInViewIsCulled) {
-  ObjectMap::Options options;
-  options.cull_unfound_batches = 5;
-  ObjectMap map(options);
+  ObjectMap map(CullAfter(5));
   const Eigen::Vector3d ghost(0, 0, 5), real(1.5, 0, 5), away(30, 0, 5);
   const Rigid3d pose = CameraAt(0.0);
   uint64_t batch = 0;
@@ -194,9 +198,7 @@ TEST(ObjectMap, AnObjectNeverObservedAgainInViewIsCulled) {
 // Observed near the image border (outside the margin that counts an object
 // as in view) is still observed: such an object is never culled.
 TEST(ObjectMap, AnObjectObservedNearTheBorderIsFound) {
-  ObjectMap::Options options;
-  options.cull_unfound_batches = 5;
-  ObjectMap map(options);
+  ObjectMap map(CullAfter(5));
   const Rigid3d pose = CameraAt(0.0);
   const Eigen::Vector3d edge(3.0, 0, 5);  // 20 px inside the right border
   for (uint64_t b = 0; b < 30; ++b)
@@ -207,9 +209,7 @@ TEST(ObjectMap, AnObjectObservedNearTheBorderIsFound) {
 }
 
 TEST(ObjectMap, CullingCanBeTurnedOff) {
-  ObjectMap::Options options;
-  options.cull_unfound_batches = 0;
-  ObjectMap map(options);
+  ObjectMap map(CullAfter(0));
   const Rigid3d pose = CameraAt(0.0);
   for (uint64_t b = 0; b < 3; ++b)
     map.AddBatch(b, b + 1, pose, kCamera, {MakeObject(pose, Eigen::Vector3d(0, 0, 5))});
