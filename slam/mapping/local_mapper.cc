@@ -233,21 +233,23 @@ bool LocalMapper::LocalBundleAdjustment(KeyframeId current) {
         if (camera_index.count(obs_kf) == 0) add_camera(obs_kf, true);
       }
     }
-    bool any_fixed = false;
-    for (bool fixed : problem.camera_fixed) any_fixed = any_fixed || fixed;
-    if (!any_fixed) problem.camera_fixed[camera_ids.size() - 1] = true;
-    // With Options::scale_anchor: when the only fixed keyframe is the map's first (at the
-    // origin: the young map) the window can shrink or grow as a whole, and did: on
-    // light_change seed 3 the first 8 s drifted to 0.26 m ATE and tracking was
-    // lost (0.009 m over those 8 s with this, 2.4 cm over the whole flight).
-    // The oldest free keyframe other than the new one then keeps its distance
-    // to the origin, which fixes only that scale freedom.
     size_t fixed_count = 0, fixed_index = 0;
     for (size_t c = 0; c < camera_ids.size(); ++c) {
       if (!problem.camera_fixed[c]) continue;
       ++fixed_count;
       fixed_index = c;
     }
+    if (fixed_count == 0) {
+      fixed_index = camera_ids.size() - 1;
+      problem.camera_fixed[fixed_index] = true;
+      fixed_count = 1;
+    }
+    // With Options::scale_anchor: when the only fixed keyframe is the map's first (at the
+    // origin: the young map) the window can shrink or grow as a whole, and did: on
+    // light_change seed 3 the first 8 s drifted to 0.26 m ATE and tracking was
+    // lost (0.009 m over those 8 s with this, 2.4 cm over the whole flight).
+    // The oldest free keyframe other than the new one then keeps its distance
+    // to the origin, which fixes only that scale freedom.
     if (options_.scale_anchor && fixed_count == 1 &&
         map_->keyframe(camera_ids[fixed_index])->fixed) {
       for (size_t c = 1; c < camera_ids.size(); ++c) {

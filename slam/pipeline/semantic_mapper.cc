@@ -329,7 +329,7 @@ void SemanticMapper::UpdateGeo(const BatchRecord& record,
   if (!match_.ok()) return;
   std::map<int, int> survey_of_object;  // object id -> survey index
   for (const auto& [id, survey_index] : match_ids_)
-    survey_of_object[CurrentId(id)] = survey_index;
+    survey_of_object[objects_.CurrentId(id)] = survey_index;
 
   if (options_.geo_source == GeoSource::kObjectMap) {
     std::vector<Eigen::Vector3d> from, to;
@@ -358,14 +358,6 @@ void SemanticMapper::UpdateGeo(const BatchRecord& record,
         {it->second, world_from_reference * r.centroid_ref, fused->centroid_world});
   }
   geo_->AddObservation(observation);
-}
-
-int SemanticMapper::CurrentId(int id) const {
-  const std::map<int, int>& merged = objects_.merged_ids();
-  const auto it = merged.find(id);
-  const int current = it == merged.end() ? id : it->second;
-  const std::vector<int>& culled = objects_.culled_ids();
-  return std::find(culled.begin(), culled.end(), current) != culled.end() ? 0 : current;
 }
 
 void SemanticMapper::Refresh() {
@@ -397,14 +389,14 @@ SemanticSnapshot SemanticMapper::Snapshot() const {
   std::map<int, int> survey_of_object;
   if (match_.ok()) {
     for (const auto& [id, survey_index] : match_ids_)
-      survey_of_object[CurrentId(id)] = survey_index;
+      survey_of_object[objects_.CurrentId(id)] = survey_index;
   }
   // Objects merged since a batch named them live on under another id.
   auto lock = map_->Lock();
   for (BatchRecord& b : s.batches) {
     if (const std::optional<Rigid3d> pose = map_->KeyframePose(b.reference))
       b.world_from_reference = pose->Inverse();
-    for (BatchObjectRecord& r : b.objects) r.object_id = CurrentId(r.object_id);
+    for (BatchObjectRecord& r : b.objects) r.object_id = objects_.CurrentId(r.object_id);
   }
   for (const MappedObject& o : objects_.objects()) {
     ObjectSnapshot snapshot;
@@ -412,7 +404,7 @@ SemanticSnapshot SemanticMapper::Snapshot() const {
     const auto it = survey_of_object.find(o.id);
     if (it != survey_of_object.end()) snapshot.survey_index = it->second;
     for (const BoundCloud& c : clouds_) {
-      if (CurrentId(c.object_id) != o.id) continue;
+      if (objects_.CurrentId(c.object_id) != o.id) continue;
       const std::optional<Rigid3d> cam_from_world = map_->KeyframePose(c.reference);
       if (!cam_from_world) continue;
       const Rigid3d world_from_cam = cam_from_world->Inverse();

@@ -174,7 +174,6 @@ class SemanticMapper {
                                   const std::vector<GridRoi>& rois,
                                   const cv::Mat& depth_mask) const;
   ObjectMap::PoseLookup Lookup() const;
-  int CurrentId(int id) const;  // an object's id after merges; 0 once culled
   void UpdateGeo(const BatchRecord& record, const Rigid3d& world_from_reference);
 
   Camera camera_;   // as tracked

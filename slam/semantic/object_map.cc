@@ -268,22 +268,17 @@ ObjectMap::BatchResult ObjectMap::AddBatch(uint64_t batch, uint64_t reference_ke
     }
   }
   candidates_ = std::move(alive);
-  std::map<int, int> merged;
+  const auto index_of = [&](int id) {
+    for (size_t k = 0; k < objects_.size(); ++k)
+      if (objects_[k].id == id) return static_cast<int>(k);
+    return -1;
+  };
   for (const auto& [keep, drop] : copies) {
-    const auto index_of = [&](int id) {
-      for (size_t k = 0; k < objects_.size(); ++k)
-        if (objects_[k].id == id) return static_cast<int>(k);
-      return -1;
-    };
     const int i = index_of(CurrentId(keep)), j = index_of(CurrentId(drop));
-    if (i >= 0 && j >= 0 && i != j) MergeInto(std::min(i, j), std::max(i, j), &merged);
+    if (i >= 0 && j >= 0 && i != j) MergeInto(std::min(i, j), std::max(i, j));
   }
-  for (const auto& [from, to] : MergeDuplicates()) merged[from] = to;
-  for (auto& [from, to] : merged) to = CurrentId(to);
-  for (int& id : result.object_ids) {
-    const auto it = merged.find(id);
-    if (it != merged.end()) id = it->second;
-  }
+  MergeDuplicates();
+  for (int& id : result.object_ids) id = CurrentId(id);
 
   // Forget poses of keyframes no observation refers to any more.
   std::set<uint64_t> referenced;
@@ -310,7 +305,7 @@ void ObjectMap::Refresh(const PoseLookup& lookup) {
   MergeDuplicates();
 }
 
-void ObjectMap::MergeInto(size_t keep, size_t drop, std::map<int, int>* merged) {
+void ObjectMap::MergeInto(size_t keep, size_t drop) {
   PTISIM_CHECK(keep < drop && drop < objects_.size());
   MappedObject& kept = objects_[keep];
   const MappedObject& copy = objects_[drop];
@@ -323,17 +318,18 @@ void ObjectMap::MergeInto(size_t keep, size_t drop, std::map<int, int>* merged) 
   // Both copies were visible in the same batches; either may have been found.
   kept.visible = std::max(kept.visible, copy.visible);
   kept.found = std::min(kept.visible, kept.found + copy.found);
-  for (std::map<int, int>* ids : {merged, &merged_ids_}) {
-    (*ids)[copy.id] = kept.id;
-    for (auto& [from, to] : *ids)
-      if (to == copy.id) to = kept.id;
-  }
+  merged_ids_[copy.id] = kept.id;
+  for (auto& [from, to] : merged_ids_)
+    if (to == copy.id) to = kept.id;
   objects_.erase(objects_.begin() + static_cast<std::ptrdiff_t>(drop));
 }
 
 int ObjectMap::CurrentId(int id) const {
   const auto it = merged_ids_.find(id);
-  return it == merged_ids_.end() ? id : it->second;
+  const int current = it == merged_ids_.end() ? id : it->second;
+  return std::find(culled_ids_.begin(), culled_ids_.end(), current) != culled_ids_.end()
+             ? 0
+             : current;
 }
 
 // Our addition to Sec. 3.2.3: the one-to-one association can leave part of a
@@ -342,9 +338,8 @@ int ObjectMap::CurrentId(int id) const {
 // two copies together. A copy lies inside the larger object's cloud: its
 // centroid distance plus its own radius stays below ratio x the larger radius.
 // Distinct strings are a string length apart.
-std::map<int, int> ObjectMap::MergeDuplicates() {
-  std::map<int, int> merged;
-  if (options_.merge_radius_ratio <= 0.0) return merged;
+void ObjectMap::MergeDuplicates() {
+  if (options_.merge_radius_ratio <= 0.0) return;
   const auto radius = [](const MappedObject& o) {
     double sum = 0.0, weight = 0.0;
     for (const ObjectObservation& obs : o.observations) {
@@ -363,12 +358,11 @@ std::map<int, int> ObjectMap::MergeDuplicates() {
             (objects_[i].centroid_world - objects_[j].centroid_world).norm();
         if (distance + std::min(ri, rj) >= options_.merge_radius_ratio * std::max(ri, rj))
           continue;
-        MergeInto(i, j, &merged);
+        MergeInto(i, j);
         again = true;
       }
     }
   }
-  return merged;
 }
 
 }  // namespace ptisim::slam

@@ -120,6 +120,8 @@ class ObjectMap {
   const std::vector<MappedObject>& objects() const { return objects_; }
   // Every id merged away so far -> the id it lives on as.
   const std::map<int, int>& merged_ids() const { return merged_ids_; }
+  // The id an object named `id` lives on as after merges; 0 once culled.
+  int CurrentId(int id) const;
   // Ids removed as ghosts (see cull_unfound_batches), in removal order.
   const std::vector<int>& culled_ids() const { return culled_ids_; }
   // Unconfirmed candidates alive after the last batch.
@@ -156,14 +158,11 @@ class ObjectMap {
   // Re-fuses every mapped object and candidate from the keyframe poses.
   void RefuseAll();
   // Merges mapped objects lying inside a larger one (see merge_radius_ratio; the later
-  // into the earlier); returns removed id -> kept id.
-  std::map<int, int> MergeDuplicates();
+  // into the earlier).
+  void MergeDuplicates();
   // Moves objects_[drop]'s observations into objects_[keep] (keep < drop),
-  // re-fuses, erases the copy and records copy id -> kept id in `merged`
-  // and merged_ids_.
-  void MergeInto(size_t keep, size_t drop, std::map<int, int>* merged);
-  // The id an object lives on as after merges.
-  int CurrentId(int id) const;
+  // re-fuses, erases the copy and records copy id -> kept id in merged_ids_.
+  void MergeInto(size_t keep, size_t drop);
 
   Options options_;
   std::vector<MappedObject> objects_;
