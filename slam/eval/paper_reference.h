@@ -71,6 +71,20 @@ struct FusedObjectError {
 };
 inline constexpr FusedObjectError kTable4{0.3011, 0.2993, 0.2997, 0.0322};
 
+// Table 6 ("multiple view object positioning", manual segmentation): five
+// single-batch observations numbered by depth error.
+struct ObservationRow {
+  double depth_error_m, location_error_m, slam_location_error_m,
+      slam_orientation_error_deg, distance_m, centre_offset_px, keyframe_movement_m;
+};
+inline constexpr ObservationRow kTable6[] = {
+    {0.0786, 0.0791, 0.0176, 1.9693, 2.224, 49.67, 0.8462},
+    {0.1009, 0.1213, 0.0009, 3.2653, 1.8644, 73.83, 0.845},
+    {0.1515, 0.1118, 0.0662, 2.3923, 3.443, 109.09, 1.8682},
+    {0.1878, 0.143, 0.0724, 3.0785, 3.0254, 145.30, 1.2238},
+    {0.1977, 0.1108, 0.0107, 1.9836, 4.1482, 79.14, 1.0855},
+};
+
 // Table 8 (runtime per module on the UAV's DJI Manifold 2-GPU), PTI-SLAM, ms.
 struct ModuleTimes {
   double track_ms, segmentation_ms, semantic_positioning_ms, keyframe_period_s;

@@ -161,6 +161,7 @@ void SemanticMapper::RunBatch() {
       const std::optional<Rigid3d> pose = map_->KeyframePose(k.id);
       if (!pose) continue;  // lost to a reset: the batch goes without it
       DepthView view{k.gray, *pose};
+      record.keyframe_t_ns.push_back(k.t_ns);
       if (&k == &ref) {
         reference = view;
       } else {

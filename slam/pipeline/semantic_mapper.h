@@ -108,6 +108,7 @@ struct BatchRecord {
   KeyframeId reference = kNoId;
   TimestampNs t_ns = 0;          // of the reference keyframe
   int keyframes = 0;             // in the batch, reference included
+  std::vector<TimestampNs> keyframe_t_ns;  // those with a pose, reference first
   Rigid3d world_from_reference;  // as the map has it now (Snapshot), else at the batch
   std::vector<BatchObjectRecord> objects;
   DirectDepthStats depth_stats;

@@ -111,6 +111,7 @@ class System {
   // Map points as PLY (ASCII), world coordinates of the SLAM frame.
   void WriteMapPly(const std::string& path) const;
   const Map& map() const { return map_; }
+  const Camera& camera() const { return camera_; }
   bool semantic_enabled() const { return semantic_ != nullptr; }
   // Objects, batches and geo state, re-expressed through the final poses
   // (empty without the semantic threads). After Finish().

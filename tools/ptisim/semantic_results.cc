@@ -1,10 +1,12 @@
 #include "tools/ptisim/semantic_results.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 
 #include "slam/core/geodetic.h"
 #include "slam/core/text_file.h"
+#include "slam/eval/observation_factors.h"
 #include "slam/eval/paper_reference.h"
 #include "slam/eval/report.h"
 #include "slam/eval/trajectory_error.h"
@@ -125,10 +127,71 @@ void WriteGeoTrajectory(const std::vector<slam::StampedPose>& enu,
   slam::WriteTextFile(dir + "/geo_wgs84.csv", text);
 }
 
-// Object errors (Tables 3 and 4) and the association check.
+// The true camera centre at `t_ns` (within 1 ms: a TUM file rounds), if any.
+std::optional<Eigen::Vector3d> TrueCentreAt(
+    const std::map<slam::TimestampNs, Eigen::Vector3d>& truth_at, slam::TimestampNs t_ns) {
+  constexpr slam::TimestampNs kToleranceNs = 1'000'000;
+  auto it = truth_at.lower_bound(t_ns - kToleranceNs);
+  if (it == truth_at.end() || it->first > t_ns + kToleranceNs) return std::nullopt;
+  return it->second;
+}
+
+// The Table 6 columns, their names in report.json and the printed table.
+struct FactorColumn {
+  const char* key;
+  const char* label;
+  double slam::ObservationFactors::*field;
+  double slam::paper::ObservationRow::*paper;
+};
+constexpr FactorColumn kFactorColumns[] = {
+    {"depth_error_m", "depth err m", &slam::ObservationFactors::depth_error_m,
+     &slam::paper::ObservationRow::depth_error_m},
+    {"location_error_m", "APE m", &slam::ObservationFactors::location_error_m,
+     &slam::paper::ObservationRow::location_error_m},
+    {"slam_location_error_m", "SLAM loc m", &slam::ObservationFactors::slam_location_error_m,
+     &slam::paper::ObservationRow::slam_location_error_m},
+    {"slam_orientation_error_deg", "SLAM ori deg",
+     &slam::ObservationFactors::slam_orientation_error_deg,
+     &slam::paper::ObservationRow::slam_orientation_error_deg},
+    {"distance_m", "distance m", &slam::ObservationFactors::distance_m,
+     &slam::paper::ObservationRow::distance_m},
+    {"centre_offset_px", "offset px", &slam::ObservationFactors::centre_offset_px,
+     &slam::paper::ObservationRow::centre_offset_px},
+    {"keyframe_movement_m", "KF move m", &slam::ObservationFactors::keyframe_movement_m,
+     &slam::paper::ObservationRow::keyframe_movement_m},
+};
+
+// Table 6 from every scored batch observation: the rows, and the correlation
+// of the depth error and of the APE with each other column.
+nlohmann::json FactorTable(const std::vector<slam::ObservationFactors>& rows) {
+  nlohmann::json table;
+  nlohmann::json list = nlohmann::json::array();
+  for (const slam::ObservationFactors& f : rows) {
+    nlohmann::json row;
+    for (const FactorColumn& c : kFactorColumns) row[c.key] = f.*c.field;
+    list.push_back(row);
+  }
+  table["rows"] = list;
+  for (const char* error : {"depth_error_m", "location_error_m"}) {
+    std::vector<double> e;
+    for (const nlohmann::json& row : list) e.push_back(row[error].get<double>());
+    nlohmann::json& r = table["correlation"][error];
+    for (const FactorColumn& c : kFactorColumns) {
+      if (std::string(c.key) == error) continue;
+      std::vector<double> factor;
+      for (const slam::ObservationFactors& f : rows) factor.push_back(f.*c.field);
+      const std::optional<double> rho = slam::Correlation(e, factor);
+      r[c.key] = rho ? nlohmann::json(*rho) : nlohmann::json();
+    }
+  }
+  return table;
+}
+
+// Object errors (Tables 3, 4 and 6) and the association check.
 void EvaluateObjectMap(const slam::SemanticSnapshot& s,
                        const std::optional<slam::Survey>& survey,
-                       const SemanticTruth& truth, nlohmann::json* report) {
+                       const SemanticTruth& truth, const Eigen::Vector2d& image_centre_px,
+                       nlohmann::json* report) {
   nlohmann::json& objects = (*report)["objects"];
   objects["truth_visible"] = static_cast<int>(truth.visible.size());
   if (!truth.truth_from_slam) return;
@@ -163,19 +226,40 @@ void EvaluateObjectMap(const slam::SemanticSnapshot& s,
   if (e.error.count > 0) objects.update(slam::ToJson(e.error, "m"));
 
   // Per batch: each fused batch observation against its object's truth; the
-  // unfiltered centroid beside the filtered one (Table 3).
+  // unfiltered centroid beside the filtered one (Table 3), and what the
+  // error goes with (Table 6).
   std::map<int, Eigen::Vector3d> truth_position;
   for (const slam::TruthObject& t : truth.insulators)
     truth_position[t.instance] = t.position;
+  std::map<slam::TimestampNs, Eigen::Vector3d> truth_centre;
+  for (const slam::StampedPose& p : truth.poses)
+    truth_centre[p.t_ns] = p.world_from_cam.translation;
   std::vector<double> filtered, unfiltered;
+  std::vector<slam::ObservationFactors> factors;
   int64_t points_before = 0, points_after = 0;
   for (const slam::BatchRecord& b : s.batches) {
     for (const slam::BatchObjectRecord& r : b.objects) {
       const auto t = truth_of_object.find(r.object_id);
       if (r.object_id == 0 || t == truth_of_object.end() || t->second == 0) continue;
       const Eigen::Vector3d& p_true = truth_position[t->second];
-      filtered.push_back(
-          (Apply(align, b.world_from_reference * r.centroid_ref) - p_true).norm());
+      const Eigen::Vector3d p_est = Apply(align, b.world_from_reference * r.centroid_ref);
+      filtered.push_back((p_est - p_true).norm());
+      slam::ObservationGeometry g;
+      g.object_est = p_est;
+      g.camera_est = Apply(align, b.world_from_reference.translation);
+      g.object_true = p_true;
+      g.object_px = r.roi_centre_px;
+      g.image_centre_px = image_centre_px;
+      bool complete = !b.keyframe_t_ns.empty();
+      for (const slam::TimestampNs k : b.keyframe_t_ns) {
+        const std::optional<Eigen::Vector3d> c = TrueCentreAt(truth_centre, k);
+        complete = complete && c.has_value();
+        if (c) g.batch_cameras_true.push_back(*c);
+      }
+      if (complete) {
+        g.camera_true = g.batch_cameras_true.front();
+        factors.push_back(slam::MeasureObservation(g));
+      }
       unfiltered.push_back(
           (Apply(align, b.world_from_reference * r.raw_centroid_ref) - p_true).norm());
       points_before += r.depth_points;
@@ -187,6 +271,7 @@ void EvaluateObjectMap(const slam::SemanticSnapshot& s,
                                     {"filtered", Stats(filtered, "m")},
                                     {"points_before", points_before},
                                     {"points_after", points_after}};
+  (*report)["objects"]["factors"] = FactorTable(factors);
 
   // Automatic association: right when every associated object names its
   // true instance.
@@ -247,7 +332,8 @@ void AddSemanticReport(const slam::System& system, const slam::SemanticSnapshot&
   geo["semantic_keyframes_dropped"] = system.Stats().semantic_dropped;
   if (truth == nullptr) return;
 
-  EvaluateObjectMap(s, survey, *truth, report);
+  const slam::Camera& camera = system.camera();
+  EvaluateObjectMap(s, survey, *truth, {camera.cx, camera.cy}, report);
   // Geo-positioning error (Table 9): the online ENU positions against the
   // truth at the same instants, no alignment.
   std::map<slam::TimestampNs, Eigen::Vector3d> truth_at;
@@ -260,6 +346,49 @@ void AddSemanticReport(const slam::System& system, const slam::SemanticSnapshot&
       errors.push_back((p.world_from_cam.translation - it->second).norm());
   }
   if (!errors.empty()) geo.update(slam::ToJson(slam::Summarize(errors), "m"));
+}
+
+// Table 6 beside the paper's: five of our observations, those at 0, 25, 50,
+// 75 and 100 % of the depth-error ranking (the paper numbers its five by
+// depth error), then how each error correlates with each factor.
+std::string FormatFactorTable(const nlohmann::json& factors) {
+  std::vector<nlohmann::json> rows = factors["rows"].get<std::vector<nlohmann::json>>();
+  std::sort(rows.begin(), rows.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
+    return a["depth_error_m"].get<double>() < b["depth_error_m"].get<double>();
+  });
+  std::string text = "Table 6 (single-batch observations, " + std::to_string(rows.size()) +
+                     " scored; ours at depth-error ranks 0/25/50/75/100 %)\n";
+  text += "       ";
+  for (const FactorColumn& c : kFactorColumns) {
+    char cell[32];
+    std::snprintf(cell, sizeof(cell), " %12s", c.label);
+    text += cell;
+  }
+  text += "\n";
+  for (int q = 0; q <= 4; ++q) {
+    const nlohmann::json& row = rows[(rows.size() - 1) * q / 4];
+    text += "  ours ";
+    for (const FactorColumn& c : kFactorColumns) text += Fmt(" %12.4f", row[c.key].get<double>());
+    text += "\n";
+  }
+  for (const slam::paper::ObservationRow& p : slam::paper::kTable6) {
+    text += "  paper";
+    for (const FactorColumn& c : kFactorColumns) text += Fmt(" %12.4f", p.*c.paper);
+    text += "\n";
+  }
+  for (const char* error : {"depth_error_m", "location_error_m"}) {
+    text += std::string("  correlation of the ") +
+            (std::string(error) == "depth_error_m" ? "depth error" : "APE") + " with:";
+    const nlohmann::json& r = factors["correlation"][error];
+    for (const FactorColumn& c : kFactorColumns) {
+      if (!r.contains(c.key)) continue;
+      text += std::string(" ") + c.label + " " +
+              (r[c.key].is_null() ? std::string("-") : Fmt("%+.2f", r[c.key].get<double>())) +
+              ";";
+    }
+    text.back() = '\n';
+  }
+  return text;
 }
 
 }  // namespace
@@ -371,6 +500,7 @@ std::string FormatSemanticTables(const nlohmann::json& report) {
             std::to_string(slam::paper::kTable3.unfiltered_points) + " -> " +
             std::to_string(slam::paper::kTable3.filtered_points) + "\n";
   }
+  if (o.contains("factors") && !o["factors"]["rows"].empty()) text += FormatFactorTable(o["factors"]);
   const nlohmann::json& g = report.value("geo", nlohmann::json::object());
   if (g.contains("association_correct")) {
     text += std::string("geo: automatic association ") +

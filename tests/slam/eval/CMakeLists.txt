@@ -4,3 +4,4 @@ ptisim_add_test(slam_eval_trajectory_error_test SRCS trajectory_error_test.cc LI
 ptisim_add_test(slam_eval_success_rule_test SRCS success_rule_test.cc LINK slam_eval)
 ptisim_add_test(slam_eval_report_test SRCS report_test.cc LINK slam_eval)
 ptisim_add_test(slam_eval_object_error_test SRCS object_error_test.cc LINK slam_eval)
+ptisim_add_test(slam_eval_observation_factors_test SRCS observation_factors_test.cc LINK slam_eval)
