@@ -21,8 +21,8 @@ struct ObservationGeometry {
   Eigen::Vector3d camera_est = Eigen::Vector3d::Zero();  // reference keyframe centre
   Eigen::Vector3d object_true = Eigen::Vector3d::Zero();
   Eigen::Vector3d camera_true = Eigen::Vector3d::Zero();
-  std::vector<Eigen::Vector3d> batch_cameras_true;  // the batch's keyframe centres
-  Eigen::Vector2d object_px = Eigen::Vector2d::Zero();     // its RoI centre, pixels
+  std::vector<Eigen::Vector3d> batch_cameras_true;      // the batch's keyframe centres
+  Eigen::Vector2d object_px = Eigen::Vector2d::Zero();  // its RoI centre, pixels
   Eigen::Vector2d image_centre_px = Eigen::Vector2d::Zero();
 };
 
@@ -36,8 +36,8 @@ struct ObservationFactors {
   // Angle between the estimated and the true camera-to-object lines (the
   // paper's proxy for the SLAM's orientation error), degrees.
   double slam_orientation_error_deg = 0.0;
-  double distance_m = 0.0;          // true camera-to-object distance
-  double centre_offset_px = 0.0;    // object in the image from its centre
+  double distance_m = 0.0;           // true camera-to-object distance
+  double centre_offset_px = 0.0;     // object in the image from its centre
   double keyframe_movement_m = 0.0;  // farthest batch keyframe from the reference, true
 };
 

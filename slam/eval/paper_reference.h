@@ -71,6 +71,28 @@ struct FusedObjectError {
 };
 inline constexpr FusedObjectError kTable4{0.3011, 0.2993, 0.2997, 0.0322};
 
+// Table 5 ("sliding-window size N"): fused object error, batch times and
+// points, for the normal and the extreme (against the sun) lighting.
+struct WindowRow {
+  const char* scene;  // "normal" or "extreme"
+  int window;
+  double error_m;  // -1: positioning failed
+  double total_ms, depth_ms, positioning_ms;
+  int points;  // -1: none
+};
+inline constexpr WindowRow kTable5[] = {
+    {"normal", 6, 0.2855, 521, 488, 33, 4270},
+    {"normal", 8, 0.2842, 601, 567, 34, 4437},
+    {"normal", 10, 0.2845, 671, 637, 34, 4537},
+    {"normal", 12, 0.2834, 740, 706, 34, 4626},
+    {"normal", 15, 0.2856, 829, 795, 34, 4687},
+    {"extreme", 6, -1, 402, 401, 1, -1},
+    {"extreme", 8, 0.5479, 579, 575, 4, 388},
+    {"extreme", 10, 0.5514, 702, 696, 6, 801},
+    {"extreme", 12, 0.5625, 849, 842, 7, 948},
+    {"extreme", 15, 0.6049, 958, 950, 8, 1114},
+};
+
 // Table 6 ("multiple view object positioning", manual segmentation): five
 // single-batch observations numbered by depth error.
 struct ObservationRow {

@@ -1,7 +1,17 @@
-add_test(NAME tools_ptisim_cli_test
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ptisim_cli_test.sh $<TARGET_FILE:ptisim>
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-add_test(NAME tools_ptisim_slam_cli_test
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ptisim_slam_cli_test.sh $<TARGET_FILE:ptisim>
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(tools_ptisim_slam_cli_test PROPERTIES LABELS "integration;heavy")
+ptisim_add_test(tools_sweep_test SRCS sweep_test.cc LINK ptisim_tool_common)
+
+# The command-line tests run the Release ptisim only: under the sanitizers
+# they took 80 s of CI's time, and the libraries they drive are covered by
+# the unit tests there (tools/test).
+if(NOT PTISIM_SANITIZE)
+  add_test(NAME tools_ptisim_cli_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ptisim_cli_test.sh $<TARGET_FILE:ptisim>
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME tools_ptisim_slam_cli_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ptisim_slam_cli_test.sh $<TARGET_FILE:ptisim>
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(tools_ptisim_slam_cli_test PROPERTIES LABELS "integration;heavy")
+  add_test(NAME tools_ptisim_sweep_cli_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ptisim_sweep_cli_test.sh $<TARGET_FILE:ptisim>
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()

@@ -75,5 +75,6 @@ void AddEvalCommand(CLI::App* app);
 void AddVocabCommand(CLI::App* app);
 void AddSlamCommand(CLI::App* app);
 void AddRunCommand(CLI::App* app);
+void AddSweepCommands(CLI::App* app);  // sweep, stress, merge
 
 }  // namespace ptisim::tools

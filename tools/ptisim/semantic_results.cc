@@ -129,7 +129,8 @@ void WriteGeoTrajectory(const std::vector<slam::StampedPose>& enu,
 
 // The true camera centre at `t_ns` (within 1 ms: a TUM file rounds), if any.
 std::optional<Eigen::Vector3d> TrueCentreAt(
-    const std::map<slam::TimestampNs, Eigen::Vector3d>& truth_at, slam::TimestampNs t_ns) {
+    const std::map<slam::TimestampNs, Eigen::Vector3d>& truth_at,
+    slam::TimestampNs t_ns) {
   constexpr slam::TimestampNs kToleranceNs = 1'000'000;
   auto it = truth_at.lower_bound(t_ns - kToleranceNs);
   if (it == truth_at.end() || it->first > t_ns + kToleranceNs) return std::nullopt;
@@ -148,7 +149,8 @@ constexpr FactorColumn kFactorColumns[] = {
      &slam::paper::ObservationRow::depth_error_m},
     {"location_error_m", "APE m", &slam::ObservationFactors::location_error_m,
      &slam::paper::ObservationRow::location_error_m},
-    {"slam_location_error_m", "SLAM loc m", &slam::ObservationFactors::slam_location_error_m,
+    {"slam_location_error_m", "SLAM loc m",
+     &slam::ObservationFactors::slam_location_error_m,
      &slam::paper::ObservationRow::slam_location_error_m},
     {"slam_orientation_error_deg", "SLAM ori deg",
      &slam::ObservationFactors::slam_orientation_error_deg,
@@ -316,7 +318,14 @@ void AddSemanticReport(const slam::System& system, const slam::SemanticSnapshot&
     if (timing[key].contains("median_ms"))
       timing[key]["median"] = timing[key]["median_ms"];
   }
+  // The time a batch has before the next one arrives (Section 4.5.1's
+  // budget): the median gap between the batches' reference keyframes.
+  std::vector<double> batch_gaps_s;
+  for (size_t i = 1; i < s.batches.size(); ++i)
+    batch_gaps_s.push_back(slam::NsToSeconds(s.batches[i].t_ns - s.batches[i - 1].t_ns));
   nlohmann::json& objects = (*report)["objects"];
+  if (!batch_gaps_s.empty())
+    objects["batch_period_s"] = slam::Summarize(batch_gaps_s).median;
   objects["count"] = static_cast<int>(s.objects.size());
   objects["pending_candidates"] = s.pending_candidates;
   objects["culled"] = s.culled;
@@ -353,10 +362,12 @@ void AddSemanticReport(const slam::System& system, const slam::SemanticSnapshot&
 // depth error), then how each error correlates with each factor.
 std::string FormatFactorTable(const nlohmann::json& factors) {
   std::vector<nlohmann::json> rows = factors["rows"].get<std::vector<nlohmann::json>>();
-  std::sort(rows.begin(), rows.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
-    return a["depth_error_m"].get<double>() < b["depth_error_m"].get<double>();
-  });
-  std::string text = "Table 6 (single-batch observations, " + std::to_string(rows.size()) +
+  std::sort(rows.begin(), rows.end(),
+            [](const nlohmann::json& a, const nlohmann::json& b) {
+              return a["depth_error_m"].get<double>() < b["depth_error_m"].get<double>();
+            });
+  std::string text = "Table 6 (single-batch observations, " +
+                     std::to_string(rows.size()) +
                      " scored; ours at depth-error ranks 0/25/50/75/100 %)\n";
   text += "       ";
   for (const FactorColumn& c : kFactorColumns) {
@@ -368,7 +379,8 @@ std::string FormatFactorTable(const nlohmann::json& factors) {
   for (int q = 0; q <= 4; ++q) {
     const nlohmann::json& row = rows[(rows.size() - 1) * q / 4];
     text += "  ours ";
-    for (const FactorColumn& c : kFactorColumns) text += Fmt(" %12.4f", row[c.key].get<double>());
+    for (const FactorColumn& c : kFactorColumns)
+      text += Fmt(" %12.4f", row[c.key].get<double>());
     text += "\n";
   }
   for (const slam::paper::ObservationRow& p : slam::paper::kTable6) {
@@ -382,9 +394,10 @@ std::string FormatFactorTable(const nlohmann::json& factors) {
     const nlohmann::json& r = factors["correlation"][error];
     for (const FactorColumn& c : kFactorColumns) {
       if (!r.contains(c.key)) continue;
-      text += std::string(" ") + c.label + " " +
-              (r[c.key].is_null() ? std::string("-") : Fmt("%+.2f", r[c.key].get<double>())) +
-              ";";
+      text +=
+          std::string(" ") + c.label + " " +
+          (r[c.key].is_null() ? std::string("-") : Fmt("%+.2f", r[c.key].get<double>())) +
+          ";";
     }
     text.back() = '\n';
   }
@@ -500,7 +513,8 @@ std::string FormatSemanticTables(const nlohmann::json& report) {
             std::to_string(slam::paper::kTable3.unfiltered_points) + " -> " +
             std::to_string(slam::paper::kTable3.filtered_points) + "\n";
   }
-  if (o.contains("factors") && !o["factors"]["rows"].empty()) text += FormatFactorTable(o["factors"]);
+  if (o.contains("factors") && !o["factors"]["rows"].empty())
+    text += FormatFactorTable(o["factors"]);
   const nlohmann::json& g = report.value("geo", nlohmann::json::object());
   if (g.contains("association_correct")) {
     text += std::string("geo: automatic association ") +

@@ -129,7 +129,7 @@ nlohmann::json WriteSlamResults(const slam::System& system, const std::string& d
     report["success"] = slam::ToJson(verdict);
     const nlohmann::json drift = LoopDrift(system, truth);
     if (!drift.is_null()) report["loops"].update(drift);
-    report["ate_table"] = ate.ok() ? slam::FormatAteTable(ate) : "ATE: " + ate.failure;
+    report["ate_table"] = ate.ok() ? slam::FormatAteTable(ate) : "ATE: " + ate.failure + "\n";
   }
   slam::WriteTextFile(dir + "/report.json", report.dump(2) + "\n");
   return report;

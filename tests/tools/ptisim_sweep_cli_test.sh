@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# ptisim sweep, stress and merge end to end: a small sweep on the local
+# worker pool; the same sweep emitted and run by GNU parallel gives the same
+# merged table; bad input exits 2; a missing or corrupt job is reported and
+# the rest merged. Jobs are tiny (60 frames at 320x240), so the table shows
+# plumbing, not accuracy.
+# Usage: ptisim_sweep_cli_test.sh PATH_TO_PTISIM
+set -u
+ptisim="$1"
+source "$(dirname "$0")/cli_test_lib.sh"
+
+tiny=(--frames 60 --size 320x240)
+
+for cmd in sweep stress merge; do
+  check "help $cmd" run 0 "$cmd" --help
+done
+
+# Bad input: exit 2, named, nothing written.
+check "bad --set exits 2" run 2 sweep --set slam.semantic.window "${tiny[@]}" --out "$tmp/bad1"
+check "bad --set named" contains "--set"
+check "bad range exits 2" run 2 sweep --set slam.semantic.window=8..6 --out "$tmp/bad2"
+check "bad range named" contains "8..6"
+check "bad seeds exit 2" run 2 sweep --seeds 0 --out "$tmp/bad3"
+check "unknown scenario exits 2" run 2 stress --scenarios fog --out "$tmp/bad4"
+check "unknown scenario named" contains "fog"
+check "nothing written on bad input" test ! -e "$tmp/bad1" -a ! -e "$tmp/bad2" -a ! -e "$tmp/bad3" -a ! -e "$tmp/bad4"
+# A key `ptisim run` rejects: the first job's exit 2 stops the sweep.
+check "bad key stops the sweep with exit 2" run 2 sweep --set slam.no_such_key=1,2 "${tiny[@]}" --out "$tmp/bad5"
+check "bad key: the job's message shown" contains "no_such_key"
+
+# The local pool.
+check "local sweep runs" run 0 sweep --set slam.semantic.window=6,10 --seeds 2 --jobs 2 "${tiny[@]}" --out "$tmp/local"
+check "local sweep prints the Table 5 layout" contains "Table 5 layout"
+check "local sweep shows the paper's N = 10 row" contains "671 / 637 / 34 ms"
+check "local sweep wrote its files" test -s "$tmp/local/results.csv" -a -s "$tmp/local/summary.md" -a -s "$tmp/local/summary.json" -a -s "$tmp/local/jobs.txt"
+check "four jobs, four reports" test "$(ls "$tmp"/local/runs/*/report.json | wc -l)" -eq 4
+check "existing sweep folder refused" run 2 sweep --set slam.semantic.window=6,10 --seeds 2 "${tiny[@]}" --out "$tmp/local"
+check "refusal says how to go on" contains "--resume"
+check "resume with nothing left to do" run 0 sweep --set slam.semantic.window=6,10 --seeds 2 "${tiny[@]}" --out "$tmp/local" --resume
+check "resume ran no job" contains "0 to run, 4 done before"
+check "resume of a different sweep refused" run 2 sweep --set slam.semantic.window=6,12 --seeds 2 "${tiny[@]}" --out "$tmp/local" --resume
+
+# Everything but the timing columns must match across engines.
+deterministic() {  # deterministic RESULTS_CSV: the columns that do not time anything
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) keep[i] = ($i !~ /_ms$|wall_s/) }
+           { line = ""; for (i = 1; i <= NF; i++) if (keep[i]) line = line $i ","; print line }' "$1"
+}
+
+# GNU parallel runs the emitted lines; merge gives the same table.
+check "emit jobs" run 0 sweep --set slam.semantic.window=6,10 --seeds 2 "${tiny[@]}" --out "$tmp/par" --emit-jobs "$tmp/jobs.txt"
+check "emit names parallel and sbatch" contains "sbatch"
+check "four job lines" test "$(wc -l <"$tmp/jobs.txt")" -eq 4
+check "a Slurm array script" grep -q -- "--array=1-4" "$tmp/jobs.txt.sbatch"
+check "emit ran nothing" test "$(ls "$tmp/par/runs" | wc -l)" -eq 0
+if command -v parallel >/dev/null; then
+  check "GNU parallel runs the jobs" parallel --will-cite -j 2 <"$tmp/jobs.txt"
+  check "merge of the parallel run" run 0 merge "$tmp/par" --out "$tmp/par_merged"
+  deterministic "$tmp/local/results.csv" >"$tmp/local.det"
+  deterministic "$tmp/par_merged/results.csv" >"$tmp/par.det"
+  check "parallel and the local pool agree" same "$tmp/local.det" "$tmp/par.det"
+else
+  echo "FAIL: GNU parallel is not installed (tools/setup installs it)"; failed=$((failed + 1))
+fi
+
+# A corrupt and a missing job: reported, the rest merged.
+cp -r "$tmp/local" "$tmp/broken"
+echo "{ truncated" >"$tmp/broken/runs/job_0002/report.json"
+rm -r "$tmp/broken/runs/job_0003"
+check "merge with broken jobs" run 0 merge "$tmp/broken"
+check "corrupt job reported" contains "job_0002: corrupt"
+check "missing job reported" contains "job_0003: no report.json"
+check "the rest merged" contains "| slam.semantic.window=6 | 1 |"
+check "merge of a folder that is neither" run 2 merge "$tmp/broken/logs"
+check "merge refuses to overwrite" run 2 merge "$tmp/local" --out "$tmp/local"
+
+# Stress: the Table 7 layout.
+check "stress runs" run 0 stress --scenarios normal,rapid_rotation --runs 1 "${tiny[@]}" --out "$tmp/stress"
+check "stress prints the Table 7 layout" contains "Table 7 layout"
+check "stress shows the paper's rapid rotation cell" contains "6/10, 0.2802 m"
+
+finish
