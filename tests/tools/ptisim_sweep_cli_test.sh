@@ -33,6 +33,8 @@ check "local sweep runs" run 0 sweep --set slam.semantic.window=6,10 --seeds 2 -
 check "local sweep prints the Table 5 layout" contains "Table 5 layout"
 check "local sweep shows the paper's N = 10 row" contains "671 / 637 / 34 ms"
 check "local sweep wrote its files" test -s "$tmp/local/results.csv" -a -s "$tmp/local/summary.md" -a -s "$tmp/local/summary.json" -a -s "$tmp/local/jobs.txt"
+check "local sweep wrote its report and plots" test -s "$tmp/local/report.md" -a -s "$tmp/local/sweep_error.png" -a -s "$tmp/local/sweep_time.png"
+check "each run wrote its report and plots" test -s "$tmp/local/runs/job_0001/report.md" -a -s "$tmp/local/runs/job_0001/trajectory_top.png" -a -s "$tmp/local/runs/job_0001/ate_over_time.png"
 check "four jobs, four reports" test "$(ls "$tmp"/local/runs/*/report.json | wc -l)" -eq 4
 check "existing sweep folder refused" run 2 sweep --set slam.semantic.window=6,10 --seeds 2 "${tiny[@]}" --out "$tmp/local"
 check "refusal says how to go on" contains "--resume"
@@ -77,5 +79,6 @@ check "merge refuses to overwrite" run 2 merge "$tmp/local" --out "$tmp/local"
 check "stress runs" run 0 stress --scenarios normal,rapid_rotation --runs 1 "${tiny[@]}" --out "$tmp/stress"
 check "stress prints the Table 7 layout" contains "Table 7 layout"
 check "stress shows the paper's rapid rotation cell" contains "6/10, 0.2802 m"
+check "stress wrote its plot" test -s "$tmp/stress/stress_ate.png" -a -s "$tmp/stress/report.md"
 
 finish

@@ -14,6 +14,7 @@
 #include "slam/core/output_dir.h"
 #include "slam/core/text_file.h"
 #include "tools/ptisim/common.h"
+#include "tools/ptisim/run_report.h"
 #include "tools/ptisim/semantic_results.h"
 #include "tools/ptisim/simulation.h"
 #include "tools/ptisim/slam_results.h"
@@ -56,6 +57,7 @@ void Run(RunCliOptions o) {
   const int frames = o.slam.frames > 0 ? std::min(o.slam.frames, simulation.FrameCount())
                                        : simulation.FrameCount();
   sim::RenderedFrame frame;
+  std::vector<LightSample> light;
   double render_ms = 0.0;
   const auto start = std::chrono::steady_clock::now();
   for (int k = 0; k < frames; ++k) {
@@ -63,6 +65,8 @@ void Run(RunCliOptions o) {
     const SimulatedFrame s = simulation.Render(k, k, &frame);
     render_ms += render_clock.ElapsedMs();
     truth.poses.push_back({s.poses.t_ns, s.poses.world_from_cam});
+    light.push_back({s.lighting.t_s, s.lighting.sun_luminance, s.lighting.cloud_coverage,
+                     s.lighting.sun_angle_deg});
     visibility.Add(frame.instance);
     if (!clock.Admit(s.poses.t_ns)) continue;
     // The grey image a sequence on disk would give (RGB PNG read as Rec.601
@@ -99,6 +103,14 @@ void Run(RunCliOptions o) {
   report["timing"]["render_ms_mean"] = render_ms / std::max(frames, 1);
   report["timing"]["wall_s"] = wall_s;
   slam::WriteTextFile(out.Path("report.json"), report.dump(2) + "\n");
+  RunPlotInputs plots{
+      truth.poses, system.FrameTrajectory(), truth.truth_from_slam, truth.insulators,
+      {},          std::move(light)};
+  if (system.semantic_enabled()) {
+    for (const slam::ObjectSnapshot& o : system.Semantic().objects)
+      plots.objects_slam.push_back(o.object.centroid_world);
+  }
+  WriteRunReport(out.staging(), report, plots);
   out.Commit();
   PrintSlamSummary(report, report.value("ate_table", ""));
   std::printf("%s", FormatSemanticTables(report).c_str());

@@ -17,6 +17,7 @@
 #include "slam/core/error.h"
 #include "slam/core/text_file.h"
 #include "tools/ptisim/common.h"
+#include "tools/ptisim/run_report.h"
 #include "tools/ptisim/sweep.h"
 
 extern char** environ;
@@ -232,6 +233,7 @@ std::string MergeAndWrite(const std::vector<std::string>& dirs, const std::strin
     slam::WriteTextFile(out + "/results.csv", ResultsCsv(input.results));
     slam::WriteTextFile(out + "/summary.md", summary);
     slam::WriteTextFile(out + "/summary.json", SummaryJson(input, cells).dump(2) + "\n");
+    WriteSweepReport(out, input, cells, summary);
   }
   std::printf("%s", summary.c_str());
   return summary;
@@ -360,7 +362,7 @@ void AddSweepCommands(CLI::App* app) {
   m->add_flag("--force", *force, "replace existing files in --out");
   m->callback([dirs, out, force] {
     if (!out->empty()) {
-      for (const char* f : {"/results.csv", "/summary.md", "/summary.json"})
+      for (const char* f : {"/results.csv", "/summary.md", "/summary.json", "/report.md"})
         slam::CheckWritableFile(*out + f, *force);
     }
     MergeAndWrite(*dirs, *out);

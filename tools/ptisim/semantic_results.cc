@@ -17,10 +17,6 @@ namespace {
 // An estimate farther than this from every true insulator is a ghost, m.
 constexpr double kGhostRadiusM = 0.3;
 
-Eigen::Vector3d Apply(const slam::Sim3d& b_from_a, const Eigen::Vector3d& p) {
-  return b_from_a.scale * (b_from_a.rotation * p) + b_from_a.translation;
-}
-
 nlohmann::json Stats(const std::vector<double>& values, const std::string& unit) {
   if (values.empty()) return nlohmann::json{{"count", 0}};
   return slam::ToJson(slam::Summarize(values), unit);
@@ -42,7 +38,7 @@ std::string ObjectsCsv(const slam::SemanticSnapshot& s,
                   o.object.weight, o.object.observations.size(), p.x(), p.y(), p.z());
     text += line;
     if (s.enu_from_slam) {
-      const Eigen::Vector3d enu = Apply(*s.enu_from_slam, p);
+      const Eigen::Vector3d enu = *s.enu_from_slam * p;
       std::snprintf(line, sizeof(line), ",%.4f,%.4f,%.4f", enu.x(), enu.y(), enu.z());
       text += line;
     } else {
@@ -165,12 +161,15 @@ constexpr FactorColumn kFactorColumns[] = {
 
 // Table 6 from every scored batch observation: the rows, and the correlation
 // of the depth error and of the APE with each other column.
-nlohmann::json FactorTable(const std::vector<slam::ObservationFactors>& rows) {
+// `t_s` and `object` say which batch and object each row is.
+nlohmann::json FactorTable(const std::vector<slam::ObservationFactors>& rows,
+                           const std::vector<double>& t_s,
+                           const std::vector<int>& object) {
   nlohmann::json table;
   nlohmann::json list = nlohmann::json::array();
-  for (const slam::ObservationFactors& f : rows) {
-    nlohmann::json row;
-    for (const FactorColumn& c : kFactorColumns) row[c.key] = f.*c.field;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    nlohmann::json row{{"t_s", t_s[i]}, {"object", object[i]}};
+    for (const FactorColumn& c : kFactorColumns) row[c.key] = rows[i].*c.field;
     list.push_back(row);
   }
   table["rows"] = list;
@@ -200,7 +199,7 @@ void EvaluateObjectMap(const slam::SemanticSnapshot& s,
   const slam::Sim3d& align = *truth.truth_from_slam;
   std::vector<std::pair<int, Eigen::Vector3d>> estimated;
   for (const slam::ObjectSnapshot& o : s.objects)
-    estimated.push_back({o.object.id, Apply(align, o.object.centroid_world)});
+    estimated.push_back({o.object.id, align * o.object.centroid_world});
   const slam::ObjectEvaluation e =
       slam::EvaluateObjects(estimated, truth.insulators, kGhostRadiusM);
   int mapped_visible = 0;
@@ -238,17 +237,19 @@ void EvaluateObjectMap(const slam::SemanticSnapshot& s,
     truth_centre[p.t_ns] = p.world_from_cam.translation;
   std::vector<double> filtered, unfiltered;
   std::vector<slam::ObservationFactors> factors;
+  std::vector<double> factor_t_s;
+  std::vector<int> factor_object;
   int64_t points_before = 0, points_after = 0;
   for (const slam::BatchRecord& b : s.batches) {
     for (const slam::BatchObjectRecord& r : b.objects) {
       const auto t = truth_of_object.find(r.object_id);
       if (r.object_id == 0 || t == truth_of_object.end() || t->second == 0) continue;
       const Eigen::Vector3d& p_true = truth_position[t->second];
-      const Eigen::Vector3d p_est = Apply(align, b.world_from_reference * r.centroid_ref);
+      const Eigen::Vector3d p_est = align * (b.world_from_reference * r.centroid_ref);
       filtered.push_back((p_est - p_true).norm());
       slam::ObservationGeometry g;
       g.object_est = p_est;
-      g.camera_est = Apply(align, b.world_from_reference.translation);
+      g.camera_est = align * b.world_from_reference.translation;
       g.object_true = p_true;
       g.object_px = r.roi_centre_px;
       g.image_centre_px = image_centre_px;
@@ -261,9 +262,11 @@ void EvaluateObjectMap(const slam::SemanticSnapshot& s,
       if (complete) {
         g.camera_true = g.batch_cameras_true.front();
         factors.push_back(slam::MeasureObservation(g));
+        factor_t_s.push_back(slam::NsToSeconds(b.t_ns - truth.poses.front().t_ns));
+        factor_object.push_back(r.object_id);
       }
       unfiltered.push_back(
-          (Apply(align, b.world_from_reference * r.raw_centroid_ref) - p_true).norm());
+          (align * (b.world_from_reference * r.raw_centroid_ref) - p_true).norm());
       points_before += r.depth_points;
       points_after += r.weight;
     }
@@ -273,7 +276,7 @@ void EvaluateObjectMap(const slam::SemanticSnapshot& s,
                                     {"filtered", Stats(filtered, "m")},
                                     {"points_before", points_before},
                                     {"points_after", points_after}};
-  (*report)["objects"]["factors"] = FactorTable(factors);
+  (*report)["objects"]["factors"] = FactorTable(factors, factor_t_s, factor_object);
 
   // Automatic association: right when every associated object names its
   // true instance.

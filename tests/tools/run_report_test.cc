@@ -1,0 +1,110 @@
+#include "tools/ptisim/run_report.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "slam/core/image_io.h"
+#include "slam/core/text_file.h"
+#include "tools/ptisim/chart.h"
+
+namespace ptisim::tools {
+namespace {
+namespace fs = std::filesystem;
+
+// 20 Hz light, the sun at `level(t)`.
+template <typename Level>
+std::vector<LightSample> Light(double seconds, Level level) {
+  std::vector<LightSample> light;
+  for (int k = 0; k <= static_cast<int>(seconds * 20); ++k)
+    light.push_back({k / 20.0, level(k / 20.0), 0.3, 40.0});
+  return light;
+}
+
+TEST(LightingEvents, AStepRampIsOneEventAndSteadyLightNone) {
+  // Down to 30 % over 1.5 s from t = 18 s, as light_change.yaml does.
+  const auto ramp = [](double t) {
+    return t < 18 ? 1.0 : t > 19.5 ? 0.3 : 1.0 - 0.7 * (t - 18) / 1.5;
+  };
+  const std::vector<double> events = LightingEvents(Light(30, ramp));
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_GT(events[0], 18.0);
+  EXPECT_LT(events[0], 19.5);
+  EXPECT_TRUE(LightingEvents(Light(30, [](double) { return 1.0; })).empty());
+  // Slow drift (5 % a second) is no event.
+  EXPECT_TRUE(LightingEvents(Light(10, [](double t) { return 1.0 - 0.05 * t; })).empty());
+}
+
+TEST(LightingEvents, CloudCoverStepsCount) {
+  std::vector<LightSample> light = Light(10, [](double) { return 1.0; });
+  for (LightSample& s : light) s.cloud_coverage = s.t_s < 5 ? 0.1 : 0.6;
+  const std::vector<double> events = LightingEvents(light);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_NEAR(events[0], 5.0, 1e-9);
+}
+
+// Pixels of exactly `rgb` in `image`.
+int CountColour(const cv::Mat& image, cv::Scalar rgb) {
+  cv::Mat mask;
+  cv::inRange(image, rgb, rgb, mask);
+  return cv::countNonZero(mask);
+}
+
+TEST(Chart, DrawsItsSeriesInTheirColoursAndSaysWhenEmpty) {
+  Chart chart("t", "x", "y", {400, 300});
+  chart.Line({{0, 0}, {1, 1}, {2, 0.5}}, {200, 0, 0}, "line");
+  chart.Points({{1, 0.2}}, {0, 0, 200}, "dot", 5);
+  const cv::Mat image = chart.Render();
+  ASSERT_EQ(image.size(), cv::Size(400, 300));
+  ASSERT_EQ(image.type(), CV_8UC3);
+  EXPECT_GT(CountColour(image, {200, 0, 0}), 50);
+  EXPECT_GT(CountColour(image, {0, 0, 200}), 40);
+
+  Chart empty("t", "x", "y", {400, 300});
+  const cv::Mat blank = empty.Render();
+  EXPECT_EQ(CountColour(blank, {200, 0, 0}), 0);
+  // Only the title and the "no data" text are drawn.
+  EXPECT_GT(CountColour(blank, {255, 255, 255}), 400 * 300 * 9 / 10);
+}
+
+TEST(WriteRunReport, WritesNonEmptyPlotsAndTheMarkdownThatShowsThem) {
+  const std::string dir =
+      (fs::temp_directory_path() / ("ptisim_run_report_" + std::to_string(::getpid())))
+          .string();
+  fs::create_directories(dir);
+  RunPlotInputs in;
+  for (int k = 0; k < 100; ++k) {
+    const double a = 0.06 * k;
+    slam::StampedPose p;
+    p.t_ns = k * 50'000'000LL;
+    p.world_from_cam.translation = {3 * std::cos(a), 3 * std::sin(a), 1.5};
+    in.truth.push_back(p);
+    p.world_from_cam.translation *= 0.5;  // the estimate at half scale
+    in.estimate.push_back(p);
+  }
+  in.truth_from_estimate =
+      slam::Sim3d(2.0, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero());
+  in.insulators = {{3, "a", "insulator", {0, 0, 1}}};
+  in.objects_slam = {{0, 0, 0.5}};
+  nlohmann::json report;
+  report["objects"]["count"] = 1;
+  report["objects"]["factors"]["rows"] = {
+      {{"t_s", 1.0}, {"object", 1}, {"location_error_m", 0.05}}};
+  WriteRunReport(dir, report, in);
+  for (const char* f : {"trajectory_top.png", "trajectory_side.png", "ate_over_time.png",
+                        "object_error.png"}) {
+    const cv::Mat image = slam::ReadImage(dir + "/" + f);
+    EXPECT_EQ(image.cols, 800) << f;
+    // More than the frame: the series are drawn.
+    EXPECT_GT(image.total() - CountColour(image, {255, 255, 255}), 2000u) << f;
+  }
+  const std::string md = slam::ReadTextFile(dir + "/report.md");
+  EXPECT_NE(md.find("![top view](trajectory_top.png)"), std::string::npos);
+  EXPECT_NE(md.find("![object error per batch](object_error.png)"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ptisim::tools

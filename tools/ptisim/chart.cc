@@ -1,0 +1,199 @@
+#include "tools/ptisim/chart.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <opencv2/imgproc.hpp>
+
+namespace ptisim::tools {
+namespace {
+
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+constexpr double kTextScale = 0.45;
+const cv::Scalar kInk(40, 40, 40);
+const cv::Scalar kGrid(225, 225, 225);
+
+// Tick spacing of 1, 2 or 5 times a power of ten giving about `count` ticks.
+double TickStep(double span, int count) {
+  if (!(span > 0.0)) return 1.0;
+  const double raw = span / count;
+  const double power = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0}) {
+    if (m * power >= raw) return m * power;
+  }
+  return 10.0 * power;
+}
+
+std::string TickText(double value, double step) {
+  char buffer[32];
+  const int digits = std::max(0, -static_cast<int>(std::floor(std::log10(step) + 1e-9)));
+  std::snprintf(buffer, sizeof(buffer), "%.*f", digits,
+                std::abs(value) < step * 1e-6 ? 0.0 : value);
+  return buffer;
+}
+
+struct Range {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
+  void Add(double v) {
+    if (!std::isfinite(v)) return;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  bool empty() const { return !(hi >= lo); }
+  // Padded by 5 % (a unit around a single value).
+  void Pad() {
+    const double span = hi - lo;
+    const double pad = span > 0 ? 0.05 * span : std::max(1.0, std::abs(lo) * 0.1);
+    lo -= pad;
+    hi += pad;
+  }
+};
+
+}  // namespace
+
+Chart::Chart(std::string title, std::string x_label, std::string y_label, cv::Size size)
+    : title_(std::move(title)),
+      x_label_(std::move(x_label)),
+      y_label_(std::move(y_label)),
+      size_(size) {}
+
+void Chart::Line(std::vector<cv::Point2d> points, cv::Scalar rgb, std::string label,
+                 int thickness) {
+  series_.push_back({std::move(points), rgb, std::move(label), true, thickness});
+}
+
+void Chart::Points(std::vector<cv::Point2d> points, cv::Scalar rgb, std::string label,
+                   int radius) {
+  series_.push_back({std::move(points), rgb, std::move(label), false, radius});
+}
+
+void Chart::Marker(double x, cv::Scalar rgb) { markers_.push_back({x, rgb}); }
+
+cv::Mat Chart::Render() const {
+  cv::Mat image(size_, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(image, title_, {12, 22}, kFont, 0.55, kInk, 1, cv::LINE_AA);
+  const cv::Rect plot(70, 44, size_.width - 90, size_.height - 100);
+
+  Range x, y;
+  for (const Series& s : series_) {
+    for (const cv::Point2d& p : s.points) {
+      if (!std::isfinite(p.y)) continue;
+      x.Add(p.x);
+      y.Add(p.y);
+    }
+  }
+  if (x.empty() || y.empty()) {
+    cv::putText(image, "no data",
+                {plot.x + plot.width / 2 - 30, plot.y + plot.height / 2}, kFont, 0.6,
+                kInk, 1, cv::LINE_AA);
+    return image;
+  }
+  for (const auto& [mx, colour] : markers_) x.Add(mx);
+  if (y_from_zero_) y.lo = std::min(y.lo, 0.0);
+  x.Pad();
+  y.Pad();
+  if (y_from_zero_ && y.lo < 0 && y.lo > -0.2 * (y.hi - y.lo)) y.lo = 0.0;
+  if (equal_aspect_) {
+    // Widen the narrower range so a unit has one length in pixels.
+    const double sx = (x.hi - x.lo) / plot.width, sy = (y.hi - y.lo) / plot.height;
+    if (sx > sy) {
+      const double grow = 0.5 * (sx * plot.height - (y.hi - y.lo));
+      y.lo -= grow;
+      y.hi += grow;
+    } else {
+      const double grow = 0.5 * (sy * plot.width - (x.hi - x.lo));
+      x.lo -= grow;
+      x.hi += grow;
+    }
+  }
+  const auto to_px = [&](const cv::Point2d& p) {
+    return cv::Point(
+        static_cast<int>(std::lround(plot.x + (p.x - x.lo) / (x.hi - x.lo) * plot.width)),
+        static_cast<int>(std::lround(plot.y + plot.height -
+                                     (p.y - y.lo) / (y.hi - y.lo) * plot.height)));
+  };
+
+  // Grid and ticks.
+  const double x_step = TickStep(x.hi - x.lo, 8), y_step = TickStep(y.hi - y.lo, 6);
+  for (double t = std::ceil(x.lo / x_step) * x_step; t <= x.hi; t += x_step) {
+    const int px = to_px({t, y.lo}).x;
+    cv::line(image, {px, plot.y}, {px, plot.y + plot.height}, kGrid, 1);
+    const std::string text = TickText(t, x_step);
+    cv::putText(image, text, {px - 4 * static_cast<int>(text.size()), plot.br().y + 16},
+                kFont, kTextScale, kInk, 1, cv::LINE_AA);
+  }
+  for (double t = std::ceil(y.lo / y_step) * y_step; t <= y.hi; t += y_step) {
+    const int py = to_px({x.lo, t}).y;
+    cv::line(image, {plot.x, py}, {plot.x + plot.width, py}, kGrid, 1);
+    const std::string text = TickText(t, y_step);
+    cv::putText(image, text, {plot.x - 8 - 8 * static_cast<int>(text.size()), py + 4},
+                kFont, kTextScale, kInk, 1, cv::LINE_AA);
+  }
+  cv::rectangle(image, plot, kInk, 1);
+  cv::putText(image, x_label_,
+              {plot.x + plot.width / 2 - 4 * static_cast<int>(x_label_.size()),
+               size_.height - 14},
+              kFont, 0.5, kInk, 1, cv::LINE_AA);
+  cv::putText(image, y_label_, {12, 38}, kFont, 0.45, kInk, 1, cv::LINE_AA);
+
+  // Data, clipped to the plot.
+  cv::Mat area = image(plot);
+  const cv::Point origin = plot.tl();
+  for (const auto& [mx, colour] : markers_) {
+    const int px = to_px({mx, y.lo}).x - origin.x;
+    cv::line(area, {px, 0}, {px, plot.height}, colour, 1);
+  }
+  for (const Series& s : series_) {
+    if (s.line) {
+      std::vector<cv::Point> run;
+      const auto flush = [&] {
+        if (run.size() >= 2) cv::polylines(area, run, false, s.rgb, s.size, cv::LINE_AA);
+        run.clear();
+      };
+      for (const cv::Point2d& p : s.points) {
+        if (!std::isfinite(p.y)) {
+          flush();
+          continue;
+        }
+        run.push_back(to_px(p) - origin);
+      }
+      flush();
+    } else {
+      for (const cv::Point2d& p : s.points) {
+        if (std::isfinite(p.y))
+          cv::circle(area, to_px(p) - origin, s.size, s.rgb, -1, cv::LINE_AA);
+      }
+    }
+  }
+
+  // Legend, top right inside the plot.
+  int row = 0;
+  for (const Series& s : series_) {
+    if (s.label.empty()) continue;
+    const int baseline = 0;
+    const cv::Size text = cv::getTextSize(s.label, kFont, kTextScale, 1, nullptr);
+    const cv::Point at(plot.br().x - text.width - 40, plot.y + 18 + 18 * row + baseline);
+    cv::rectangle(image, {at.x - 30, at.y - 13}, {plot.br().x - 4, at.y + 5},
+                  cv::Scalar(255, 255, 255), -1);
+    if (s.line) {
+      cv::line(image, {at.x - 26, at.y - 4}, {at.x - 6, at.y - 4}, s.rgb, 2, cv::LINE_AA);
+    } else {
+      cv::circle(image, {at.x - 16, at.y - 4}, 4, s.rgb, -1, cv::LINE_AA);
+    }
+    cv::putText(image, s.label, at, kFont, kTextScale, kInk, 1, cv::LINE_AA);
+    ++row;
+  }
+  return image;
+}
+
+cv::Scalar SeriesColour(int i) {
+  static const cv::Scalar kColours[] = {
+      {31, 119, 180}, {214, 39, 40},   {44, 160, 44},   {255, 127, 14}, {148, 103, 189},
+      {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
+  return kColours[static_cast<size_t>(i) % (sizeof(kColours) / sizeof(kColours[0]))];
+}
+
+}  // namespace ptisim::tools

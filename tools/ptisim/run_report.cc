@@ -1,0 +1,260 @@
+#include "tools/ptisim/run_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "slam/core/image_io.h"
+#include "slam/core/text_file.h"
+#include "slam/core/time.h"
+#include "tools/ptisim/chart.h"
+
+namespace ptisim::tools {
+namespace {
+
+const cv::Scalar kTruthGrey(150, 150, 150);
+const cv::Scalar kEstimateBlue(31, 119, 180);
+const cv::Scalar kObjectRed(214, 39, 40);
+const cv::Scalar kInsulatorBlack(20, 20, 20);
+const cv::Scalar kEventOrange(255, 150, 40);
+
+// Two of the three ENU coordinates of each point.
+std::vector<cv::Point2d> Project(const std::vector<Eigen::Vector3d>& points, int a,
+                                 int b) {
+  std::vector<cv::Point2d> out;
+  for (const Eigen::Vector3d& p : points) out.push_back({p[a], p[b]});
+  return out;
+}
+
+std::string Number(const nlohmann::json& j, const char* key, double scale,
+                   const char* format) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return "-";
+  char buffer[48];
+  std::snprintf(buffer, sizeof(buffer), format, j[key].get<double>() * scale);
+  return buffer;
+}
+
+}  // namespace
+
+std::vector<double> LightingEvents(const std::vector<LightSample>& light) {
+  // Ramps last seconds, so each frame is compared with the one a second
+  // earlier; an event covers the two seconds after it.
+  constexpr double kWindowS = 1.0, kHoldS = 2.0;
+  std::vector<double> events;
+  size_t j = 0;
+  for (size_t i = 1; i < light.size(); ++i) {
+    while (light[j].t_s < light[i].t_s - kWindowS) ++j;
+    const double before = light[j].sun_luminance, now = light[i].sun_luminance;
+    const bool sun_step = std::abs(now - before) > 0.25 * std::max({before, now, 1e-9});
+    const bool cloud_step =
+        std::abs(light[i].cloud_coverage - light[j].cloud_coverage) > 0.15;
+    if ((sun_step || cloud_step) &&
+        (events.empty() || light[i].t_s > events.back() + kHoldS))
+      events.push_back(light[i].t_s);
+  }
+  return events;
+}
+
+void WriteRunReport(const std::string& dir, const nlohmann::json& report,
+                    const RunPlotInputs& in) {
+  std::vector<Eigen::Vector3d> truth, estimate, objects, insulators;
+  for (const slam::StampedPose& p : in.truth)
+    truth.push_back(p.world_from_cam.translation);
+  for (const slam::TruthObject& t : in.insulators) insulators.push_back(t.position);
+  std::map<slam::TimestampNs, Eigen::Vector3d> truth_at;
+  for (const slam::StampedPose& p : in.truth)
+    truth_at[p.t_ns] = p.world_from_cam.translation;
+  const slam::TimestampNs t0 = in.truth.empty() ? 0 : in.truth.front().t_ns;
+  std::vector<cv::Point2d> error_cm;
+  if (in.truth_from_estimate) {
+    for (const slam::StampedPose& p : in.estimate) {
+      const Eigen::Vector3d e = *in.truth_from_estimate * p.world_from_cam.translation;
+      estimate.push_back(e);
+      const auto t = truth_at.find(p.t_ns);
+      if (t != truth_at.end())
+        error_cm.push_back(
+            {slam::NsToSeconds(p.t_ns - t0), 100.0 * (e - t->second).norm()});
+    }
+    for (const Eigen::Vector3d& o : in.objects_slam)
+      objects.push_back(*in.truth_from_estimate * o);
+  }
+
+  // Top (east, north) and side (east, up) views.
+  const struct {
+    const char* file;
+    const char* title;
+    const char* y_label;
+    int b;
+  } views[] = {{"trajectory_top.png", "Trajectory, top view (Sim(3)-aligned estimate)",
+                "north, m", 1},
+               {"trajectory_side.png", "Trajectory, side view (Sim(3)-aligned estimate)",
+                "up, m", 2}};
+  for (const auto& v : views) {
+    Chart chart(v.title, "east, m", v.y_label);
+    chart.EqualAspect();
+    chart.Line(Project(truth, 0, v.b), kTruthGrey, "truth", 3);
+    chart.Line(Project(estimate, 0, v.b), kEstimateBlue, "estimate", 1);
+    chart.Points(Project(insulators, 0, v.b), kInsulatorBlack, "insulators (truth)", 4);
+    chart.Points(Project(objects, 0, v.b), kObjectRed, "mapped objects", 3);
+    slam::WriteImage(dir + "/" + v.file, chart.Render());
+  }
+
+  Chart ate("ATE over time (Sim(3)-aligned; orange lines: light steps)", "t, s",
+            "position error, cm");
+  ate.YFromZero();
+  ate.Line(error_cm, kEstimateBlue, "error", 1);
+  const std::vector<double> events = LightingEvents(in.light);
+  for (double t : events) ate.Marker(t, kEventOrange);
+  if (!events.empty())
+    ate.Points({}, kEventOrange, std::to_string(events.size()) + " light steps");
+  slam::WriteImage(dir + "/ate_over_time.png", ate.Render());
+
+  // Object error per batch, one colour per mapped object.
+  const nlohmann::json& objects_json = report.value("objects", nlohmann::json::object());
+  const bool has_batches = objects_json.contains("factors");
+  if (has_batches) {
+    std::map<int, std::vector<cv::Point2d>> by_object;
+    for (const nlohmann::json& row : objects_json["factors"]["rows"])
+      by_object[row.value("object", 0)].push_back(
+          {row.value("t_s", 0.0), 100.0 * row.value("location_error_m", 0.0)});
+    Chart chart("Object error per batch (single-batch centroids against the truth)",
+                "reference keyframe t, s", "error, cm");
+    chart.YFromZero();
+    int i = 0;
+    for (const auto& [id, points] : by_object)
+      chart.Points(points, SeriesColour(i++), "object " + std::to_string(id), 4);
+    slam::WriteImage(dir + "/object_error.png", chart.Render());
+  }
+
+  // report.md: the headline numbers and the plots.
+  const nlohmann::json& c = report.value("configuration", nlohmann::json::object());
+  const nlohmann::json& t = report.value("tracking", nlohmann::json::object());
+  const nlohmann::json ate_json =
+      report.contains("ate") ? report["ate"].value("sim3", nlohmann::json::object())
+                             : nlohmann::json::object();
+  const nlohmann::json& g = report.value("geo", nlohmann::json::object());
+  std::string md = "# PTI-Sim run report\n\n";
+  md += "plan `" + c.value("plan", std::string("-")) + "`, lighting `" +
+        c.value("lighting", std::string("-")) + "`, seed " +
+        std::to_string(c.value("seed", 0)) + ", mode " +
+        c.value("mode", std::string("-")) + "\n\n";
+  md += "| figure | value |\n|---|---|\n";
+  md += "| frames tracked / lost | " + std::to_string(t.value("tracked_frames", 0)) +
+        " of " + std::to_string(t.value("frames", 0)) + " / " +
+        std::to_string(t.value("lost_frames", 0)) + " |\n";
+  md += "| ATE RMSE (Sim(3)) | " + Number(ate_json, "rmse_m", 100, "%.2f cm") + " (max " +
+        Number(ate_json, "max_m", 100, "%.2f cm") + ") |\n";
+  md += "| verdict (Section 4.6.1) | " +
+        report.value("success", nlohmann::json::object())
+            .value("reason", std::string("-")) +
+        " |\n";
+  md +=
+      "| loops closed | " +
+      std::to_string(report.value("loops", nlohmann::json::object()).value("closed", 0)) +
+      " |\n";
+  if (objects_json.contains("count")) {
+    md += "| objects mapped / visible | " +
+          std::to_string(objects_json.value("mapped_visible", 0)) + " of " +
+          std::to_string(objects_json.value("truth_visible", 0)) + ", " +
+          std::to_string(objects_json.value("duplicates", 0)) + " duplicates, " +
+          std::to_string(objects_json.value("ghosts", 0)) + " ghosts |\n";
+    md += "| fused object error RMSE | " +
+          Number(objects_json, "rmse_m", 100, "%.2f cm") + " |\n";
+    md += std::string("| automatic association | ") +
+          (g.value("association_correct", false) ? "right" : "wrong or incomplete") +
+          " |\n";
+    md += "| geo error RMSE / max | " + Number(g, "rmse_m", 100, "%.2f cm") + " / " +
+          Number(g, "max_m", 100, "%.2f cm") + " |\n";
+  }
+  const nlohmann::json& timing = report.value("timing", nlohmann::json::object());
+  md +=
+      "| track median | " +
+      Number(timing.value("track_ms", nlohmann::json::object()), "median", 1, "%.1f ms") +
+      " |\n";
+  md +=
+      "\n![top view](trajectory_top.png)\n![side view](trajectory_side.png)\n"
+      "![ATE over time](ate_over_time.png)\n";
+  if (has_batches) md += "![object error per batch](object_error.png)\n";
+  slam::WriteTextFile(dir + "/report.md", md);
+}
+
+void WriteSweepReport(const std::string& dir, const MergeInput& input,
+                      const std::vector<CellSummary>& cells, const std::string& summary) {
+  std::string md =
+      std::string("# PTI-Sim ") + input.kind + " report\n\n" + summary + "\n";
+  if (input.kind == "stress") {
+    // ATE of every run, one column per scenario.
+    std::map<std::string, int> column;
+    for (const CellSummary& c : cells)
+      column.emplace(c.cell, static_cast<int>(column.size()));
+    Chart chart("ATE RMSE per run (x: scenario, in the table's order)", "scenario",
+                "ATE RMSE, cm");
+    chart.YFromZero();
+    int i = 0;
+    for (const auto& [cell, x] : column) {
+      std::vector<cv::Point2d> points;
+      for (const JobResult& r : input.results) {
+        if (r.cell != cell || !r.report.contains("ate")) continue;
+        const nlohmann::json& a = r.report["ate"].value("sim3", nlohmann::json::object());
+        if (a.contains("rmse_m"))
+          points.push_back({x + 1.0, 100.0 * a["rmse_m"].get<double>()});
+      }
+      chart.Points(points, SeriesColour(i++), std::to_string(x + 1) + ": " + cell, 5);
+    }
+    slam::WriteImage(dir + "/stress_ate.png", chart.Render());
+    md += "![ATE per run](stress_ate.png)\n";
+  } else {
+    // Error and time against N, one line per value of the other axes.
+    std::map<std::string, std::vector<const CellSummary*>> lines;
+    for (const CellSummary& c : cells) {
+      std::string rest;
+      bool has_window = false;
+      for (const auto& [axis, value] : c.point) {
+        if (axis == "slam.semantic.window") {
+          has_window = true;
+        } else {
+          rest += (rest.empty() ? "" : " ") + axis + "=" + value;
+        }
+      }
+      if (has_window) lines[rest.empty() ? "all" : rest].push_back(&c);
+    }
+    if (!lines.empty()) {
+      Chart error("Fused object error against the window size N (mean over seeds)",
+                  "window N (keyframes)", "object error RMSE, cm");
+      Chart time("Semantic batch time against N (median); dots: batch period",
+                 "window N (keyframes)", "ms");
+      error.YFromZero();
+      time.YFromZero();
+      int i = 0;
+      for (const auto& [rest, members] : lines) {
+        std::vector<cv::Point2d> e, b, period;
+        for (const CellSummary* c : members) {
+          double n = 0;
+          for (const auto& [axis, value] : c->point)
+            if (axis == "slam.semantic.window") n = std::atof(value.c_str());
+          if (c->object_rmse_m >= 0) e.push_back({n, 100.0 * c->object_rmse_m});
+          if (c->batch_ms >= 0) b.push_back({n, c->batch_ms});
+          if (c->batch_period_s >= 0) period.push_back({n, 1000.0 * c->batch_period_s});
+        }
+        const auto by_n = [](const cv::Point2d& a, const cv::Point2d& b2) {
+          return a.x < b2.x;
+        };
+        std::sort(e.begin(), e.end(), by_n);
+        std::sort(b.begin(), b.end(), by_n);
+        std::sort(period.begin(), period.end(), by_n);
+        error.Line(e, SeriesColour(i), rest, 2);
+        error.Points(e, SeriesColour(i), "", 4);
+        time.Line(b, SeriesColour(i), rest + " batch", 2);
+        time.Points(period, SeriesColour(i), rest + " batch period", 3);
+        ++i;
+      }
+      slam::WriteImage(dir + "/sweep_error.png", error.Render());
+      slam::WriteImage(dir + "/sweep_time.png", time.Render());
+      md += "![error against N](sweep_error.png)\n![time against N](sweep_time.png)\n";
+    }
+  }
+  slam::WriteTextFile(dir + "/report.md", md);
+}
+
+}  // namespace ptisim::tools
