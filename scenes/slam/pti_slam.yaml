@@ -21,6 +21,7 @@ tracking:
   keyframe_max_frames: 20 # a keyframe at least every this many frames
   keyframe_min_frames: 0
   keyframe_ratio: 0.9     # new keyframe when tracked < ratio * reference's
+  reset_below_keyframes: 60  # lost with a map this small: start over (tracker.h)
 mapping:
   triangulation_neighbours: 20
   fusion_neighbours: 20

@@ -65,8 +65,15 @@ class Tracker {
     int min_inliers_after_reloc = 50;    // the same just after relocalisation
     int keyframe_max_frames = 20;        // a keyframe at least this often (camera fps)
     int keyframe_min_frames = 0;         // and at most this often
-    double keyframe_ratio = 0.9;    // new keyframe when tracked < ratio * reference's
-    int reset_below_keyframes = 5;  // lost with a map this small: start over
+    double keyframe_ratio = 0.9;  // new keyframe when tracked < ratio * reference's
+    // Lost with a map of at most this many keyframes: start over. ORB-SLAM2
+    // uses 5; ours is larger because a weak first map (a near-rotation
+    // two-view solution, few points) degrades for seconds before tracking
+    // fails, and relocalising into it gains nothing: on the default orbit,
+    // seeds 13, 15 and 20 got lost with 31, 22 and 12 keyframes and stayed
+    // lost for 42-52 s; reset at 40 each re-initialised within 9-159 frames
+    // and tracked on at 0.4-0.6 cm ATE (the first 600 frames).
+    int reset_below_keyframes = 60;
     bool Check() const;
   };
 

@@ -27,6 +27,8 @@ void ReadTracking(const YamlMap& m, Tracker::Options* o) {
   o->keyframe_max_frames = m.Int("keyframe_max_frames", o->keyframe_max_frames, 1, 1000);
   o->keyframe_min_frames = m.Int("keyframe_min_frames", o->keyframe_min_frames, 0, 1000);
   o->keyframe_ratio = m.Number("keyframe_ratio", o->keyframe_ratio, 0.1, 1.0);
+  o->reset_below_keyframes =
+      m.Int("reset_below_keyframes", o->reset_below_keyframes, 0, 100000);
   m.Finish();
 }
 

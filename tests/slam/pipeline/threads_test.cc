@@ -212,5 +212,45 @@ TEST(SystemThreads, LockstepRunsAreBitIdentical) {
               sa.objects.size());
 }
 
+// Lost while the map is young, the system starts over (Tracker::Options::
+// reset_below_keyframes): 80 frames of the flight, 20 black ones, then the
+// flight from frame 100 on. With the rule the second half is tracked in a new
+// map; without it the old map stays and nothing resets.
+TEST(SystemThreads, LostWithAYoungMapStartsOver) {
+  const Flight& flight = TheFlight();
+  const auto fly = [&](int reset_below_keyframes) {
+    SystemOptions options;
+    options.mode = PipelineMode::kLockstep;
+    options.semantic.enabled = false;
+    options.tracker.reset_below_keyframes = reset_below_keyframes;
+    auto system = std::make_unique<System>(flight.camera, options, TheVocabulary(),
+                                           nullptr, std::nullopt);
+    const cv::Mat black = cv::Mat::zeros(flight.gray[0].size(), CV_8UC1);
+    for (size_t k = 0; k < flight.gray.size(); ++k) {
+      const bool blind = k >= 80 && k < 100;
+      system->Track(blind ? black : flight.gray[k], flight.truth[k].t_ns);
+    }
+    system->Finish();
+    return system;
+  };
+  const auto started_over = fly(1000);
+  EXPECT_EQ(started_over->Stats().resets, 1);
+  const std::vector<StampedPose> second = started_over->FrameTrajectory();
+  ASSERT_GT(second.size(), 40u);
+  EXPECT_GE(second.front().t_ns, flight.truth[100].t_ns);  // the first map is gone
+  EXPECT_EQ(started_over->frames().back().state, TrackingState::kOk);
+  const AteResult ate = ComputeAte(second, flight.truth, Alignment::kSim3);
+  ASSERT_TRUE(ate.ok()) << ate.failure;
+  EXPECT_LT(ate.resultant.rmse, 0.05) << "ATE RMSE " << ate.resultant.rmse << " m";
+
+  const auto kept = fly(0);
+  EXPECT_EQ(kept->Stats().resets, 0);
+  const std::vector<StampedPose> first = kept->FrameTrajectory();
+  ASSERT_FALSE(first.empty());
+  EXPECT_LT(first.front().t_ns, flight.truth[80].t_ns);  // the first map stays
+  std::printf("reset: %zu poses from %.2f s in the new map; kept: %zu poses\n",
+              second.size(), NsToSeconds(second.front().t_ns), first.size());
+}
+
 }  // namespace
 }  // namespace ptisim::slam
