@@ -11,7 +11,7 @@ source "$(dirname "$0")/cli_test_lib.sh"
 
 tiny=(--frames 60 --size 320x240)
 
-for cmd in sweep stress merge; do
+for cmd in sweep stress merge bench; do
   check "help $cmd" run 0 "$cmd" --help
 done
 
@@ -80,5 +80,11 @@ check "stress runs" run 0 stress --scenarios normal,rapid_rotation --runs 1 "${t
 check "stress prints the Table 7 layout" contains "Table 7 layout"
 check "stress shows the paper's rapid rotation cell" contains "6/10, 0.2802 m"
 check "stress wrote its plot" test -s "$tmp/stress/stress_ate.png" -a -s "$tmp/stress/report.md"
+
+# Bench: a run plus the Table 8 layout.
+check "bench runs" run 0 bench "${tiny[@]}" --out "$tmp/bench"
+check "bench prints the Table 8 layout" contains "Table 8 layout"
+check "bench names the real-time factor" contains "real-time factor"
+check "bench reports peak memory" contains "peak memory"
 
 finish

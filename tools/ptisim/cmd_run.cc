@@ -3,6 +3,8 @@
 // the scene's survey its geo-positioning) and score it against the exact
 // ground truth.
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -30,7 +32,67 @@ constexpr double kSurveySigmaM = 0.02;
 struct RunCliOptions {
   SimulationOptions sim;
   SlamCommandOptions slam;
+  bool bench = false;  // ptisim bench: also the Table 8 layout
 };
+
+// Peak resident memory of this process so far, MiB.
+double PeakRssMib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: KiB
+}
+
+std::string Fmt(const char* format, double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), format, value);
+  return buffer;
+}
+
+// `ptisim bench`'s table: per module the median, min and max per call, and
+// its total against the run's wall time, beside the paper's Table 8.
+std::string FormatBenchTable(const nlohmann::json& report, double flight_s) {
+  const nlohmann::json& t = report["timing"];
+  const double wall_s = t.value("wall_s", 0.0);
+  std::string text =
+      "Table 8 layout (ms per call; total s and its share of the run's wall time; "
+      "threads overlap, so shares need not add up)\n"
+      "  module                     calls   median      min      max   total s  share  "
+      "paper\n";
+  const auto row = [&](const char* name, const nlohmann::json& j, const char* paper) {
+    const bool has = j.is_object() && j.contains("count") && j.value("count", 0) > 0;
+    const double count = has ? j["count"].get<double>() : 0.0;
+    const auto field = [&](const char* plain, const char* with_unit) {
+      return j.contains(plain) ? j[plain].get<double>() : j.value(with_unit, 0.0);
+    };
+    const double total_s = has ? field("mean", "mean_ms") * count / 1000.0 : 0.0;
+    char line[200];
+    if (!has) {
+      std::snprintf(line, sizeof(line), "  %-24s %7s %8s %8s %8s %9s %6s  %s\n", name, "-", "-",
+                    "-", "-", "-", "-", paper);
+    } else {
+      std::snprintf(line, sizeof(line), "  %-24s %7.0f %8.1f %8.1f %8.1f %9.1f %5.0f%%  %s\n",
+                    name, count, field("median", "median_ms"), field("min", "min_ms"),
+                    field("max", "max_ms"), total_s, 100.0 * total_s / std::max(wall_s, 1e-9),
+                    paper);
+    }
+    text += line;
+  };
+  row("rendering", t.value("render_ms", nlohmann::json()), "-");
+  row("tracking", t.value("track_ms", nlohmann::json()), "81");
+  row("  of it ORB extraction", t.value("extract_ms", nlohmann::json()), "-");
+  row("local mapping (thread)", t.value("mapping_ms", nlohmann::json()), "-");
+  row("loop closing (thread)", t.value("loop_ms", nlohmann::json()), "-");
+  row("segmentation (thread)", t.value("segmentation_ms", nlohmann::json()), "291");
+  row("semantic batch (thread)", t.value("semantic_batch_ms", nlohmann::json()), "703");
+  const nlohmann::json& render = t.value("render_ms", nlohmann::json::object());
+  const double render_fps = 1000.0 / std::max(render.value("median", 0.0), 1e-9);
+  text += "whole run: " + Fmt("%.1f", wall_s) + " s wall for " + Fmt("%.1f", flight_s) +
+          " s of flight, real-time factor " + Fmt("%.2f", flight_s / std::max(wall_s, 1e-9)) +
+          " (goal: 60 s of flight in <= 60 s); rendering " + Fmt("%.1f", render_fps) +
+          " frames/s (median); peak memory " + Fmt("%.0f", t.value("peak_rss_mib", 0.0)) +
+          " MiB\n";
+  return text;
+}
 
 void Run(RunCliOptions o) {
   slam::SystemOptions options = o.slam.Load(o.sim.scene.sets);
@@ -58,12 +120,14 @@ void Run(RunCliOptions o) {
                                        : simulation.FrameCount();
   sim::RenderedFrame frame;
   std::vector<LightSample> light;
+  std::vector<double> render_frame_ms;
   double render_ms = 0.0;
   const auto start = std::chrono::steady_clock::now();
   for (int k = 0; k < frames; ++k) {
     const slam::Stopwatch render_clock;
     const SimulatedFrame s = simulation.Render(k, k, &frame);
-    render_ms += render_clock.ElapsedMs();
+    render_frame_ms.push_back(render_clock.ElapsedMs());
+    render_ms += render_frame_ms.back();
     truth.poses.push_back({s.poses.t_ns, s.poses.world_from_cam});
     light.push_back({s.lighting.t_s, s.lighting.sun_luminance, s.lighting.cloud_coverage,
                      s.lighting.sun_angle_deg});
@@ -102,6 +166,8 @@ void Run(RunCliOptions o) {
   WriteSemanticResults(system, out.staging(), survey, &truth, &report);
   report["timing"]["render_ms_mean"] = render_ms / std::max(frames, 1);
   report["timing"]["wall_s"] = wall_s;
+  report["timing"]["render_ms"] = TimingJson(render_frame_ms);
+  report["timing"]["peak_rss_mib"] = PeakRssMib();
   slam::WriteTextFile(out.Path("report.json"), report.dump(2) + "\n");
   RunPlotInputs plots{
       truth.poses, system.FrameTrajectory(), truth.truth_from_slam, truth.insulators,
@@ -114,6 +180,7 @@ void Run(RunCliOptions o) {
   out.Commit();
   PrintSlamSummary(report, report.value("ate_table", ""));
   std::printf("%s", FormatSemanticTables(report).c_str());
+  if (o.bench) std::printf("%s", FormatBenchTable(report, frames / simulation.fps()).c_str());
   std::printf("wrote %s: %d frames in %.1f s (rendering %.1f ms/frame)\n",
               o.slam.out.c_str(), frames, wall_s, render_ms / std::max(frames, 1));
 }
@@ -124,6 +191,18 @@ void AddRunCommand(CLI::App* app) {
   auto o = std::make_shared<RunCliOptions>();
   CLI::App* cmd = app->add_subcommand(
       "run", "Render a flight, run PTI-SLAM on it in the same process and evaluate it");
+  o->sim.AddTo(cmd);
+  o->slam.AddTo(cmd);
+  cmd->callback([o] { Run(*o); });
+}
+
+void AddBenchCommand(CLI::App* app) {
+  auto o = std::make_shared<RunCliOptions>();
+  o->bench = true;
+  CLI::App* cmd = app->add_subcommand(
+      "bench",
+      "ptisim run, then the Table 8 layout: ms per module (median, min, max), the share of "
+      "each in the wall time, rendering frames/s, the real-time factor and peak memory");
   o->sim.AddTo(cmd);
   o->slam.AddTo(cmd);
   cmd->callback([o] { Run(*o); });

@@ -75,6 +75,7 @@ void AddEvalCommand(CLI::App* app);
 void AddVocabCommand(CLI::App* app);
 void AddSlamCommand(CLI::App* app);
 void AddRunCommand(CLI::App* app);
+void AddBenchCommand(CLI::App* app);  // run + the Table 8 layout
 void AddSweepCommands(CLI::App* app);  // sweep, stress, merge
 
 }  // namespace ptisim::tools

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   ptisim::tools::AddVocabCommand(&app);
   ptisim::tools::AddSlamCommand(&app);
   ptisim::tools::AddRunCommand(&app);
+  ptisim::tools::AddBenchCommand(&app);
   ptisim::tools::AddSweepCommands(&app);
   try {
     app.parse(argc, argv);

@@ -11,7 +11,6 @@
 #include "tools/ptisim/common.h"
 
 namespace ptisim::tools {
-namespace {
 
 nlohmann::json TimingJson(const std::vector<double>& ms) {
   if (ms.empty()) return nlohmann::json{{"count", 0}};
@@ -19,6 +18,8 @@ nlohmann::json TimingJson(const std::vector<double>& ms) {
   return nlohmann::json{{"count", s.count}, {"median", s.median}, {"mean", s.mean},
                         {"min", s.min},     {"max", s.max},       {"sd", s.sd}};
 }
+
+namespace {
 
 std::string TrackingCsv(const slam::System& system) {
   std::string text = "frame,t_ns,state,relocalised,inliers,track_ms,extract_ms\n";

@@ -14,6 +14,9 @@
 
 namespace ptisim::tools {
 
+// Timings in ms as report.json holds them: count, median, mean, min, max, sd.
+nlohmann::json TimingJson(const std::vector<double>& ms);
+
 // Writes the results of a finished `system` into folder `dir` and returns the
 // report (also written as report.json). `truth` may be empty (no evaluation).
 // The evaluation is tools' business: slam/ never sees the truth.
