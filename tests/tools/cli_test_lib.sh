@@ -24,6 +24,13 @@ contains() { grep -q -- "$1" "$tmp/out" || { echo "output lacks '$1':"; cat "$tm
 
 same() { cmp -s "$1" "$2" || { echo "$1 and $2 differ"; return 1; }; }
 
+# A sweep's results.csv without its timing columns: what must match when the
+# same jobs run on another engine (local pool, GNU parallel, Slurm).
+deterministic() {  # deterministic RESULTS_CSV
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) keep[i] = ($i !~ /_ms$|wall_s/) }
+           { line = ""; for (i = 1; i <= NF; i++) if (keep[i]) line = line $i ","; print line }' "$1"
+}
+
 finish() {  # prints the tally; the exit status says whether all passed
   echo "$passed passed, $failed failed"
   [ "$failed" -eq 0 ]

@@ -42,12 +42,6 @@ check "resume with nothing left to do" run 0 sweep --set slam.semantic.window=6,
 check "resume ran no job" contains "0 to run, 4 done before"
 check "resume of a different sweep refused" run 2 sweep --set slam.semantic.window=6,12 --seeds 2 "${tiny[@]}" --out "$tmp/local" --resume
 
-# Everything but the timing columns must match across engines.
-deterministic() {  # deterministic RESULTS_CSV: the columns that do not time anything
-  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) keep[i] = ($i !~ /_ms$|wall_s/) }
-           { line = ""; for (i = 1; i <= NF; i++) if (keep[i]) line = line $i ","; print line }' "$1"
-}
-
 # GNU parallel runs the emitted lines; merge gives the same table.
 check "emit jobs" run 0 sweep --set slam.semantic.window=6,10 --seeds 2 "${tiny[@]}" --out "$tmp/par" --emit-jobs "$tmp/jobs.txt"
 check "emit names parallel and sbatch" contains "sbatch"

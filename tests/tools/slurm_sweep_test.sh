@@ -86,10 +86,6 @@ check "sbatch runs the array to the end" sbatch --wait --cpus-per-task=1 "$tmp/j
 check "four reports" test "$(ls "$tmp"/slurm_sweep/runs/*/report.json 2>/dev/null | wc -l)" -eq 4
 check "merge of the Slurm run" run 0 merge "$tmp/slurm_sweep" --out "$tmp/slurm_merged"
 
-deterministic() {  # the results.csv columns that do not time anything
-  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) keep[i] = ($i !~ /_ms$|wall_s/) }
-           { line = ""; for (i = 1; i <= NF; i++) if (keep[i]) line = line $i ","; print line }' "$1"
-}
 deterministic "$tmp/local/results.csv" >"$tmp/local.det"
 deterministic "$tmp/slurm_merged/results.csv" >"$tmp/slurm.det"
 check "Slurm and the local pool agree" same "$tmp/local.det" "$tmp/slurm.det"
