@@ -42,12 +42,6 @@ double PeakRssMib() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: KiB
 }
 
-std::string Fmt(const char* format, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, value);
-  return buffer;
-}
-
 // `ptisim bench`'s table: per module the median, min and max per call, and
 // its total against the run's wall time, beside the paper's Table 8.
 std::string FormatBenchTable(const nlohmann::json& report, double flight_s) {
@@ -67,13 +61,14 @@ std::string FormatBenchTable(const nlohmann::json& report, double flight_s) {
     const double total_s = has ? field("mean", "mean_ms") * count / 1000.0 : 0.0;
     char line[200];
     if (!has) {
-      std::snprintf(line, sizeof(line), "  %-24s %7s %8s %8s %8s %9s %6s  %s\n", name, "-", "-",
-                    "-", "-", "-", "-", paper);
+      std::snprintf(line, sizeof(line), "  %-24s %7s %8s %8s %8s %9s %6s  %s\n", name,
+                    "-", "-", "-", "-", "-", "-", paper);
     } else {
-      std::snprintf(line, sizeof(line), "  %-24s %7.0f %8.1f %8.1f %8.1f %9.1f %5.0f%%  %s\n",
-                    name, count, field("median", "median_ms"), field("min", "min_ms"),
-                    field("max", "max_ms"), total_s, 100.0 * total_s / std::max(wall_s, 1e-9),
-                    paper);
+      std::snprintf(line, sizeof(line),
+                    "  %-24s %7.0f %8.1f %8.1f %8.1f %9.1f %5.0f%%  %s\n", name, count,
+                    field("median", "median_ms"), field("min", "min_ms"),
+                    field("max", "max_ms"), total_s,
+                    100.0 * total_s / std::max(wall_s, 1e-9), paper);
     }
     text += line;
   };
@@ -87,7 +82,8 @@ std::string FormatBenchTable(const nlohmann::json& report, double flight_s) {
   const nlohmann::json& render = t.value("render_ms", nlohmann::json::object());
   const double render_fps = 1000.0 / std::max(render.value("median", 0.0), 1e-9);
   text += "whole run: " + Fmt("%.1f", wall_s) + " s wall for " + Fmt("%.1f", flight_s) +
-          " s of flight, real-time factor " + Fmt("%.2f", flight_s / std::max(wall_s, 1e-9)) +
+          " s of flight, real-time factor " +
+          Fmt("%.2f", flight_s / std::max(wall_s, 1e-9)) +
           " (goal: 60 s of flight in <= 60 s); rendering " + Fmt("%.1f", render_fps) +
           " frames/s (median); peak memory " + Fmt("%.0f", t.value("peak_rss_mib", 0.0)) +
           " MiB\n";
@@ -180,7 +176,8 @@ void Run(RunCliOptions o) {
   out.Commit();
   PrintSlamSummary(report, report.value("ate_table", ""));
   std::printf("%s", FormatSemanticTables(report).c_str());
-  if (o.bench) std::printf("%s", FormatBenchTable(report, frames / simulation.fps()).c_str());
+  if (o.bench)
+    std::printf("%s", FormatBenchTable(report, frames / simulation.fps()).c_str());
   std::printf("wrote %s: %d frames in %.1f s (rendering %.1f ms/frame)\n",
               o.slam.out.c_str(), frames, wall_s, render_ms / std::max(frames, 1));
 }
@@ -201,7 +198,8 @@ void AddBenchCommand(CLI::App* app) {
   o->bench = true;
   CLI::App* cmd = app->add_subcommand(
       "bench",
-      "ptisim run, then the Table 8 layout: ms per module (median, min, max), the share of "
+      "ptisim run, then the Table 8 layout: ms per module (median, min, max), the share "
+      "of "
       "each in the wall time, rendering frames/s, the real-time factor and peak memory");
   o->sim.AddTo(cmd);
   o->slam.AddTo(cmd);

@@ -63,6 +63,12 @@ std::vector<double> ParseNumbers(const std::string& text, const std::string& opt
   return values;
 }
 
+std::string Fmt(const char* format, double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), format, value);
+  return buffer;
+}
+
 std::vector<slam::YamlOverride> ParseOverrides(const std::vector<std::string>& sets) {
   std::vector<slam::YamlOverride> out;
   for (const std::string& s : sets) out.push_back(slam::ParseOverride(s));

@@ -28,6 +28,8 @@ void ParseSize(const std::string& text, const std::string& option, int* width,
 // Parses N whitespace- or comma-separated numbers; throws naming `option`.
 std::vector<double> ParseNumbers(const std::string& text, const std::string& option,
                                  size_t n);
+// `value` through a printf `format` with one double ("%.2f").
+std::string Fmt(const char* format, double value);
 // Parses all --set options.
 std::vector<slam::YamlOverride> ParseOverrides(const std::vector<std::string>& sets);
 
@@ -75,7 +77,7 @@ void AddEvalCommand(CLI::App* app);
 void AddVocabCommand(CLI::App* app);
 void AddSlamCommand(CLI::App* app);
 void AddRunCommand(CLI::App* app);
-void AddBenchCommand(CLI::App* app);  // run + the Table 8 layout
+void AddBenchCommand(CLI::App* app);   // run + the Table 8 layout
 void AddSweepCommands(CLI::App* app);  // sweep, stress, merge
 
 }  // namespace ptisim::tools

@@ -10,6 +10,7 @@
 #include "slam/eval/paper_reference.h"
 #include "slam/eval/report.h"
 #include "slam/eval/trajectory_error.h"
+#include "tools/ptisim/common.h"
 
 namespace ptisim::tools {
 namespace {
@@ -20,12 +21,6 @@ constexpr double kGhostRadiusM = 0.3;
 nlohmann::json Stats(const std::vector<double>& values, const std::string& unit) {
   if (values.empty()) return nlohmann::json{{"count", 0}};
   return slam::ToJson(slam::Summarize(values), unit);
-}
-
-std::string Fmt(const char* format, double a) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, a);
-  return buffer;
 }
 
 std::string ObjectsCsv(const slam::SemanticSnapshot& s,

@@ -11,6 +11,7 @@
 #include "slam/core/error.h"
 #include "slam/core/text_file.h"
 #include "slam/eval/paper_reference.h"
+#include "slam/eval/trajectory_error.h"
 
 namespace ptisim::tools {
 namespace fs = std::filesystem;
@@ -70,18 +71,13 @@ SweepAxis FileAxis(const std::string& name, const std::string& option,
   return axis;
 }
 
-double Median(std::vector<double> values) {
-  if (values.empty()) return -1.0;
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+// Median and mean of `values` (slam::Summarize), -1 when there are none.
+double Median(const std::vector<double>& values) {
+  return values.empty() ? -1.0 : slam::Summarize(values).median;
 }
 
 double Mean(const std::vector<double>& values) {
-  if (values.empty()) return -1.0;
-  double sum = 0.0;
-  for (double v : values) sum += v;
-  return sum / static_cast<double>(values.size());
+  return values.empty() ? -1.0 : slam::Summarize(values).mean;
 }
 
 // A number at a dotted path of `j`, if there.
