@@ -14,14 +14,6 @@
 namespace fs = std::filesystem;
 
 namespace ptisim::sim {
-namespace {
-
-double Fraction(const cv::Mat& mask) {
-  return mask.empty() ? 0.0 : cv::countNonZero(mask) / static_cast<double>(mask.total());
-}
-
-}  // namespace
-
 SequenceWriter::SequenceWriter(const std::string& out_dir, bool force,
                                const Options& options, const slam::Camera& camera)
     : options_(options), camera_(camera), dir_(out_dir, force) {
@@ -70,8 +62,7 @@ void SequenceWriter::AddFrame(const RenderedFrame& frame, const cv::Mat& segment
   poses_.push_back({frame.t_ns, frame.world_from_cam});
   truths_.push_back(truth);
   lighting_.push_back(lighting);
-  saturated_fraction_.push_back(Fraction(frame.saturated));
-  glint_fraction_.push_back(Fraction(frame.glint));
+  RecordImageFractions(frame, &lighting_.back());
 }
 
 void SequenceWriter::WriteIndexFiles() const {
@@ -120,14 +111,7 @@ void SequenceWriter::WriteIndexFiles() const {
     slam::WriteEurocSensorYaml(dir_.Path("mav0/cam0/sensor.yaml"), camera_, options_.fps);
     slam::WriteTextFile(dir_.Path("mav0/state_groundtruth_estimate0/data.csv"), gt);
   }
-  std::string csv = LightingRecord::CsvHeader() + ",saturated_fraction,glint_fraction\n";
-  char line[64];
-  for (size_t i = 0; i < lighting_.size(); ++i) {
-    std::snprintf(line, sizeof(line), ",%.6f,%.6f\n", saturated_fraction_[i],
-                  glint_fraction_[i]);
-    csv += lighting_[i].CsvRow() + line;
-  }
-  slam::WriteTextFile(dir_.Path("lighting.csv"), csv);
+  slam::WriteTextFile(dir_.Path("lighting.csv"), LightingCsv(lighting_));
 }
 
 void SequenceWriter::Commit(const Scene& scene, const std::string& manifest_json) {

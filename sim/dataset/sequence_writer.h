@@ -67,8 +67,7 @@ class SequenceWriter {
   slam::StagedOutputDir dir_;
   std::vector<slam::StampedPose> poses_;
   std::vector<FrameTruth> truths_;
-  std::vector<LightingRecord> lighting_;
-  std::vector<double> saturated_fraction_, glint_fraction_;
+  std::vector<LightingRecord> lighting_;  // with the frames' image fractions
 };
 
 }  // namespace ptisim::sim

@@ -119,11 +119,13 @@ nlohmann::json ToJson(const RpeResult& rpe) {
 }
 
 nlohmann::json ToJson(const RunVerdict& v) {
-  return {{"success", v.success},
-          {"reason", v.reason},
-          {"ate_threshold_m", v.ate_threshold_m},
-          {"scene_scale_m", v.scene_scale_m},
-          {"lost_tail_s", v.lost_tail_s}};
+  nlohmann::json j = {{"success", v.success},
+                      {"reason", v.reason},
+                      {"ate_threshold_m", v.ate_threshold_m},
+                      {"scene_scale_m", v.scene_scale_m},
+                      {"lost_tail_s", v.lost_tail_s}};
+  if (v.failure_t_ns) j["failure_t_s"] = NsToSeconds(*v.failure_t_ns);
+  return j;
 }
 
 }  // namespace ptisim::slam

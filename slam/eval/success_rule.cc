@@ -52,6 +52,7 @@ RunVerdict SuccessRule::Judge(const std::vector<FrameTracking>& frames,
   // Section 4.6.1, first case: "the system state is lost and the relocation
   // fails", read as: tracking never comes back for the rest of the run.
   if (frames.empty()) {
+    if (!truth.empty()) v.failure_t_ns = truth.front().t_ns;
     v.reason = "never initialised";
     return v;
   }
@@ -61,11 +62,13 @@ RunVerdict SuccessRule::Judge(const std::vector<FrameTracking>& frames,
   }
   if (last_tracked < 0) {
     v.lost_tail_s = NsToSeconds(frames.back().t_ns - frames.front().t_ns);
+    v.failure_t_ns = frames.front().t_ns;
     v.reason = "no frame tracked after initialisation";
     return v;
   }
   v.lost_tail_s = NsToSeconds(frames.back().t_ns - frames[last_tracked].t_ns);
   if (v.lost_tail_s > options_.max_lost_tail_s) {
+    v.failure_t_ns = frames[last_tracked + 1].t_ns;
     v.reason =
         Printf("tracking lost for the last %.2f s without relocalisation (limit %.2f s)",
                v.lost_tail_s, options_.max_lost_tail_s);
@@ -85,6 +88,19 @@ RunVerdict SuccessRule::Judge(const std::vector<FrameTracking>& frames,
   v.success = true;
   v.reason = Printf("tracked to the end; ATE RMSE %.4f m within the limit %.4f m",
                     *ate_rmse_m, v.ate_threshold_m);
+  return v;
+}
+
+RunVerdict SuccessRule::Judge(const std::vector<FrameTracking>& frames,
+                              const AteResult& ate,
+                              const std::vector<StampedPose>& truth) const {
+  RunVerdict v = Judge(
+      frames, ate.ok() ? std::optional<double>(ate.resultant.rmse) : std::nullopt, truth);
+  if (v.success || v.failure_t_ns || !ate.ok()) return v;
+  // RMSE above the limit implies some pose above it.
+  for (size_t i = 0; i < ate.per_pose_error_m.size() && !v.failure_t_ns; ++i) {
+    if (ate.per_pose_error_m[i] > v.ate_threshold_m) v.failure_t_ns = ate.t_ns[i];
+  }
   return v;
 }
 

@@ -12,6 +12,7 @@
 #include "slam/core/sequence.h"
 #include "slam/core/time.h"
 #include "slam/eval/paper_reference.h"
+#include "slam/eval/trajectory_error.h"
 
 namespace ptisim::slam {
 
@@ -28,6 +29,11 @@ struct RunVerdict {
   double ate_threshold_m = 0.0;  // RMSE limit applied, m
   double scene_scale_m = 0.0;    // scale of the true trajectory, m (0 if overridden)
   double lost_tail_s = 0.0;      // time from the last tracked frame to the last frame
+  // When the run broke (failures only): the first frame of the lost tail; the
+  // first frame after initialisation when nothing was tracked, the first
+  // true pose when never initialised; or (Judge with the AteResult) the first
+  // pose whose error exceeds the limit.
+  std::optional<TimestampNs> failure_t_ns;
 };
 
 // Judges runs by Section 4.6.1.
@@ -65,6 +71,10 @@ class SuccessRule {
   // true trajectory that sets the scale.
   RunVerdict Judge(const std::vector<FrameTracking>& frames,
                    std::optional<double> ate_rmse_m,
+                   const std::vector<StampedPose>& truth) const;
+  // The same from the ATE itself (no RMSE when !ate.ok()), which also dates
+  // an ATE failure.
+  RunVerdict Judge(const std::vector<FrameTracking>& frames, const AteResult& ate,
                    const std::vector<StampedPose>& truth) const;
 
  private:

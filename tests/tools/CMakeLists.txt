@@ -1,5 +1,7 @@
 ptisim_add_test(tools_sweep_test SRCS sweep_test.cc LINK ptisim_tool_common)
 ptisim_add_test(tools_run_report_test SRCS run_report_test.cc LINK ptisim_tool_common)
+ptisim_add_test(tools_simulation_test SRCS simulation_test.cc LINK ptisim_tool_common)
+ptisim_add_test(tools_lighting_analysis_test SRCS lighting_analysis_test.cc LINK ptisim_tool_common)
 
 # The command-line tests run the Release ptisim only: under the sanitizers
 # they took 80 s of CI's time, and the libraries they drive are covered by

@@ -14,37 +14,6 @@ namespace ptisim::tools {
 namespace {
 namespace fs = std::filesystem;
 
-// 20 Hz light, the sun at `level(t)`.
-template <typename Level>
-std::vector<LightSample> Light(double seconds, Level level) {
-  std::vector<LightSample> light;
-  for (int k = 0; k <= static_cast<int>(seconds * 20); ++k)
-    light.push_back({k / 20.0, level(k / 20.0), 0.3, 40.0});
-  return light;
-}
-
-TEST(LightingEvents, AStepRampIsOneEventAndSteadyLightNone) {
-  // Down to 30 % over 1.5 s from t = 18 s, as light_change.yaml does.
-  const auto ramp = [](double t) {
-    return t < 18 ? 1.0 : t > 19.5 ? 0.3 : 1.0 - 0.7 * (t - 18) / 1.5;
-  };
-  const std::vector<double> events = LightingEvents(Light(30, ramp));
-  ASSERT_EQ(events.size(), 1u);
-  EXPECT_GT(events[0], 18.0);
-  EXPECT_LT(events[0], 19.5);
-  EXPECT_TRUE(LightingEvents(Light(30, [](double) { return 1.0; })).empty());
-  // Slow drift (5 % a second) is no event.
-  EXPECT_TRUE(LightingEvents(Light(10, [](double t) { return 1.0 - 0.05 * t; })).empty());
-}
-
-TEST(LightingEvents, CloudCoverStepsCount) {
-  std::vector<LightSample> light = Light(10, [](double) { return 1.0; });
-  for (LightSample& s : light) s.cloud_coverage = s.t_s < 5 ? 0.1 : 0.6;
-  const std::vector<double> events = LightingEvents(light);
-  ASSERT_EQ(events.size(), 1u);
-  EXPECT_NEAR(events[0], 5.0, 1e-9);
-}
-
 // Pixels of exactly `rgb` in `image`.
 int CountColour(const cv::Mat& image, cv::Scalar rgb) {
   cv::Mat mask;

@@ -159,7 +159,13 @@ class MergeTest : public ::testing::Test {
 
 TEST_F(MergeTest, ListsMissingAndCorruptJobsAndMergesTheRest) {
   WriteReport("job_0001", Report(true, 0.01, 100, true));
-  WriteReport("job_0002", Report(false, 0.90, 120, false));
+  nlohmann::json failed = nlohmann::json::parse(Report(false, 0.90, 120, false));
+  failed["success"]["reason"] = "ATE RMSE 0.9000 m exceeds the limit 0.6000 m";
+  failed["success"]["failure_t_s"] = 12.5;
+  failed["success"]["light"] = {{"t_s", 12.5},
+                                {"sun_angle_deg", 20.0},
+                                {"conditions", {"sun 14 deg from the optical axis"}}};
+  WriteReport("job_0002", failed.dump());
   WriteReport("job_0003", "{ not json");
   // job_0004 never ran.
   const MergeInput input = ReadResults({dir_});
@@ -187,6 +193,16 @@ TEST_F(MergeTest, ListsMissingAndCorruptJobsAndMergesTheRest) {
   EXPECT_NE(summary.find("recommended window: N = 6"), std::string::npos);
   EXPECT_NE(summary.find("0.285 m, 521 / 488 / 33 ms"),
             std::string::npos);  // paper's N = 6
+  // The failed run with its verdict and the light that broke it.
+  EXPECT_NE(
+      summary.find("- slam.semantic.window=6 seed 2: ATE RMSE 0.9000 m exceeds the "
+                   "limit 0.6000 m; sun 14 deg from the optical axis (at t = 12.5 s"),
+      std::string::npos)
+      << summary;
+  const nlohmann::json json = SummaryJson(input, cells);
+  ASSERT_EQ(json["failures"].size(), 1u);
+  EXPECT_EQ(json["failures"][0]["seed"], 2);
+  EXPECT_EQ(json["failures"][0]["failure_t_s"], 12.5);
 }
 
 TEST_F(MergeTest, AFolderThatIsNeitherASweepNorARunIsBadInput) {

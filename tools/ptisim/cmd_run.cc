@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include <opencv2/imgproc.hpp>
 
@@ -16,6 +17,7 @@
 #include "slam/core/output_dir.h"
 #include "slam/core/text_file.h"
 #include "tools/ptisim/common.h"
+#include "tools/ptisim/lighting_analysis.h"
 #include "tools/ptisim/run_report.h"
 #include "tools/ptisim/semantic_results.h"
 #include "tools/ptisim/simulation.h"
@@ -114,19 +116,18 @@ void Run(RunCliOptions o) {
   CameraClock clock(options.mode, simulation.fps());
   const int frames = o.slam.frames > 0 ? std::min(o.slam.frames, simulation.FrameCount())
                                        : simulation.FrameCount();
-  sim::RenderedFrame frame;
-  std::vector<LightSample> light;
+  std::vector<sim::LightingRecord> light;
   std::vector<double> render_frame_ms;
   double render_ms = 0.0;
   const auto start = std::chrono::steady_clock::now();
-  for (int k = 0; k < frames; ++k) {
-    const slam::Stopwatch render_clock;
-    const SimulatedFrame s = simulation.Render(k, k, &frame);
-    render_frame_ms.push_back(render_clock.ElapsedMs());
-    render_ms += render_frame_ms.back();
+  RenderAhead rendering(&simulation, frames);
+  while (std::optional<RenderAhead::Item> item = rendering.Next()) {
+    const SimulatedFrame& s = item->simulated;
+    const sim::RenderedFrame& frame = item->frame;
+    render_frame_ms.push_back(item->render_ms);
+    render_ms += item->render_ms;
     truth.poses.push_back({s.poses.t_ns, s.poses.world_from_cam});
-    light.push_back({s.lighting.t_s, s.lighting.sun_luminance, s.lighting.cloud_coverage,
-                     s.lighting.sun_angle_deg});
+    light.push_back(s.lighting);
     visibility.Add(frame.instance);
     if (!clock.Admit(s.poses.t_ns)) continue;
     // The grey image a sequence on disk would give (RGB PNG read as Rec.601
@@ -160,19 +161,14 @@ void Run(RunCliOptions o) {
   // Seen whole in at least a second of flight.
   truth.visible = visibility.Visible(static_cast<int>(simulation.fps()));
   WriteSemanticResults(system, out.staging(), survey, &truth, &report);
+  slam::WriteTextFile(out.Path("lighting.csv"), sim::LightingCsv(light));
+  AddFailureLight(light, &report);  // which light broke a failed run
   report["timing"]["render_ms_mean"] = render_ms / std::max(frames, 1);
   report["timing"]["wall_s"] = wall_s;
   report["timing"]["render_ms"] = TimingJson(render_frame_ms);
   report["timing"]["peak_rss_mib"] = PeakRssMib();
   slam::WriteTextFile(out.Path("report.json"), report.dump(2) + "\n");
-  RunPlotInputs plots{
-      truth.poses, system.FrameTrajectory(), truth.truth_from_slam, truth.insulators,
-      {},          std::move(light)};
-  if (system.semantic_enabled()) {
-    for (const slam::ObjectSnapshot& o : system.Semantic().objects)
-      plots.objects_slam.push_back(o.object.centroid_world);
-  }
-  WriteRunReport(out.staging(), report, plots);
+  WriteRunReport(out.staging(), report, PlotInputs(system, truth, std::move(light)));
   out.Commit();
   PrintSlamSummary(report, report.value("ate_table", ""));
   std::printf("%s", FormatSemanticTables(report).c_str());

@@ -7,12 +7,15 @@
 #include <filesystem>
 #include <memory>
 
+#include "sim/lighting/lighting_record.h"
 #include "slam/core/error.h"
 #include "slam/core/image_io.h"
 #include "slam/core/output_dir.h"
 #include "slam/core/sequence.h"
 #include "slam/core/text_file.h"
 #include "tools/ptisim/common.h"
+#include "tools/ptisim/lighting_analysis.h"
+#include "tools/ptisim/run_report.h"
 #include "tools/ptisim/semantic_results.h"
 #include "tools/ptisim/slam_results.h"
 #include "tools/ptisim/slam_session.h"
@@ -50,6 +53,12 @@ void Run(const SlamCliOptions& o) {
     truth.insulators = slam::ParseTruthObjects(slam::ReadTextFile(objects_path),
                                                objects_path, "insulator");
   }
+  // PTI-Sim's lighting.csv, for the ATE plot's lighting events and the light
+  // that broke a failed run.
+  std::vector<sim::LightingRecord> light;
+  const std::string lighting_path = sequence.root + "/lighting.csv";
+  if (std::filesystem::exists(lighting_path))
+    light = sim::ParseLightingCsv(slam::ReadTextFile(lighting_path), lighting_path);
   const auto vocabulary = LoadVocabulary(o.slam.vocabulary);
   slam::StagedOutputDir out(o.slam.out, o.slam.force);
 
@@ -85,7 +94,9 @@ void Run(const SlamCliOptions& o) {
   const bool evaluate = !truth.poses.empty() && !truth.insulators.empty();
   WriteSemanticResults(system, out.staging(), survey, evaluate ? &truth : nullptr,
                        &report);
+  AddFailureLight(light, &report);  // which light broke a failed run
   slam::WriteTextFile(out.Path("report.json"), report.dump(2) + "\n");
+  WriteRunReport(out.staging(), report, PlotInputs(system, truth, std::move(light)));
   out.Commit();
   PrintSlamSummary(report, report.value("ate_table", ""));
   std::printf("%s", FormatSemanticTables(report).c_str());

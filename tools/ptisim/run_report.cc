@@ -9,6 +9,7 @@
 #include "slam/core/text_file.h"
 #include "slam/core/time.h"
 #include "tools/ptisim/chart.h"
+#include "tools/ptisim/lighting_analysis.h"
 
 namespace ptisim::tools {
 namespace {
@@ -37,23 +38,16 @@ std::string Number(const nlohmann::json& j, const char* key, double scale,
 
 }  // namespace
 
-std::vector<double> LightingEvents(const std::vector<LightSample>& light) {
-  // Ramps last seconds, so each frame is compared with the one a second
-  // earlier; an event covers the two seconds after it.
-  constexpr double kWindowS = 1.0, kHoldS = 2.0;
-  std::vector<double> events;
-  size_t j = 0;
-  for (size_t i = 1; i < light.size(); ++i) {
-    while (light[j].t_s < light[i].t_s - kWindowS) ++j;
-    const double before = light[j].sun_luminance, now = light[i].sun_luminance;
-    const bool sun_step = std::abs(now - before) > 0.25 * std::max({before, now, 1e-9});
-    const bool cloud_step =
-        std::abs(light[i].cloud_coverage - light[j].cloud_coverage) > 0.15;
-    if ((sun_step || cloud_step) &&
-        (events.empty() || light[i].t_s > events.back() + kHoldS))
-      events.push_back(light[i].t_s);
+RunPlotInputs PlotInputs(const slam::System& system, const SemanticTruth& truth,
+                         std::vector<sim::LightingRecord> light) {
+  RunPlotInputs plots{
+      truth.poses, system.FrameTrajectory(), truth.truth_from_slam, truth.insulators,
+      {},          std::move(light)};
+  if (system.semantic_enabled()) {
+    for (const slam::ObjectSnapshot& o : system.Semantic().objects)
+      plots.objects_slam.push_back(o.object.centroid_world);
   }
-  return events;
+  return plots;
 }
 
 void WriteRunReport(const std::string& dir, const nlohmann::json& report,
@@ -145,10 +139,12 @@ void WriteRunReport(const std::string& dir, const nlohmann::json& report,
         std::to_string(t.value("lost_frames", 0)) + " |\n";
   md += "| ATE RMSE (Sim(3)) | " + Number(ate_json, "rmse_m", 100, "%.2f cm") + " (max " +
         Number(ate_json, "max_m", 100, "%.2f cm") + ") |\n";
-  md += "| verdict (Section 4.6.1) | " +
-        report.value("success", nlohmann::json::object())
-            .value("reason", std::string("-")) +
-        " |\n";
+  const nlohmann::json& success = report.value("success", nlohmann::json::object());
+  md +=
+      "| verdict (Section 4.6.1) | " + success.value("reason", std::string("-")) + " |\n";
+  if (success.contains("light"))
+    md +=
+        "| light before the failure | " + FailureLightSummary(success["light"]) + " |\n";
   md +=
       "| loops closed | " +
       std::to_string(report.value("loops", nlohmann::json::object()).value("closed", 0)) +

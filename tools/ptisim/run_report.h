@@ -12,20 +12,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sim/lighting/lighting_record.h"
 #include "slam/core/sequence.h"
 #include "slam/core/transform.h"
 #include "slam/eval/object_error.h"
+#include "slam/pipeline/system.h"
+#include "tools/ptisim/semantic_results.h"
 #include "tools/ptisim/sweep.h"
 
 namespace ptisim::tools {
-
-// A frame's light, for marking lighting events on the ATE plot.
-struct LightSample {
-  double t_s = 0.0;
-  double sun_luminance = 0.0;
-  double cloud_coverage = 0.0;
-  double sun_angle_deg = -1.0;  // optical axis to the sun; -1 unknown
-};
 
 struct RunPlotInputs {
   std::vector<slam::StampedPose> truth;     // camera, world (ENU)
@@ -33,13 +28,13 @@ struct RunPlotInputs {
   std::optional<slam::Sim3d> truth_from_estimate;
   std::vector<slam::TruthObject> insulators;  // world (ENU)
   std::vector<Eigen::Vector3d> objects_slam;  // mapped objects, SLAM frame
-  std::vector<LightSample> light;             // per frame, may be empty
+  std::vector<sim::LightingRecord> light;     // per frame, may be empty
 };
 
-// Instants where the light steps: the sun's luminance changes by more than
-// 25 % within a second, or the cloud cover by more than 0.15; one event per
-// two seconds at most.
-std::vector<double> LightingEvents(const std::vector<LightSample>& light);
+// The plot inputs of a finished run: the truth, the system's frame
+// trajectory and mapped objects, and the light per frame.
+RunPlotInputs PlotInputs(const slam::System& system, const SemanticTruth& truth,
+                         std::vector<sim::LightingRecord> light);
 
 // Writes trajectory_top.png, trajectory_side.png, ate_over_time.png,
 // object_error.png (with objects) and report.md into `dir`.

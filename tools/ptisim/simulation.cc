@@ -1,5 +1,8 @@
 #include "tools/ptisim/simulation.h"
 
+#include "slam/core/check.h"
+#include "slam/core/time.h"
+
 namespace ptisim::tools {
 
 void SimulationOptions::AddTo(CLI::App* app) {
@@ -71,6 +74,7 @@ SimulatedFrame Simulation::Render(int plan_index, int k, sim::RenderedFrame* fra
   out.segmentation =
       segmenter_->Segment(*frame, options_.scene.seed, static_cast<uint64_t>(k));
   out.lighting = sim::MakeLightingRecord(t_s, request.sun_sky, frame->exposure_gain);
+  sim::RecordImageFractions(*frame, &out.lighting);
   out.lighting.sun_angle_deg =
       sim::SunRelativeToLook(request.sun_sky,
                              out.poses.world_from_cam.RotationMatrix().col(2))
@@ -78,6 +82,45 @@ SimulatedFrame Simulation::Render(int plan_index, int k, sim::RenderedFrame* fra
   const sim::MotionState motion = trajectory_->EvaluateNs(out.poses.t_ns);
   out.truth = sim::FrameTruth{motion.velocity_mps, motion.angular_velocity_radps};
   return out;
+}
+
+RenderAhead::RenderAhead(Simulation* simulation, int frames, int stride, size_t depth)
+    : queue_(depth) {
+  PTISIM_CHECK(simulation != nullptr && frames >= 0 && stride >= 1 && depth >= 1);
+  thread_ = std::thread(
+      [this, simulation, frames, stride] { RenderLoop(simulation, frames, stride); });
+}
+
+RenderAhead::~RenderAhead() {
+  queue_.Close();  // a thread blocked on a full queue gives up
+  thread_.join();
+}
+
+void RenderAhead::RenderLoop(Simulation* simulation, int frames, int stride) {
+  // The renderer keeps using every core, beside the SLAM's threads. Measured
+  // on 400 frames of the default run, in pairs (this VM's timing noise is
+  // about 10 %): 31.3 / 39.9 s wall, against 36.6 / 42.4 s with rendering
+  // on one thread and 39.9 / 45.2 s rendering in turn with the SLAM.
+  try {
+    for (int k = 0; k < frames; ++k) {
+      Item item;
+      item.k = k;
+      const slam::Stopwatch clock;
+      item.simulated = simulation->Render(k * stride, k, &item.frame);
+      item.render_ms = clock.ElapsedMs();
+      if (!queue_.Push(std::move(item))) return;  // the consumer has gone
+    }
+  } catch (...) {
+    error_ = std::current_exception();
+  }
+  queue_.Close();
+}
+
+std::optional<RenderAhead::Item> RenderAhead::Next() {
+  std::optional<Item> item = queue_.Pop();
+  // Closed and drained: the thread has finished writing error_.
+  if (!item && error_) std::rethrow_exception(error_);
+  return item;
 }
 
 }  // namespace ptisim::tools

@@ -3,8 +3,11 @@
 // plan, lighting, renderer, lagged auto exposure and segmenter, loaded once,
 // rendering one camera frame at a time.
 
+#include <exception>
 #include <memory>
+#include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -17,6 +20,7 @@
 #include "sim/render/renderer.h"
 #include "sim/scene/scene.h"
 #include "sim/segmenter/segmenter.h"
+#include "slam/core/bounded_queue.h"
 #include "slam/core/camera.h"
 #include "tools/ptisim/common.h"
 
@@ -71,6 +75,40 @@ class Simulation {
   std::unique_ptr<sim::Lighting> lighting_;
   std::unique_ptr<sim::ExposureController> exposure_;
   double metered_ = 0.0;
+};
+
+// Renders a simulation's frames on a thread of its own, up to `depth` frames
+// ahead of the caller, so that the next frames render while the caller works
+// on this one (`ptisim run`: while the SLAM tracks and maps). The frames are
+// exactly Simulation::Render's, in order: a frame depends only on the ones
+// before it (exposure meters on the previous frame), never on the consumer.
+class RenderAhead {
+ public:
+  struct Item {
+    int k = 0;                 // output frame index
+    SimulatedFrame simulated;  // poses, lighting, truth, segmentation
+    sim::RenderedFrame frame;  // the images
+    double render_ms = 0.0;    // wall time of Render (overlaps the caller's work)
+  };
+
+  // Starts rendering output frames 0..frames-1 (plan frame k * stride).
+  // `simulation` must outlive this object and not be used meanwhile.
+  RenderAhead(Simulation* simulation, int frames, int stride = 1, size_t depth = 2);
+  // Stops the thread (frames not taken are dropped).
+  ~RenderAhead();
+  RenderAhead(const RenderAhead&) = delete;
+  RenderAhead& operator=(const RenderAhead&) = delete;
+
+  // The next frame in order; nullopt after the last. Rethrows what rendering
+  // threw.
+  std::optional<Item> Next();
+
+ private:
+  void RenderLoop(Simulation* simulation, int frames, int stride);
+
+  slam::BoundedQueue<Item> queue_;
+  std::exception_ptr error_;  // written by the thread before it closes the queue
+  std::thread thread_;
 };
 
 }  // namespace ptisim::tools

@@ -9,6 +9,7 @@
 #include "slam/eval/success_rule.h"
 #include "slam/eval/trajectory_error.h"
 #include "tools/ptisim/common.h"
+#include "tools/ptisim/lighting_analysis.h"
 
 namespace ptisim::tools {
 
@@ -124,13 +125,12 @@ nlohmann::json WriteSlamResults(const slam::System& system, const std::string& d
       if (initialised) tracking.push_back({f.t_ns, f.state == slam::TrackingState::kOk});
     }
     const slam::SuccessRule rule{slam::SuccessRule::Options{}};
-    const slam::RunVerdict verdict = rule.Judge(
-        tracking, ate.ok() ? std::optional<double>(ate.resultant.rmse) : std::nullopt,
-        truth);
+    const slam::RunVerdict verdict = rule.Judge(tracking, ate, truth);
     report["success"] = slam::ToJson(verdict);
     const nlohmann::json drift = LoopDrift(system, truth);
     if (!drift.is_null()) report["loops"].update(drift);
-    report["ate_table"] = ate.ok() ? slam::FormatAteTable(ate) : "ATE: " + ate.failure + "\n";
+    report["ate_table"] =
+        ate.ok() ? slam::FormatAteTable(ate) : "ATE: " + ate.failure + "\n";
   }
   slam::WriteTextFile(dir + "/report.json", report.dump(2) + "\n");
   return report;
@@ -169,6 +169,10 @@ void PrintSlamSummary(const nlohmann::json& report, const std::string& ate_table
   if (report.contains("success")) {
     std::printf("verdict (Section 4.6.1): %s\n",
                 report["success"].value("reason", "").c_str());
+    if (report["success"].contains("light")) {
+      std::printf("light before the failure: %s\n",
+                  FailureLightSummary(report["success"]["light"]).c_str());
+    }
   }
 }
 

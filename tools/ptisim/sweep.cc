@@ -12,6 +12,7 @@
 #include "slam/core/text_file.h"
 #include "slam/eval/paper_reference.h"
 #include "slam/eval/trajectory_error.h"
+#include "tools/ptisim/lighting_analysis.h"
 
 namespace ptisim::tools {
 namespace fs = std::filesystem;
@@ -518,6 +519,25 @@ std::string PaperTable7(const std::string& scenario) {
   return "-";
 }
 
+// The failed runs, each with its verdict and the light before the failure
+// (ptisim run's success.light, from its lighting.csv records).
+std::string FailureList(const std::vector<JobResult>& results) {
+  std::string text;
+  for (const JobResult& r : results) {
+    const nlohmann::json& success = r.report.value("success", nlohmann::json::object());
+    if (success.value("success", true)) continue;
+    text += "- " + r.cell + " seed " + std::to_string(r.seed) + ": " +
+            success.value("reason", std::string("failed")) + "; " +
+            (success.contains("light") ? FailureLightSummary(success["light"])
+                                       : std::string("no lighting record")) +
+            "\n";
+  }
+  if (text.empty()) return "";
+  return "\nfailed runs, with the light in the 2 s before each failure (sun angle to the "
+         "optical axis, saturated and glint fractions, light steps):\n" +
+         text;
+}
+
 }  // namespace
 
 std::string FormatSummary(const MergeInput& input,
@@ -578,6 +598,7 @@ std::string FormatSummary(const MergeInput& input,
               "\n";
     }
   }
+  text += FailureList(input.results);
   if (!input.problems.empty()) {
     text += "\nnot merged (" + std::to_string(input.problems.size()) + "):\n";
     for (const std::string& p : input.problems) text += "- " + p + "\n";
@@ -652,7 +673,20 @@ nlohmann::json SummaryJson(const MergeInput& input,
                     {"points", value(c.points)},
                     {"batch_period_s", value(c.batch_period_s)}});
   }
-  return {{"kind", input.kind}, {"cells", list}, {"problems", input.problems}};
+  nlohmann::json failures = nlohmann::json::array();
+  for (const JobResult& r : input.results) {
+    const nlohmann::json& success = r.report.value("success", nlohmann::json::object());
+    if (success.value("success", true)) continue;
+    failures.push_back({{"cell", r.cell},
+                        {"seed", r.seed},
+                        {"reason", success.value("reason", std::string())},
+                        {"failure_t_s", success.value("failure_t_s", nlohmann::json())},
+                        {"light", success.value("light", nlohmann::json())}});
+  }
+  return {{"kind", input.kind},
+          {"cells", list},
+          {"failures", failures},
+          {"problems", input.problems}};
 }
 
 }  // namespace ptisim::tools

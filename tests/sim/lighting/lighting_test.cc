@@ -272,5 +272,37 @@ TEST(LightingRecord, RowMatchesHeader) {
   EXPECT_EQ(row.substr(0, 9), "3,100,22,");
 }
 
+TEST(LightingRecord, CsvRoundTripsAndBadRowsNameTheirPlace) {
+  const Lighting lighting = LoadPreset("against_sun");
+  std::vector<LightingRecord> records;
+  for (int k = 0; k < 3; ++k) {
+    records.push_back(MakeLightingRecord(k * 0.05, lighting.At(k * 0.05), 0.25));
+    records.back().sun_angle_deg = 30.0 + k;
+    records.back().saturated_fraction = 0.125 * k;
+    records.back().glint_fraction = 0.001;
+  }
+  const std::vector<LightingRecord> back =
+      ParseLightingCsv(LightingCsv(records), "l.csv");
+  ASSERT_EQ(back.size(), 3u);
+  EXPECT_DOUBLE_EQ(back[2].t_s, 0.1);
+  EXPECT_DOUBLE_EQ(back[2].sun_angle_deg, 32.0);
+  EXPECT_DOUBLE_EQ(back[2].saturated_fraction, 0.25);
+  EXPECT_DOUBLE_EQ(back[1].glint_fraction, 0.001);
+  EXPECT_NEAR(back[0].sun_luminance, records[0].sun_luminance,
+              1e-5 * records[0].sun_luminance);
+  const std::string header = LightingRecord::CsvHeader() + "\n";
+  try {
+    ParseLightingCsv(header + "0,1,2,3,4,5,6,7,8,x\n", "l.csv");
+    FAIL() << "a bad number was accepted";
+  } catch (const slam::InputError& e) {
+    EXPECT_EQ(e.where().file, "l.csv");
+    EXPECT_EQ(e.where().line, 2);
+    EXPECT_EQ(e.where().field, "glint_fraction");
+  }
+  EXPECT_THROW(ParseLightingCsv(header + "0,1,2\n", "l.csv"), slam::InputError);
+  EXPECT_THROW(ParseLightingCsv("t_s,sun\n", "l.csv"), slam::InputError);
+  EXPECT_THROW(ParseLightingCsv("", "l.csv"), slam::InputError);
+}
+
 }  // namespace
 }  // namespace ptisim::sim

@@ -88,6 +88,33 @@ TEST(SuccessRule, NeverInitialisedOrNeverTrackedOrNoAteFails) {
   EXPECT_NE(no_ate.reason.find("ATE"), std::string::npos);
 }
 
+TEST(SuccessRule, DatesTheFailure) {
+  const SuccessRule rule{SuccessRule::Options()};
+  const auto truth = testing::MakeOrbit(200);
+  EXPECT_FALSE(rule.Judge(Frames(200), 0.15, truth).failure_t_ns.has_value());
+  // Lost from frame 100 to the end: broken at frame 100.
+  EXPECT_EQ(rule.Judge(Frames(200, 100, 200), 0.15, truth).failure_t_ns, 100 * kFrameNs);
+  EXPECT_EQ(rule.Judge(Frames(10, 0, 10), 0.1, truth).failure_t_ns, 0);
+  EXPECT_EQ(rule.Judge({}, 0.1, truth).failure_t_ns, truth.front().t_ns);
+  // Too large an ATE: broken at the first pose over the limit.
+  const double limit = rule.AteThresholdM(truth);
+  AteResult ate;
+  for (int i = 0; i < 200; ++i) {
+    ate.t_ns.push_back(i * kFrameNs);
+    ate.per_pose_error_m.push_back(i < 150 ? 0.1 * limit : 3.0 * limit);
+  }
+  ate.resultant = Summarize(ate.per_pose_error_m);
+  const RunVerdict v = rule.Judge(Frames(200), ate, truth);
+  ASSERT_FALSE(v.success);
+  EXPECT_EQ(v.failure_t_ns, 150 * kFrameNs);
+  // The lost tail wins over the error (it is the first case of the rule).
+  EXPECT_EQ(rule.Judge(Frames(200, 120, 200), ate, truth).failure_t_ns, 120 * kFrameNs);
+  // A pass with the AteResult: no date.
+  for (double& e : ate.per_pose_error_m) e = 0.1 * limit;
+  ate.resultant = Summarize(ate.per_pose_error_m);
+  EXPECT_FALSE(rule.Judge(Frames(200), ate, truth).failure_t_ns.has_value());
+}
+
 TEST(SuccessRule, OptionsCheckRejectsNonsense) {
   SuccessRule::Options o;
   EXPECT_TRUE(o.Check());
