@@ -86,7 +86,7 @@ std::vector<LightingRecord> ParseLightingCsv(const std::string& text,
       throw slam::InputError(slam::InputLocation{file, line_number, 0, "row"},
                              "has " + std::to_string(fields.size()) +
                                  " fields, expected " + std::to_string(header.size()));
-    double v[10];
+    std::vector<double> v(header.size());
     for (size_t i = 0; i < header.size(); ++i) {
       v[i] = slam::ParseCsvNumber(
           fields[i],

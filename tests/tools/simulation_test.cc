@@ -22,11 +22,13 @@ bool SameImage(const cv::Mat& a, const cv::Mat& b) {
          cv::norm(a, b, cv::NORM_INF) == 0;
 }
 
-TEST(RenderAhead, GivesTheFramesOfRenderingInTurn) {
+class RenderAheadDepth : public testing::TestWithParam<size_t> {};
+
+TEST_P(RenderAheadDepth, GivesTheFramesOfRenderingInTurn) {
   constexpr int kFrames = 6, kStride = 3;
   Simulation in_turn(SmallFlight());
   Simulation ahead(SmallFlight());
-  RenderAhead rendering(&ahead, kFrames, kStride, /*depth=*/2);
+  RenderAhead rendering(&ahead, kFrames, kStride, /*depth=*/GetParam());
   for (int k = 0; k < kFrames; ++k) {
     sim::RenderedFrame expected;
     const SimulatedFrame s = in_turn.Render(k * kStride, k, &expected);
@@ -42,6 +44,9 @@ TEST(RenderAhead, GivesTheFramesOfRenderingInTurn) {
   EXPECT_FALSE(rendering.Next().has_value());
   EXPECT_FALSE(rendering.Next().has_value());
 }
+
+// 0: in the caller's thread; 1 and 2: a thread ahead.
+INSTANTIATE_TEST_SUITE_P(Depths, RenderAheadDepth, testing::Values(0, 1, 2));
 
 TEST(RenderAhead, StopsWhenTheConsumerLeavesEarly) {
   Simulation simulation(SmallFlight());

@@ -205,6 +205,24 @@ TEST_F(MergeTest, ListsMissingAndCorruptJobsAndMergesTheRest) {
   EXPECT_EQ(json["failures"][0]["failure_t_s"], 12.5);
 }
 
+TEST_F(MergeTest, OddReportsDoNotStopTheMerge) {
+  WriteReport("job_0001", R"({"success": "no"})");
+  WriteReport("job_0002", "[1, 2]");
+  WriteReport("job_0003", R"({"success": {"success": false, "reason": 7}})");
+  WriteReport("job_0004", Report(true, 0.01, 100, true));
+  const MergeInput input = ReadResults({dir_});
+  ASSERT_EQ(input.results.size(), 4u);
+  const std::vector<CellSummary> cells = SummarizeCells(input.results);
+  std::string summary;
+  ASSERT_NO_THROW(summary = FormatSummary(input, cells));
+  // Only the well-formed failure is listed, undated.
+  EXPECT_NE(summary.find("seed 1: failed; failure not dated"), std::string::npos) << summary;
+  nlohmann::json json;
+  ASSERT_NO_THROW(json = SummaryJson(input, cells));
+  EXPECT_EQ(json["failures"].size(), 1u);
+  EXPECT_NO_THROW(ResultsCsv(input.results));
+}
+
 TEST_F(MergeTest, AFolderThatIsNeitherASweepNorARunIsBadInput) {
   EXPECT_THROW(ReadResults({dir_ + "/runs"}), slam::InputError);
   slam::WriteTextFile(dir_ + "/sweep.json", "{\"jobs\": 3}");

@@ -34,7 +34,8 @@ constexpr double kSurveySigmaM = 0.02;
 struct RunCliOptions {
   SimulationOptions sim;
   SlamCommandOptions slam;
-  bool bench = false;  // ptisim bench: also the Table 8 layout
+  bool bench = false;           // ptisim bench: also the Table 8 layout
+  bool render_in_turn = false;  // render each frame in the SLAM's thread
 };
 
 // Peak resident memory of this process so far, MiB.
@@ -74,7 +75,9 @@ std::string FormatBenchTable(const nlohmann::json& report, double flight_s) {
     }
     text += line;
   };
-  row("rendering", t.value("render_ms", nlohmann::json()), "-");
+  const bool in_turn = report["configuration"].value("render_in_turn", false);
+  row(in_turn ? "rendering" : "rendering (own thread)",
+      t.value("render_ms", nlohmann::json()), "-");
   row("tracking", t.value("track_ms", nlohmann::json()), "81");
   row("  of it ORB extraction", t.value("extract_ms", nlohmann::json()), "-");
   row("local mapping (thread)", t.value("mapping_ms", nlohmann::json()), "-");
@@ -90,6 +93,12 @@ std::string FormatBenchTable(const nlohmann::json& report, double flight_s) {
           " frames/s (median); peak memory " + Fmt("%.0f", t.value("peak_rss_mib", 0.0)) +
           " MiB\n";
   return text;
+}
+
+void AddRenderInTurnFlag(CLI::App* cmd, bool* flag) {
+  cmd->add_flag("--render-in-turn", *flag,
+                "render each frame in the SLAM's thread instead of ahead on a thread of "
+                "its own (slower; per-module times without the contention)");
 }
 
 void Run(RunCliOptions o) {
@@ -120,7 +129,7 @@ void Run(RunCliOptions o) {
   std::vector<double> render_frame_ms;
   double render_ms = 0.0;
   const auto start = std::chrono::steady_clock::now();
-  RenderAhead rendering(&simulation, frames);
+  RenderAhead rendering(&simulation, frames, 1, o.render_in_turn ? 0 : 2);
   while (std::optional<RenderAhead::Item> item = rendering.Next()) {
     const SimulatedFrame& s = item->simulated;
     const sim::RenderedFrame& frame = item->frame;
@@ -152,7 +161,8 @@ void Run(RunCliOptions o) {
                         {"segmenter", o.sim.segmenter},
                         {"config", o.slam.config},
                         {"mode", slam::PipelineModeName(options.mode)},
-                        {"frames", frames}};
+                        {"frames", frames},
+                        {"render_in_turn", o.render_in_turn}};
   nlohmann::json report = WriteSlamResults(system, out.staging(), truth.poses, config);
   report["tracking"]["dropped_frames"] = clock.dropped();
   const slam::AteResult ate =
@@ -186,6 +196,7 @@ void AddRunCommand(CLI::App* app) {
       "run", "Render a flight, run PTI-SLAM on it in the same process and evaluate it");
   o->sim.AddTo(cmd);
   o->slam.AddTo(cmd);
+  AddRenderInTurnFlag(cmd, &o->render_in_turn);
   cmd->callback([o] { Run(*o); });
 }
 
@@ -199,6 +210,7 @@ void AddBenchCommand(CLI::App* app) {
       "each in the wall time, rendering frames/s, the real-time factor and peak memory");
   o->sim.AddTo(cmd);
   o->slam.AddTo(cmd);
+  AddRenderInTurnFlag(cmd, &o->render_in_turn);
   cmd->callback([o] { Run(*o); });
 }
 

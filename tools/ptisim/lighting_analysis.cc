@@ -45,8 +45,10 @@ FailureLight DescribeFailureLight(const std::vector<sim::LightingRecord>& light,
   FailureLight f;
   f.t_s = t_s;
   // The record at the failure: the last one not after it (or the first).
+  // lighting.csv rounds t_s to 6 digits: a few ms late still counts.
+  constexpr double kToleranceS = 5e-3;
   const auto after =
-      std::upper_bound(light.begin(), light.end(), t_s,
+      std::upper_bound(light.begin(), light.end(), t_s + kToleranceS,
                        [](double t, const sim::LightingRecord& r) { return t < r.t_s; });
   const size_t at =
       after == light.begin() ? 0 : static_cast<size_t>(after - light.begin()) - 1;
@@ -111,11 +113,13 @@ std::string FailureLightSummary(const nlohmann::json& f) {
   for (const nlohmann::json& c : f.value("conditions", nlohmann::json::array()))
     text += (text.empty() ? "" : ", ") + c.get<std::string>();
   if (text.empty()) text = "benign light";
+  const double sun_angle_deg = f.value("sun_angle_deg", -1.0);
+  const std::string sun = sun_angle_deg < 0
+                              ? "sun angle unknown"
+                              : Fmt("sun %.0f deg from the axis", sun_angle_deg);
   char at[160];
-  std::snprintf(at, sizeof(at),
-                " (at t = %.1f s: sun %.0f deg from the axis, saturated %.1f %%, glints "
-                "%.1f %%)",
-                f.value("t_s", 0.0), f.value("sun_angle_deg", -1.0),
+  std::snprintf(at, sizeof(at), " (at t = %.1f s: %s, saturated %.1f %%, glints %.1f %%)",
+                f.value("t_s", 0.0), sun.c_str(),
                 100.0 * f.value("saturated_fraction", 0.0),
                 100.0 * f.value("glint_fraction", 0.0));
   return text + at;

@@ -1,5 +1,7 @@
 #include "tools/ptisim/simulation.h"
 
+#include <algorithm>
+
 #include "slam/core/check.h"
 #include "slam/core/time.h"
 
@@ -85,30 +87,36 @@ SimulatedFrame Simulation::Render(int plan_index, int k, sim::RenderedFrame* fra
 }
 
 RenderAhead::RenderAhead(Simulation* simulation, int frames, int stride, size_t depth)
-    : queue_(depth) {
-  PTISIM_CHECK(simulation != nullptr && frames >= 0 && stride >= 1 && depth >= 1);
-  thread_ = std::thread(
-      [this, simulation, frames, stride] { RenderLoop(simulation, frames, stride); });
+    : simulation_(simulation),
+      frames_(frames),
+      stride_(stride),
+      queue_(std::max<size_t>(depth, 1)) {
+  PTISIM_CHECK(simulation != nullptr && frames >= 0 && stride >= 1);
+  if (depth > 0) thread_ = std::thread([this] { RenderLoop(); });
 }
 
 RenderAhead::~RenderAhead() {
   queue_.Close();  // a thread blocked on a full queue gives up
-  thread_.join();
+  if (thread_.joinable()) thread_.join();
 }
 
-void RenderAhead::RenderLoop(Simulation* simulation, int frames, int stride) {
+RenderAhead::Item RenderAhead::RenderFrame(int k) const {
+  Item item;
+  item.k = k;
+  const slam::Stopwatch clock;
+  item.simulated = simulation_->Render(k * stride_, k, &item.frame);
+  item.render_ms = clock.ElapsedMs();
+  return item;
+}
+
+void RenderAhead::RenderLoop() {
   // The renderer keeps using every core, beside the SLAM's threads. Measured
   // on 400 frames of the default run, in pairs (this VM's timing noise is
   // about 10 %): 31.3 / 39.9 s wall, against 36.6 / 42.4 s with rendering
   // on one thread and 39.9 / 45.2 s rendering in turn with the SLAM.
   try {
-    for (int k = 0; k < frames; ++k) {
-      Item item;
-      item.k = k;
-      const slam::Stopwatch clock;
-      item.simulated = simulation->Render(k * stride, k, &item.frame);
-      item.render_ms = clock.ElapsedMs();
-      if (!queue_.Push(std::move(item))) return;  // the consumer has gone
+    for (int k = 0; k < frames_; ++k) {
+      if (!queue_.Push(RenderFrame(k))) return;  // the consumer has gone
     }
   } catch (...) {
     error_ = std::current_exception();
@@ -117,6 +125,10 @@ void RenderAhead::RenderLoop(Simulation* simulation, int frames, int stride) {
 }
 
 std::optional<RenderAhead::Item> RenderAhead::Next() {
+  if (!thread_.joinable()) {
+    if (next_ >= frames_) return std::nullopt;
+    return RenderFrame(next_++);
+  }
   std::optional<Item> item = queue_.Pop();
   // Closed and drained: the thread has finished writing error_.
   if (!item && error_) std::rethrow_exception(error_);

@@ -91,8 +91,11 @@ class RenderAhead {
     double render_ms = 0.0;    // wall time of Render (overlaps the caller's work)
   };
 
-  // Starts rendering output frames 0..frames-1 (plan frame k * stride).
-  // `simulation` must outlive this object and not be used meanwhile.
+  // Renders output frames 0..frames-1 (plan frame k * stride): on a thread
+  // of its own up to `depth` frames ahead, or with depth 0 in the caller's
+  // thread at each Next() (rendering in turn: module timings free of the
+  // contention). `simulation` must outlive this object and not be used
+  // meanwhile.
   RenderAhead(Simulation* simulation, int frames, int stride = 1, size_t depth = 2);
   // Stops the thread (frames not taken are dropped).
   ~RenderAhead();
@@ -104,11 +107,15 @@ class RenderAhead {
   std::optional<Item> Next();
 
  private:
-  void RenderLoop(Simulation* simulation, int frames, int stride);
+  Item RenderFrame(int k) const;  // output frame k, timed
+  void RenderLoop();
 
+  Simulation* simulation_;
+  int frames_, stride_;
+  int next_ = 0;  // the next frame to render in the caller's thread (depth 0)
   slam::BoundedQueue<Item> queue_;
   std::exception_ptr error_;  // written by the thread before it closes the queue
-  std::thread thread_;
+  std::thread thread_;        // not started for depth 0
 };
 
 }  // namespace ptisim::tools

@@ -519,17 +519,34 @@ std::string PaperTable7(const std::string& scenario) {
   return "-";
 }
 
+// A failed run's verdict (report.json's success, its success false), or
+// nullptr for a success or a report without a well-formed verdict.
+const nlohmann::json* FailedVerdict(const JobResult& r) {
+  if (!r.report.is_object() || !r.report.contains("success")) return nullptr;
+  const nlohmann::json& success = r.report["success"];
+  const bool failed = success.is_object() && success.contains("success") &&
+                      success["success"].is_boolean() && !success["success"].get<bool>();
+  return failed ? &success : nullptr;
+}
+
+// A string field of `j`, or `otherwise` when absent or not a string.
+std::string Text(const nlohmann::json& j, const char* key, const char* otherwise) {
+  return j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : otherwise;
+}
+
 // The failed runs, each with its verdict and the light before the failure
 // (ptisim run's success.light, from its lighting.csv records).
 std::string FailureList(const std::vector<JobResult>& results) {
   std::string text;
   for (const JobResult& r : results) {
-    const nlohmann::json& success = r.report.value("success", nlohmann::json::object());
-    if (success.value("success", true)) continue;
+    const nlohmann::json* success = FailedVerdict(r);
+    if (success == nullptr) continue;
+    const nlohmann::json& light = success->value("light", nlohmann::json());
     text += "- " + r.cell + " seed " + std::to_string(r.seed) + ": " +
-            success.value("reason", std::string("failed")) + "; " +
-            (success.contains("light") ? FailureLightSummary(success["light"])
-                                       : std::string("no lighting record")) +
+            Text(*success, "reason", "failed") + "; " +
+            (light.is_object()                  ? FailureLightSummary(light)
+             : success->contains("failure_t_s") ? std::string("no lighting record")
+                                                : std::string("failure not dated")) +
             "\n";
   }
   if (text.empty()) return "";
@@ -675,13 +692,13 @@ nlohmann::json SummaryJson(const MergeInput& input,
   }
   nlohmann::json failures = nlohmann::json::array();
   for (const JobResult& r : input.results) {
-    const nlohmann::json& success = r.report.value("success", nlohmann::json::object());
-    if (success.value("success", true)) continue;
+    const nlohmann::json* success = FailedVerdict(r);
+    if (success == nullptr) continue;
     failures.push_back({{"cell", r.cell},
                         {"seed", r.seed},
-                        {"reason", success.value("reason", std::string())},
-                        {"failure_t_s", success.value("failure_t_s", nlohmann::json())},
-                        {"light", success.value("light", nlohmann::json())}});
+                        {"reason", Text(*success, "reason", "")},
+                        {"failure_t_s", success->value("failure_t_s", nlohmann::json())},
+                        {"light", success->value("light", nlohmann::json())}});
   }
   return {{"kind", input.kind},
           {"cells", list},
