@@ -62,7 +62,6 @@ void SequenceWriter::AddFrame(const RenderedFrame& frame, const cv::Mat& segment
   poses_.push_back({frame.t_ns, frame.world_from_cam});
   truths_.push_back(truth);
   lighting_.push_back(lighting);
-  RecordImageFractions(frame, &lighting_.back());
 }
 
 void SequenceWriter::WriteIndexFiles() const {

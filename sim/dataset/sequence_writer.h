@@ -44,8 +44,9 @@ class SequenceWriter {
                  const slam::Camera& camera);
 
   // Writes one frame: images, depth, masks, segmentation (empty Mat: none),
-  // and remembers its pose, motion and lighting (lighting.csv also gets the
-  // frame's saturated and glint fractions) for the index files.
+  // and remembers its pose, motion and lighting record (written to
+  // lighting.csv as given: its image fractions set by the caller, e.g. with
+  // RecordImageFractions) for the index files.
   void AddFrame(const RenderedFrame& frame, const cv::Mat& segmentation,
                 const FrameTruth& truth, const LightingRecord& lighting);
   // Writes the index files, objects.csv, survey.csv, lighting.csv and
@@ -67,7 +68,7 @@ class SequenceWriter {
   slam::StagedOutputDir dir_;
   std::vector<slam::StampedPose> poses_;
   std::vector<FrameTruth> truths_;
-  std::vector<LightingRecord> lighting_;  // with the frames' image fractions
+  std::vector<LightingRecord> lighting_;
 };
 
 }  // namespace ptisim::sim
