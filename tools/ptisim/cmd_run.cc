@@ -16,6 +16,7 @@
 #include "sim/dataset/objects_csv.h"
 #include "slam/core/output_dir.h"
 #include "slam/core/text_file.h"
+#include "slam/eval/trajectory_error.h"
 #include "tools/ptisim/common.h"
 #include "tools/ptisim/lighting_analysis.h"
 #include "tools/ptisim/run_report.h"
@@ -127,14 +128,12 @@ void Run(RunCliOptions o) {
                                        : simulation.FrameCount();
   std::vector<sim::LightingRecord> light;
   std::vector<double> render_frame_ms;
-  double render_ms = 0.0;
   const auto start = std::chrono::steady_clock::now();
   RenderAhead rendering(&simulation, frames, 1, o.render_in_turn ? 0 : 2);
   while (std::optional<RenderAhead::Item> item = rendering.Next()) {
     const SimulatedFrame& s = item->simulated;
     const sim::RenderedFrame& frame = item->frame;
     render_frame_ms.push_back(item->render_ms);
-    render_ms += item->render_ms;
     truth.poses.push_back({s.poses.t_ns, s.poses.world_from_cam});
     light.push_back(s.lighting);
     visibility.Add(frame.instance);
@@ -173,7 +172,8 @@ void Run(RunCliOptions o) {
   WriteSemanticResults(system, out.staging(), survey, &truth, &report);
   slam::WriteTextFile(out.Path("lighting.csv"), sim::LightingCsv(light));
   AddFailureLight(light, &report);  // which light broke a failed run
-  report["timing"]["render_ms_mean"] = render_ms / std::max(frames, 1);
+  const double render_ms_mean = slam::Summarize(render_frame_ms).mean;
+  report["timing"]["render_ms_mean"] = render_ms_mean;
   report["timing"]["wall_s"] = wall_s;
   report["timing"]["render_ms"] = TimingJson(render_frame_ms);
   report["timing"]["peak_rss_mib"] = PeakRssMib();
@@ -185,7 +185,7 @@ void Run(RunCliOptions o) {
   if (o.bench)
     std::printf("%s", FormatBenchTable(report, frames / simulation.fps()).c_str());
   std::printf("wrote %s: %d frames in %.1f s (rendering %.1f ms/frame)\n",
-              o.slam.out.c_str(), frames, wall_s, render_ms / std::max(frames, 1));
+              o.slam.out.c_str(), frames, wall_s, render_ms_mean);
 }
 
 }  // namespace
