@@ -1,5 +1,17 @@
 # Project helpers: every module's CMakeLists.txt is one call to these.
 
+# LLVM's lld when the toolchain takes it (tools/setup installs it): linking
+# ptisim took 0.8 s against 7 s with GNU ld (measured here), and the build
+# links about ninety programs. -DPTISIM_LLD=OFF keeps the default linker.
+option(PTISIM_LLD "Link with lld when available" ON)
+if(PTISIM_LLD)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX "-fuse-ld=lld" PTISIM_HAVE_LLD)
+  if(PTISIM_HAVE_LLD)
+    add_link_options(-fuse-ld=lld)
+  endif()
+endif()
+
 set(PTISIM_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 
 function(ptisim_apply_flags target)
