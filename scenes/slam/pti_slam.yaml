@@ -52,7 +52,7 @@ semantic:                 # segmentation + semantic positioning threads (Section
   zncc_threshold: 0.85    # eq. 4
   block_px: 5             # ZNCC block side
   initial_sigma_x_depth: 0.3   # the paper's sigma 0.1 /m at d_ini 3 m, scale-free
-  final_sigma_x_depth: 0.003   # the paper's threshold 0.001 /m at 3 m, scale-free
+  final_sigma_x_depth: 0.0105  # the paper's threshold 0.001 as a depth variance (m^2) at 3 m, scale-free
   filter_neighbours: 80   # statistical outlier removal (Section 3.2.2)
   filter_stddev: 0.5
   confirm_batches: 3      # a new object needs this many consecutive batches

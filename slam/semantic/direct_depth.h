@@ -24,10 +24,16 @@ struct DirectDepthOptions {
   // 0.1 /m times d_ini = 3 m. The prior is N(1 / scene_depth, (0.3 / scene_depth)^2),
   // so the first search spans depths 0.53 .. 10 x scene_depth (1.6 .. 30 m).
   double initial_sigma_x_depth = 0.3;
-  // Final inverse-depth std times scene_depth above which an estimate is
-  // dropped: the paper's threshold 0.001 /m on sigma (a std, not a variance,
-  // as sigma is the std of eq. 5) times 3 m. About 0.3 % relative depth std.
-  double final_sigma_x_depth = 0.003;
+  // Final inverse-depth std times d_ini above which an estimate is dropped:
+  // about 1 % relative depth std. Our reading of Section 4.1's "threshold of
+  // sigma ... 0.001": Section 3.2.1 calls sigma the "error-variance" and eq. 5
+  // adds 3 sigma to a depth, so 0.001 m^2 of depth variance, a std of 3.2 cm,
+  // 1.05 % of d_ini = 3 m. The std reading (0.001 /m x 3 m = 0.003) kept no
+  // point at N = 6 and few at N = 10 (the paper: ~4,300 at every N), and
+  // missed the centre string in 4 of 20 seeds; 0.01 mapped it in those four
+  // (README, "The depth threshold"). The initial sigma above keeps the std
+  // reading: a wider first search, robust to a poor d_ini.
+  double final_sigma_x_depth = 0.0105;
   // Minimum gradient magnitude sqrt(gx^2 + gy^2) of a reference pixel, with
   // gx, gy from OpenCV's unnormalised 3x3 Sobel on 8-bit grey (grey levels).
   double gradient_threshold = 50.0;

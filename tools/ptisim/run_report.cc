@@ -160,8 +160,13 @@ void WriteRunReport(const std::string& dir, const nlohmann::json& report,
     md += std::string("| automatic association | ") +
           (g.value("association_correct", false) ? "right" : "wrong or incomplete") +
           " |\n";
-    md += "| geo error RMSE / max | " + Number(g, "rmse_m", 100, "%.2f cm") + " / " +
-          Number(g, "max_m", 100, "%.2f cm") + " |\n";
+    md += "| geo error RMSE / max, online | " + Number(g, "rmse_m", 100, "%.2f cm") +
+          " / " + Number(g, "max_m", 100, "%.2f cm") +
+          " (from t = " + Number(g, "first_t_s", 1, "%.1f s") + ") |\n";
+    const nlohmann::json& final_geo = g.value("final", nlohmann::json::object());
+    md += "| geo error RMSE / max, final transform | " +
+          Number(final_geo, "rmse_m", 100, "%.2f cm") + " / " +
+          Number(final_geo, "max_m", 100, "%.2f cm") + " |\n";
   }
   const nlohmann::json& timing = report.value("timing", nlohmann::json::object());
   md +=

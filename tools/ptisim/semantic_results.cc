@@ -52,8 +52,8 @@ std::string BatchesCsv(const slam::SemanticSnapshot& s) {
   std::string text =
       "batch,reference_keyframe,t_s,keyframes,roi,roi_cells,touches_border,depth_points,"
       "weight,object_id,x,y,z,depth_ms,positioning_ms,total_ms,selected_px,searches,"
-      "matches,kept_px\n";
-  char line[384];
+      "matches,kept_px,roi_u_px,roi_v_px\n";
+  char line[416];
   for (const slam::BatchRecord& b : s.batches) {
     for (size_t i = 0; i < b.objects.size(); ++i) {
       const slam::BatchObjectRecord& r = b.objects[i];
@@ -61,13 +61,13 @@ std::string BatchesCsv(const slam::SemanticSnapshot& s) {
       std::snprintf(
           line, sizeof(line),
           "%llu,%llu,%.6f,%d,%zu,%d,%d,%d,%d,%d,%.6f,%.6f,%.6f,%.2f,%.2f,%.2f,%d,%d,%d,"
-          "%d\n",
+          "%d,%.1f,%.1f\n",
           static_cast<unsigned long long>(b.batch),
           static_cast<unsigned long long>(b.reference), slam::NsToSeconds(b.t_ns),
           b.keyframes, i, r.roi_cells, r.touches_border ? 1 : 0, r.depth_points, r.weight,
           r.object_id, p.x(), p.y(), p.z(), b.depth_ms, b.positioning_ms, b.total_ms,
           b.depth_stats.selected, b.depth_stats.searched, b.depth_stats.matches,
-          b.depth_stats.kept);
+          b.depth_stats.kept, r.roi_centre_px.x(), r.roi_centre_px.y());
       text += line;
     }
   }
@@ -353,6 +353,21 @@ void AddSemanticReport(const slam::System& system, const slam::SemanticSnapshot&
       errors.push_back((p.world_from_cam.translation - it->second).norm());
   }
   if (!errors.empty()) geo.update(slam::ToJson(slam::Summarize(errors), "m"));
+  if (!enu.empty()) geo["first_t_s"] = slam::NsToSeconds(enu.front().t_ns);
+  // After the flight: the final SLAM-to-ENU transform applied to the final
+  // (loop-closed) trajectory, every tracked frame. The online figure above
+  // pays for every early, few-object fit; this one shows the final map's.
+  if (s.enu_from_slam) {
+    std::vector<double> final_errors;
+    for (const slam::StampedPose& p : system.FrameTrajectory()) {
+      const auto it = truth_at.find(p.t_ns);
+      if (it == truth_at.end()) continue;
+      const Eigen::Vector3d centre = p.world_from_cam.translation;
+      final_errors.push_back((*s.enu_from_slam * centre - it->second).norm());
+    }
+    if (!final_errors.empty())
+      geo["final"] = slam::ToJson(slam::Summarize(final_errors), "m");
+  }
 }
 
 // Table 6 beside the paper's: five of our observations, those at 0, 25, 50,
@@ -524,11 +539,23 @@ std::string FormatSemanticTables(const nlohmann::json& report) {
   if (g.contains("rmse_m")) {
     text +=
         "Table 9 (geo-positioning error, m)   RMSE     mean      max      min       SD\n";
-    text += "  ours                        " + Fmt(" %8.4f", g["rmse_m"].get<double>()) +
+    if (g.contains("first_t_s"))
+      text += "  (online from t = " + Fmt("%.1f", g["first_t_s"].get<double>()) + " s, " +
+              std::to_string(g.value("frames", 0)) + " frames)\n";
+    text += "  ours, online                " + Fmt(" %8.4f", g["rmse_m"].get<double>()) +
             Fmt(" %8.4f", g["mean_m"].get<double>()) +
             Fmt(" %8.4f", g["max_m"].get<double>()) +
             Fmt(" %8.4f", g["min_m"].get<double>()) +
             Fmt(" %8.4f", g["sd_m"].get<double>()) + "\n";
+    if (g.contains("final") && g["final"].contains("rmse_m")) {
+      const nlohmann::json& f = g["final"];
+      text += "  ours, final transform       " +
+              Fmt(" %8.4f", f["rmse_m"].get<double>()) +
+              Fmt(" %8.4f", f["mean_m"].get<double>()) +
+              Fmt(" %8.4f", f["max_m"].get<double>()) +
+              Fmt(" %8.4f", f["min_m"].get<double>()) +
+              Fmt(" %8.4f", f["sd_m"].get<double>()) + "\n";
+    }
     text += "  paper (object-based)        " +
             Fmt(" %8.4f", slam::paper::kTable9.rmse_m) +
             Fmt(" %8.4f", slam::paper::kTable9.mean_m) +

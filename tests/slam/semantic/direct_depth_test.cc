@@ -259,9 +259,10 @@ TEST(EstimateDepths, RecoversAFrontoParallelPlane) {
   const Scene& scene = FrontoScene();
   DirectDepthStats stats;
   // scene_depth is the map's median depth, not the plane's exact depth.
+  const DirectDepthOptions options;
   const std::vector<DepthPixel> pixels =
       EstimateDepths(scene.camera, scene.reference, scene.later, CentreMask(scene.camera),
-                     /*scene_depth=*/4.5, DirectDepthOptions(), &stats);
+                     /*scene_depth=*/4.5, options, &stats);
   ASSERT_FALSE(pixels.empty());
   const std::vector<double> errors = RelativeErrors(scene, pixels);
   std::printf(
@@ -277,7 +278,7 @@ TEST(EstimateDepths, RecoversAFrontoParallelPlane) {
   EXPECT_LT(OutlierFraction(errors), 0.001);
   for (const DepthPixel& p : pixels) {
     EXPECT_GE(p.observations, 2);
-    EXPECT_LE(p.sigma, 0.003 / 4.5);
+    EXPECT_LE(p.sigma, options.final_sigma_x_depth / 4.5);
     EXPECT_NEAR(p.point_ref.z(), 1.0 / p.inverse_depth, 1e-12);
     const Eigen::Vector2d back(
         scene.camera.fx * p.point_ref.x() / p.point_ref.z() + scene.camera.cx,
@@ -286,12 +287,20 @@ TEST(EstimateDepths, RecoversAFrontoParallelPlane) {
   }
 }
 
+// The final sigma threshold of the std reading of Section 4.1 (0.001 /m at
+// 3 m); the default, 0.0105, keeps more pixels (FinalSigmaTradesPointsForAccuracy).
+DirectDepthOptions StrictOptions() {
+  DirectDepthOptions options;
+  options.final_sigma_x_depth = 0.003;
+  return options;
+}
+
 TEST(EstimateDepths, RecoversASlantedPlane) {
   const Scene& scene = SlantedScene();
   DirectDepthStats stats;
   const std::vector<DepthPixel> pixels =
       EstimateDepths(scene.camera, scene.reference, scene.later, CentreMask(scene.camera),
-                     /*scene_depth=*/4.0, DirectDepthOptions(), &stats);
+                     /*scene_depth=*/4.0, StrictOptions(), &stats);
   ASSERT_FALSE(pixels.empty());
   const std::vector<double> errors = RelativeErrors(scene, pixels);
   double z_min = 1e9, z_max = 0.0;
@@ -310,6 +319,33 @@ TEST(EstimateDepths, RecoversASlantedPlane) {
   EXPECT_LT(Quantile(errors, 0.5), 0.002);
   EXPECT_LT(Quantile(errors, 0.99), 0.01);
   EXPECT_LT(OutlierFraction(errors), 0.002);
+}
+
+TEST(EstimateDepths, FinalSigmaTradesPointsForAccuracy) {
+  // Along the slanted plane the far pixels see less parallax: a looser final
+  // sigma keeps more of them, and with them more large errors; every kept
+  // pixel still meets its own threshold.
+  const Scene& scene = SlantedScene();
+  const DirectDepthOptions strict = StrictOptions(), loose;
+  ASSERT_GT(loose.final_sigma_x_depth, strict.final_sigma_x_depth);
+  DirectDepthStats strict_stats, loose_stats;
+  const std::vector<DepthPixel> a =
+      EstimateDepths(scene.camera, scene.reference, scene.later, CentreMask(scene.camera),
+                     4.0, strict, &strict_stats);
+  const std::vector<DepthPixel> b =
+      EstimateDepths(scene.camera, scene.reference, scene.later, CentreMask(scene.camera),
+                     4.0, loose, &loose_stats);
+  EXPECT_EQ(strict_stats.selected, loose_stats.selected);
+  EXPECT_GT(b.size(), a.size());
+  for (const DepthPixel& p : b) EXPECT_LE(p.sigma, loose.final_sigma_x_depth / 4.0);
+  const std::vector<double> strict_errors = RelativeErrors(scene, a);
+  const std::vector<double> loose_errors = RelativeErrors(scene, b);
+  std::printf("slanted: strict kept %zu, > 2 %% %.5f; default kept %zu, > 2 %% %.5f\n",
+              a.size(), OutlierFraction(strict_errors), b.size(),
+              OutlierFraction(loose_errors));
+  EXPECT_GE(OutlierFraction(loose_errors), OutlierFraction(strict_errors));
+  // Still a depth map: the median error stays as small as the strict one's bound.
+  EXPECT_LT(Quantile(loose_errors, 0.5), 0.002);
 }
 
 TEST(EstimateDepths, OnlyMaskedPixelsAreEstimated) {
