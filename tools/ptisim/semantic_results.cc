@@ -542,26 +542,22 @@ std::string FormatSemanticTables(const nlohmann::json& report) {
     if (g.contains("first_t_s"))
       text += "  (online from t = " + Fmt("%.1f", g["first_t_s"].get<double>()) + " s, " +
               std::to_string(g.value("frames", 0)) + " frames)\n";
-    text += "  ours, online                " + Fmt(" %8.4f", g["rmse_m"].get<double>()) +
-            Fmt(" %8.4f", g["mean_m"].get<double>()) +
-            Fmt(" %8.4f", g["max_m"].get<double>()) +
-            Fmt(" %8.4f", g["min_m"].get<double>()) +
-            Fmt(" %8.4f", g["sd_m"].get<double>()) + "\n";
-    if (g.contains("final") && g["final"].contains("rmse_m")) {
-      const nlohmann::json& f = g["final"];
-      text += "  ours, final transform       " +
-              Fmt(" %8.4f", f["rmse_m"].get<double>()) +
-              Fmt(" %8.4f", f["mean_m"].get<double>()) +
-              Fmt(" %8.4f", f["max_m"].get<double>()) +
-              Fmt(" %8.4f", f["min_m"].get<double>()) +
-              Fmt(" %8.4f", f["sd_m"].get<double>()) + "\n";
-    }
-    text += "  paper (object-based)        " +
-            Fmt(" %8.4f", slam::paper::kTable9.rmse_m) +
-            Fmt(" %8.4f", slam::paper::kTable9.mean_m) +
-            Fmt(" %8.4f", slam::paper::kTable9.max_m) +
-            Fmt(" %8.4f", slam::paper::kTable9.min_m) +
-            Fmt(" %8.4f", slam::paper::kTable9.sd_m) + "\n";
+    const auto row = [](const char* label, double rmse, double mean, double max,
+                        double min, double sd) {
+      return std::string(label) + Fmt(" %8.4f", rmse) + Fmt(" %8.4f", mean) +
+             Fmt(" %8.4f", max) + Fmt(" %8.4f", min) + Fmt(" %8.4f", sd) + "\n";
+    };
+    const auto json_row = [&row](const char* label, const nlohmann::json& e) {
+      return row(label, e["rmse_m"].get<double>(), e["mean_m"].get<double>(),
+                 e["max_m"].get<double>(), e["min_m"].get<double>(),
+                 e["sd_m"].get<double>());
+    };
+    text += json_row("  ours, online                ", g);
+    if (g.contains("final") && g["final"].contains("rmse_m"))
+      text += json_row("  ours, final transform       ", g["final"]);
+    const auto& paper = slam::paper::kTable9;
+    text += row("  paper (object-based)        ", paper.rmse_m, paper.mean_m, paper.max_m,
+                paper.min_m, paper.sd_m);
   }
   const nlohmann::json& t = report["timing"];
   if (t.contains("semantic_batch_ms") && t["semantic_batch_ms"].contains("median")) {
