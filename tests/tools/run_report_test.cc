@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -36,6 +37,24 @@ TEST(Chart, DrawsItsSeriesInTheirColoursAndSaysWhenEmpty) {
   EXPECT_EQ(CountColour(blank, {200, 0, 0}), 0);
   // Only the title and the "no data" text are drawn.
   EXPECT_GT(CountColour(blank, {255, 255, 255}), 400 * 300 * 9 / 10);
+}
+
+TEST(Chart, PlacesTheLegendWhereItHidesNoData) {
+  // A curve rising to the top right corner, where the legend used to go.
+  const std::vector<cv::Point2d> rising = {{0, 0}, {1, 0.2}, {2, 0.6}, {3, 1.5}};
+  const cv::Scalar colour(200, 0, 0);
+  Chart bare("t", "x", "y", {400, 300});
+  bare.Line(rising, colour, "");
+  Chart labelled("t", "x", "y", {400, 300});
+  labelled.Line(rising, colour, "rising curve");
+  cv::Mat bare_line, labelled_line;
+  cv::inRange(bare.Render(), colour, colour, bare_line);
+  cv::inRange(labelled.Render(), colour, colour, labelled_line);
+  ASSERT_GT(cv::countNonZero(bare_line), 100);
+  // Every pixel of the curve is still drawn once the legend is added.
+  EXPECT_EQ(cv::countNonZero(bare_line & ~labelled_line), 0);
+  // And the legend's own swatch adds pixels of the colour.
+  EXPECT_GT(cv::countNonZero(labelled_line & ~bare_line), 10);
 }
 
 TEST(WriteRunReport, WritesNonEmptyPlotsAndTheMarkdownThatShowsThem) {

@@ -169,22 +169,52 @@ cv::Mat Chart::Render() const {
     }
   }
 
-  // Legend, top right inside the plot.
-  int row = 0;
+  // Legend, in the plot corner whose box hides the fewest data pixels (top
+  // right on ties), so it never covers the end of a curve it could avoid.
+  std::vector<const Series*> labelled;
+  int text_width = 0;
   for (const Series& s : series_) {
     if (s.label.empty()) continue;
-    const int baseline = 0;
-    const cv::Size text = cv::getTextSize(s.label, kFont, kTextScale, 1, nullptr);
-    const cv::Point at(plot.br().x - text.width - 40, plot.y + 18 + 18 * row + baseline);
-    cv::rectangle(image, {at.x - 30, at.y - 13}, {plot.br().x - 4, at.y + 5},
-                  cv::Scalar(255, 255, 255), -1);
+    labelled.push_back(&s);
+    text_width = std::max(text_width,
+                          cv::getTextSize(s.label, kFont, kTextScale, 1, nullptr).width);
+  }
+  if (labelled.empty()) return image;
+  constexpr int kRow = 18, kInset = 4, kSwatch = 36;
+  const cv::Size box(text_width + kSwatch + 8,
+                     kRow * static_cast<int>(labelled.size()) + 6);
+  cv::Mat data_mask;  // pixels of the plot that are neither background nor grid
+  {
+    cv::Mat background, grid;
+    cv::inRange(area, cv::Scalar(255, 255, 255), cv::Scalar(255, 255, 255), background);
+    cv::inRange(area, kGrid, kGrid, grid);
+    data_mask = ~(background | grid);
+  }
+  const int left = kInset, right = plot.width - kInset - box.width;
+  const int top = kInset, bottom = plot.height - kInset - box.height;
+  cv::Rect legend;
+  int fewest = std::numeric_limits<int>::max();
+  for (const cv::Point corner : {cv::Point(right, top), cv::Point(left, top),
+                                 cv::Point(right, bottom), cv::Point(left, bottom)}) {
+    const cv::Rect candidate =
+        cv::Rect(corner, box) & cv::Rect(0, 0, plot.width, plot.height);
+    const int hidden = cv::countNonZero(data_mask(candidate));
+    if (hidden < fewest) {
+      fewest = hidden;
+      legend = candidate + origin;
+    }
+  }
+  cv::rectangle(image, legend, cv::Scalar(255, 255, 255), -1);
+  for (size_t row = 0; row < labelled.size(); ++row) {
+    const Series& s = *labelled[row];
+    const cv::Point at(legend.x + kSwatch - 4,
+                       legend.y + kRow * static_cast<int>(row + 1));
     if (s.line) {
       cv::line(image, {at.x - 26, at.y - 4}, {at.x - 6, at.y - 4}, s.rgb, 2, cv::LINE_AA);
     } else {
       cv::circle(image, {at.x - 16, at.y - 4}, 4, s.rgb, -1, cv::LINE_AA);
     }
     cv::putText(image, s.label, at, kFont, kTextScale, kInk, 1, cv::LINE_AA);
-    ++row;
   }
   return image;
 }
