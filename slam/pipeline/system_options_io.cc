@@ -84,6 +84,10 @@ void ReadSemantic(const YamlMap& m, SemanticOptions* o) {
       m.Int("confirm_batches", o->objects.confirm_batches, 1, 100);
   o->objects.cull_unfound_batches =
       m.Int("cull_unfound_batches", o->objects.cull_unfound_batches, 0, 10000);
+  o->objects.keep_apart_batches =
+      m.Int("keep_apart_batches", o->objects.keep_apart_batches, 0, 1000);
+  o->objects.depth_sigma_ratio =
+      m.Number("object_depth_sigma_ratio", o->objects.depth_sigma_ratio, 1.0, 1000.0);
   o->geo_source = ParseGeoSource(
       m.Choice("geo_source", GeoSourceName(o->geo_source), {"algorithm1", "object_map"}));
   o->geo.refit_after = m.Int("geo_refit_after", o->geo.refit_after, 1, 1000);

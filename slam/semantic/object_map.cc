@@ -5,13 +5,16 @@
 #include <set>
 #include <tuple>
 
+#include <Eigen/Cholesky>
+
 #include "slam/core/check.h"
 
 namespace ptisim::slam {
 
 bool ObjectMap::Options::Check() const {
   return association_cells >= 0.0 && distance_ratio > 0.0 && confirm_batches >= 1 &&
-         merge_radius_ratio >= 0.0 && cull_unfound_batches >= 0;
+         merge_radius_ratio >= 0.0 && cull_unfound_batches >= 0 &&
+         keep_apart_batches >= 0 && depth_sigma_ratio >= 1.0;
 }
 
 ObjectMap::ObjectMap(const Options& options) : options_(options) {
@@ -24,6 +27,25 @@ namespace {
 // this fraction of the image width inside the border (RoIs touching the
 // border are not positioned, Sec. 4.4).
 constexpr double kVisibleMargin = 0.1;
+
+// Batches that observed both objects (observation lists in batch order).
+int SharedBatches(const std::vector<ObjectObservation>& a,
+                  const std::vector<ObjectObservation>& b) {
+  int shared = 0;
+  auto i = a.begin(), j = b.begin();
+  while (i != a.end() && j != b.end()) {
+    if (i->batch == j->batch) {
+      ++shared;
+      ++i;
+      ++j;
+    } else if (i->batch < j->batch) {
+      ++i;
+    } else {
+      ++j;
+    }
+  }
+  return shared;
+}
 
 // Mean Euclidean distance from `p` to the points of `cloud` (non-empty).
 double MeanDistance(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& cloud) {
@@ -92,17 +114,29 @@ void ObjectMap::Fuse(const std::vector<ObjectObservation>& observations,
   // Eq. 2 puts each observation in the SLAM frame through its keyframe's
   // current pose; eq. 3 applied observation by observation is the weighted
   // mean of all of them, which is what we compute, so the result can be redone
-  // whenever a keyframe moves.
+  // whenever a keyframe moves. With depth_sigma_ratio k > 1 the scalar weight
+  // becomes the matrix w (I + (1/k^2 - 1) u u^T) (see Options).
+  const double along_ray =
+      1.0 / (options_.depth_sigma_ratio * options_.depth_sigma_ratio);
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double weight_sum = 0.0;
   for (const ObjectObservation& observation : observations) {
     const Rigid3d& world_from_keyframe =
         world_from_keyframe_.at(observation.reference_keyframe);
-    sum += observation.weight * (world_from_keyframe * observation.centroid_ref);
+    const Eigen::Vector3d ray =
+        world_from_keyframe.rotation * observation.centroid_ref.normalized();
+    const Eigen::Matrix3d shaped =
+        observation.weight *
+        (Eigen::Matrix3d::Identity() + (along_ray - 1.0) * ray * ray.transpose());
+    information += shaped;
+    sum += shaped * (world_from_keyframe * observation.centroid_ref);
     weight_sum += observation.weight;
   }
   PTISIM_CHECK(weight_sum > 0.0);
-  *centroid_world = sum / weight_sum;
+  // Each term is positive definite, so the sum is too; at k = 1 it is
+  // weight_sum I and this is sum / weight_sum.
+  *centroid_world = information.ldlt().solve(sum);
   *weight = weight_sum;
 }
 
@@ -275,7 +309,8 @@ ObjectMap::BatchResult ObjectMap::AddBatch(uint64_t batch, uint64_t reference_ke
   };
   for (const auto& [keep, drop] : copies) {
     const int i = index_of(CurrentId(keep)), j = index_of(CurrentId(drop));
-    if (i >= 0 && j >= 0 && i != j) MergeInto(std::min(i, j), std::max(i, j));
+    if (i >= 0 && j >= 0 && i != j && !KeptApart(objects_[i], objects_[j]))
+      MergeInto(std::min(i, j), std::max(i, j));
   }
   MergeDuplicates();
   for (int& id : result.object_ids) id = CurrentId(id);
@@ -303,6 +338,11 @@ void ObjectMap::Refresh(const PoseLookup& lookup) {
   }
   RefuseAll();
   MergeDuplicates();
+}
+
+bool ObjectMap::KeptApart(const MappedObject& a, const MappedObject& b) const {
+  return options_.keep_apart_batches > 0 &&
+         SharedBatches(a.observations, b.observations) >= options_.keep_apart_batches;
 }
 
 void ObjectMap::MergeInto(size_t keep, size_t drop) {
@@ -358,6 +398,7 @@ void ObjectMap::MergeDuplicates() {
             (objects_[i].centroid_world - objects_[j].centroid_world).norm();
         if (distance + std::min(ri, rj) >= options_.merge_radius_ratio * std::max(ri, rj))
           continue;
+        if (KeptApart(objects_[i], objects_[j])) continue;
         MergeInto(i, j);
         again = true;
       }

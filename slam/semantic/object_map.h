@@ -74,6 +74,15 @@ class ObjectMap {
     // the default orbit, and a copy is often a small part of the string (its
     // top, seen in a few batches). Distinct strings are a string length apart.
     double merge_radius_ratio = 2.5;
+    // Two objects that this many batches observed side by side (two
+    // clusters of one batch, each associated with one of them) are two
+    // objects and never merge (our addition; 0 = no such rule). As with the
+    // 3-batch rule for new objects, once is chance (one string split in two
+    // clusters, e.g. its top apart) and three times is not. On the default
+    // orbit the two standing insulators of one side, 0.52 m apart and seen
+    // one behind the other, were seen apart in 8 batches, then merged into
+    // one object 14 cm off either.
+    int keep_apart_batches = 3;
     // A confirmed object that stays unobserved through this many batches in
     // which it is in view after its confirmation is removed as a ghost (our
     // addition; 0 = never). On the default orbit a ghost behind the tower,
@@ -83,9 +92,20 @@ class ObjectMap {
     // times in a row (the centre string, behind the tower): hence "never
     // found" and not a found ratio.
     int cull_unfound_batches = 20;
+    // How much less certain a batch centroid is along its viewing ray than
+    // across it (sigma ratio; our addition, 1 = eq. 3). A batch locates an
+    // object's outline in its image to a pixel or so but its depth only
+    // through the direct method, and the cloud is the front surface, so its
+    // centroid errs mostly along the ray. With a ratio k each observation's
+    // information is weight * (I + (1/k^2 - 1) u u^T), u the ray through its
+    // centroid, and the fused centroid is the information-weighted mean:
+    // views from different directions then fix each other's depth, where
+    // eq. 3 averages the depth errors. At k = 1 it is eq. 3 exactly.
+    double depth_sigma_ratio = 1.0;
 
     // True when association_cells >= 0, distance_ratio > 0, confirm_batches >= 1,
-    // merge_radius_ratio >= 0, cull_unfound_batches >= 0.
+    // merge_radius_ratio >= 0, cull_unfound_batches >= 0, keep_apart_batches >= 0,
+    // depth_sigma_ratio >= 1.
     bool Check() const;
   };
 
@@ -152,7 +172,8 @@ class ObjectMap {
                                const std::vector<BatchObject>& objects,
                                const std::vector<bool>& assigned,
                                std::vector<Match>* compatible = nullptr) const;
-  // Weighted world mean (eq. 3 over all observations) and weight sum.
+  // Weighted world mean (eq. 3 over all observations, each observation's
+  // weight shaped by depth_sigma_ratio) and weight sum.
   void Fuse(const std::vector<ObjectObservation>& observations,
             Eigen::Vector3d* centroid_world, double* weight) const;
   // Re-fuses every mapped object and candidate from the keyframe poses.
@@ -160,6 +181,8 @@ class ObjectMap {
   // Merges mapped objects lying inside a larger one (see merge_radius_ratio; the later
   // into the earlier).
   void MergeDuplicates();
+  // Whether keep_apart_batches forbids merging a and b.
+  bool KeptApart(const MappedObject& a, const MappedObject& b) const;
   // Moves objects_[drop]'s observations into objects_[keep] (keep < drop),
   // re-fuses, erases the copy and records copy id -> kept id in merged_ids_.
   void MergeInto(size_t keep, size_t drop);

@@ -86,6 +86,12 @@ TEST(ObjectMapOptions, Check) {
   bad = ObjectMap::Options();
   bad.distance_ratio = 0.0;
   EXPECT_FALSE(bad.Check());
+  bad = ObjectMap::Options();
+  bad.keep_apart_batches = -1;
+  EXPECT_FALSE(bad.Check());
+  bad = ObjectMap::Options();
+  bad.depth_sigma_ratio = 0.5;
+  EXPECT_FALSE(bad.Check());
 }
 
 TEST(ObjectMap, ReobservedObjectFusesWithWeightedMean) {
@@ -117,6 +123,32 @@ TEST(ObjectMap, ReobservedObjectFusesWithWeightedMean) {
   EXPECT_EQ(object.observations[1].reference_keyframe, 2u);
   EXPECT_EQ(object.observations[1].weight, 300);
   ExpectNear(object.observations[1].centroid_ref, kf2.Inverse() * seen);
+}
+
+TEST(ObjectMap, DepthSigmaRatioLetsCrossingViewsFixEachOthersDepth) {
+  // The object at (0, 0, 5), seen along +z from the origin with a depth 0.1
+  // too long, then along -x from (5, 0, 5) with a depth 0.15 too short, with
+  // equal weights. Information w (I + (1/k^2 - 1) u u^T) per view gives
+  // (0.15, 0, 5 + 0.1) / (k^2 + 1) off the truth: the weighted mean (eq. 3)
+  // at k = 1, a third of that at k = sqrt(2), and 1/10 at k = 3.
+  const Eigen::Vector3d truth(0, 0, 5);
+  const Rigid3d front = CameraAt(0.0);
+  const Rigid3d side(
+      Eigen::Quaterniond(Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY())),
+      Eigen::Vector3d(5, 0, 5));
+  for (const double k : {1.0, std::sqrt(2.0), 3.0}) {
+    ObjectMap::Options options = ConfirmAfter(1);
+    options.depth_sigma_ratio = k;
+    ObjectMap map(options);
+    map.AddBatch(0, 1, front, kCamera, {MakeObject(front, {0, 0, 5.1}, 100)});
+    const ObjectMap::BatchResult fused =
+        map.AddBatch(1, 2, side, kCamera, {MakeObject(side, {0.15, 0, 5}, 100)});
+    EXPECT_EQ(fused.fused, 1) << "k " << k;
+    ASSERT_EQ(map.objects().size(), 1u) << "k " << k;
+    ExpectNear(map.objects()[0].centroid_world,
+               truth + Eigen::Vector3d(0.15, 0, 0.1) / (k * k + 1), 1e-12);
+    EXPECT_DOUBLE_EQ(map.objects()[0].weight, 200.0);
+  }
 }
 
 TEST(ObjectMap, ThreeBatchRuleRejectsGhostAndConfirmsObject) {
@@ -457,6 +489,28 @@ TEST(ObjectMap, ASecondCopyInsideTheFirstOnesCloudMerges) {
   apart.AddBatch(1, 2, pose, kCamera,
                  {MakeObject(pose, a, 100, 0.1), MakeObject(pose, copy, 50, 0.1)});
   EXPECT_EQ(apart.objects().size(), 2u);  // merging off: the copy stays
+}
+
+TEST(ObjectMap, ObjectsSeenApartInThreeBatchesNeverMerge) {
+  // Two strings 4 cm apart, each with a radius of 0.084 m: the merge rule
+  // alone takes them for copies. Three batches that see them side by side
+  // keep them apart; with the rule off, or asking for a fourth batch, they
+  // merge when they are confirmed.
+  const Rigid3d pose = CameraAt(0.0);
+  const Eigen::Vector3d a(0, 0, 5), b(0.04, 0, 5);
+  const auto run = [&](int keep_apart_batches) {
+    ObjectMap::Options options = ConfirmAfter(3);
+    options.keep_apart_batches = keep_apart_batches;
+    ObjectMap map(options);
+    for (uint64_t batch = 0; batch < 3; ++batch) {
+      map.AddBatch(batch, batch + 1, pose, kCamera,
+                   {MakeObject(pose, a, 100, 0.1), MakeObject(pose, b, 100, 0.1)});
+    }
+    return map.objects().size();
+  };
+  EXPECT_EQ(run(3), 2u);
+  EXPECT_EQ(run(0), 1u);
+  EXPECT_EQ(run(4), 1u);
 }
 
 TEST(ObjectMap, ASmallPartialCopyInsideALargeObjectMerges) {
