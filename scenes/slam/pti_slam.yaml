@@ -59,8 +59,8 @@ semantic:                 # segmentation + semantic positioning threads (Section
   cull_unfound_batches: 20  # an object in view this many batches and never observed
                             #   again is removed as a ghost (ours; 0 = never)
   keep_apart_batches: 3   # objects seen apart in this many batches never merge (ours; 0 = off)
-  object_depth_sigma_ratio: 1  # a batch centroid's sigma along its ray / across it;
-                              #   1 = eq. 3's point-count weights (ours when > 1)
+  object_depth_sigma_ratio: 10  # a batch centroid's sigma along its ray / across it
+                                #   (ours); 1 = eq. 3's point-count weights alone
   geo_source: object_map  # object_map (Umeyama on all associated mapped objects, each
                           #   batch) | algorithm1 (the paper's per-batch fit + refit)
   geo_refit_after: 12     # Algorithm 1: continuous observations before the refit

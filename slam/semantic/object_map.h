@@ -100,8 +100,10 @@ class ObjectMap {
     // information is weight * (I + (1/k^2 - 1) u u^T), u the ray through its
     // centroid, and the fused centroid is the information-weighted mean:
     // views from different directions then fix each other's depth, where
-    // eq. 3 averages the depth errors. At k = 1 it is eq. 3 exactly.
-    double depth_sigma_ratio = 1.0;
+    // eq. 3 averages the depth errors. At k = 1 it is eq. 3 exactly. Over
+    // the default orbit's 20 seeds (sweep of 82e284c) k = 10 against k = 1:
+    // see the README ("The default orbit over 20 seeds").
+    double depth_sigma_ratio = 10.0;
 
     // True when association_cells >= 0, distance_ratio > 0, confirm_batches >= 1,
     // merge_radius_ratio >= 0, cull_unfound_batches >= 0, keep_apart_batches >= 0,

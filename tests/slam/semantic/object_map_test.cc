@@ -58,16 +58,25 @@ Rigid3d CameraAt(double x_m, double yaw_rad = 0.0) {
                  Eigen::Vector3d(x_m, 0, 0));
 }
 
+// Default options but eq. 3's scalar point-count weights (depth_sigma_ratio
+// 1), whose closed forms most tests below check; the shaped weights have a
+// test of their own.
+ObjectMap::Options Eq3Options() {
+  ObjectMap::Options options;
+  options.depth_sigma_ratio = 1.0;
+  return options;
+}
+
 ObjectMap::Options ConfirmAfter(
     int batches, double merge_radius_ratio = ObjectMap::Options{}.merge_radius_ratio) {
-  ObjectMap::Options options;
+  ObjectMap::Options options = Eq3Options();
   options.confirm_batches = batches;
   options.merge_radius_ratio = merge_radius_ratio;
   return options;
 }
 
 ObjectMap::Options CullAfter(int batches) {
-  ObjectMap::Options options;
+  ObjectMap::Options options = Eq3Options();
   options.cull_unfound_batches = batches;
   return options;
 }
@@ -152,7 +161,7 @@ TEST(ObjectMap, DepthSigmaRatioLetsCrossingViewsFixEachOthersDepth) {
 }
 
 TEST(ObjectMap, ThreeBatchRuleRejectsGhostAndConfirmsObject) {
-  ObjectMap map{ObjectMap::Options()};
+  ObjectMap map{Eq3Options()};
   const Eigen::Vector3d real(0, 0, 5), ghost(1.2, 0, 5);
   const auto pose = [](int batch) { return CameraAt(0.1 * batch); };
 
@@ -251,7 +260,7 @@ TEST(ObjectMap, CullingCanBeTurnedOff) {
 }
 
 TEST(ObjectMap, CandidateMissingABatchStartsOver) {
-  ObjectMap map{ObjectMap::Options()};
+  ObjectMap map{Eq3Options()};
   const Eigen::Vector3d real(0.2, -0.1, 4);
   const Rigid3d pose = CameraAt(0.0);
   const std::vector<BatchObject> seen = {MakeObject(pose, real)};
@@ -274,7 +283,7 @@ TEST(ObjectMap, CandidateMissingABatchStartsOver) {
 }
 
 TEST(ObjectMap, ObjectsConfirmedTogetherGetIdsInInputOrder) {
-  ObjectMap map{ObjectMap::Options()};
+  ObjectMap map{Eq3Options()};
   const Rigid3d pose = CameraAt(0.0);
   const Eigen::Vector3d left(-1, 0, 6), right(1, 0, 6);
   for (int batch = 0; batch < 3; ++batch) {
@@ -385,7 +394,7 @@ TEST(ObjectMap, RefreshMovesObjectsWithTheirKeyframes) {
 }
 
 TEST(ObjectMap, RefreshAlsoMovesCandidates) {
-  ObjectMap map{ObjectMap::Options()};
+  ObjectMap map{Eq3Options()};
   const Rigid3d pose = CameraAt(0.0);
   const Eigen::Vector3d x(0, 0, 5);
   map.AddBatch(0, 1, pose, kCamera, {MakeObject(pose, x)});
