@@ -2,10 +2,11 @@
 // The global object database of PTI-SLAM (Section 3.2, eq. 2-3, and Section
 // 3.2.3). Each semantic batch positions objects in its reference keyframe's
 // camera frame; the map associates them with known objects (2-D reprojection
-// gate, then a 3-D distance test), fuses them weighted by point count, and
-// creates new objects only after three consecutive batches. Every observation
-// stays bound to its reference keyframe, so when local BA or a loop closure
-// moves keyframes the objects follow (Refresh).
+// gate, then a 3-D distance test), fuses them weighted by point count (the
+// weight shaped along each viewing ray, see Options), and creates new
+// objects only after three consecutive batches. Every observation stays
+// bound to its reference keyframe, so when local BA or a loop closure moves
+// keyframes the objects follow (Refresh).
 //
 // Not thread-safe: the caller serialises access. Deterministic.
 
@@ -102,7 +103,8 @@ class ObjectMap {
     // views from different directions then fix each other's depth, where
     // eq. 3 averages the depth errors. At k = 1 it is eq. 3 exactly. Over
     // the default orbit's 20 seeds (sweep of 82e284c) k = 10 against k = 1:
-    // see the README ("The default orbit over 20 seeds").
+    // fused object RMSE mean 4.15 against 5.06 cm, association right in 18
+    // against 19 (README, "The default orbit over 20 seeds").
     double depth_sigma_ratio = 10.0;
 
     // True when association_cells >= 0, distance_ratio > 0, confirm_batches >= 1,
