@@ -113,9 +113,9 @@ void ObjectMap::Fuse(const std::vector<ObjectObservation>& observations,
                      Eigen::Vector3d* centroid_world, double* weight) const {
   // Eq. 2 puts each observation in the SLAM frame through its keyframe's
   // current pose; eq. 3 applied observation by observation is the weighted
-  // mean of all of them, which is what we compute, so the result can be redone
-  // whenever a keyframe moves. With depth_sigma_ratio k > 1 the scalar weight
-  // becomes the matrix w (I + (1/k^2 - 1) u u^T) (see Options).
+  // mean of all of them, computed at once so that it can be redone whenever a
+  // keyframe moves. With depth_sigma_ratio k > 1 the scalar weight w becomes
+  // the matrix w (I + (1/k^2 - 1) u u^T) (see Options).
   const double along_ray =
       1.0 / (options_.depth_sigma_ratio * options_.depth_sigma_ratio);
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
@@ -309,8 +309,7 @@ ObjectMap::BatchResult ObjectMap::AddBatch(uint64_t batch, uint64_t reference_ke
   };
   for (const auto& [keep, drop] : copies) {
     const int i = index_of(CurrentId(keep)), j = index_of(CurrentId(drop));
-    if (i >= 0 && j >= 0 && i != j && !KeptApart(objects_[i], objects_[j]))
-      MergeInto(std::min(i, j), std::max(i, j));
+    if (i >= 0 && j >= 0 && i != j) MergeInto(std::min(i, j), std::max(i, j));
   }
   MergeDuplicates();
   for (int& id : result.object_ids) id = CurrentId(id);
@@ -340,15 +339,13 @@ void ObjectMap::Refresh(const PoseLookup& lookup) {
   MergeDuplicates();
 }
 
-bool ObjectMap::KeptApart(const MappedObject& a, const MappedObject& b) const {
-  return options_.keep_apart_batches > 0 &&
-         SharedBatches(a.observations, b.observations) >= options_.keep_apart_batches;
-}
-
-void ObjectMap::MergeInto(size_t keep, size_t drop) {
+bool ObjectMap::MergeInto(size_t keep, size_t drop) {
   PTISIM_CHECK(keep < drop && drop < objects_.size());
   MappedObject& kept = objects_[keep];
   const MappedObject& copy = objects_[drop];
+  if (options_.keep_apart_batches > 0 &&
+      SharedBatches(kept.observations, copy.observations) >= options_.keep_apart_batches)
+    return false;
   for (const ObjectObservation& o : copy.observations) kept.observations.push_back(o);
   std::stable_sort(kept.observations.begin(), kept.observations.end(),
                    [](const ObjectObservation& a, const ObjectObservation& b) {
@@ -362,6 +359,7 @@ void ObjectMap::MergeInto(size_t keep, size_t drop) {
   for (auto& [from, to] : merged_ids_)
     if (to == copy.id) to = kept.id;
   objects_.erase(objects_.begin() + static_cast<std::ptrdiff_t>(drop));
+  return true;
 }
 
 int ObjectMap::CurrentId(int id) const {
@@ -398,9 +396,7 @@ void ObjectMap::MergeDuplicates() {
             (objects_[i].centroid_world - objects_[j].centroid_world).norm();
         if (distance + std::min(ri, rj) >= options_.merge_radius_ratio * std::max(ri, rj))
           continue;
-        if (KeptApart(objects_[i], objects_[j])) continue;
-        MergeInto(i, j);
-        again = true;
+        again = MergeInto(i, j);
       }
     }
   }

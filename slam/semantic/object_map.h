@@ -185,11 +185,11 @@ class ObjectMap {
   // Merges mapped objects lying inside a larger one (see merge_radius_ratio; the later
   // into the earlier).
   void MergeDuplicates();
-  // Whether keep_apart_batches forbids merging a and b.
-  bool KeptApart(const MappedObject& a, const MappedObject& b) const;
   // Moves objects_[drop]'s observations into objects_[keep] (keep < drop),
-  // re-fuses, erases the copy and records copy id -> kept id in merged_ids_.
-  void MergeInto(size_t keep, size_t drop);
+  // re-fuses, erases the copy and records copy id -> kept id in merged_ids_;
+  // returns true. Objects seen apart in keep_apart_batches batches are left
+  // as they are (false): the veto holds for every reason to merge.
+  bool MergeInto(size_t keep, size_t drop);
 
   Options options_;
   std::vector<MappedObject> objects_;

@@ -14,6 +14,7 @@ constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 constexpr double kTextScale = 0.45;
 const cv::Scalar kInk(40, 40, 40);
 const cv::Scalar kGrid(225, 225, 225);
+const cv::Scalar kPaper(255, 255, 255);  // background
 
 // Tick spacing of 1, 2 or 5 times a power of ten giving about `count` ticks.
 double TickStep(double span, int count) {
@@ -73,7 +74,7 @@ void Chart::Points(std::vector<cv::Point2d> points, cv::Scalar rgb, std::string 
 void Chart::Marker(double x, cv::Scalar rgb) { markers_.push_back({x, rgb}); }
 
 cv::Mat Chart::Render() const {
-  cv::Mat image(size_, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::Mat image(size_, CV_8UC3, kPaper);
   cv::putText(image, title_, {12, 22}, kFont, 0.55, kInk, 1, cv::LINE_AA);
   const cv::Rect plot(70, 44, size_.width - 90, size_.height - 100);
 
@@ -186,7 +187,7 @@ cv::Mat Chart::Render() const {
   cv::Mat data_mask;  // pixels of the plot that are neither background nor grid
   {
     cv::Mat background, grid;
-    cv::inRange(area, cv::Scalar(255, 255, 255), cv::Scalar(255, 255, 255), background);
+    cv::inRange(area, kPaper, kPaper, background);
     cv::inRange(area, kGrid, kGrid, grid);
     data_mask = ~(background | grid);
   }
@@ -204,7 +205,7 @@ cv::Mat Chart::Render() const {
       legend = candidate + origin;
     }
   }
-  cv::rectangle(image, legend, cv::Scalar(255, 255, 255), -1);
+  cv::rectangle(image, legend, kPaper, -1);
   for (size_t row = 0; row < labelled.size(); ++row) {
     const Series& s = *labelled[row];
     const cv::Point at(legend.x + kSwatch - 4,
