@@ -261,11 +261,22 @@ std::vector<Answer> Matcher::Run() {
   return std::move(answers_);
 }
 
-// Whether the two assignments pair some SLAM or surveyed object differently.
-bool Conflicts(const Pairs& x, const Pairs& y) {
-  for (const auto& [s1, e1] : x)
-    for (const auto& [s2, e2] : y)
-      if ((s1 == s2) != (e1 == e2)) return true;
+// Whether assignment `y` contradicts `x` (fitted as `enu_from_slam`): it pairs
+// a SLAM object with another surveyed object, or a surveyed object with
+// another SLAM object that is more than `copy_m` (ENU metres) away from x's.
+// Two SLAM objects that close are copies of one object the object map has
+// not merged yet; either one fits the same layout, so choosing between them
+// is no ambiguity of the layout.
+bool Conflicts(const Pairs& x, const Pairs& y, const Sim3d& enu_from_slam,
+               const std::vector<Eigen::Vector3d>& slam, double copy_m) {
+  for (const auto& [s1, e1] : x) {
+    for (const auto& [s2, e2] : y) {
+      if (s1 == s2 && e1 != e2) return true;
+      if (s1 != s2 && e1 == e2 &&
+          Dist(enu_from_slam * slam[s1], enu_from_slam * slam[s2]) > copy_m)
+        return true;
+    }
+  }
   return false;
 }
 
@@ -318,7 +329,10 @@ ObjectMatch MatchObjects(const std::vector<Eigen::Vector3d>& slam_world,
   }
   for (size_t a = 1; a < answers.size(); ++a) {
     const Answer& other = answers[a];
-    if (other.pairs.size() < need || !Conflicts(best.pairs, other.pairs)) continue;
+    if (other.pairs.size() < need ||
+        !Conflicts(best.pairs, other.pairs, best.enu_from_slam, slam_world,
+                   2.0 * options.inlier_m))
+      continue;
     if (best.score - other.score < options.ambiguity_margin) {
       std::ostringstream why;
       why << "ambiguous: assignment [" << PairsText(other.pairs) << "] (score "

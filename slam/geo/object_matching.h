@@ -52,8 +52,10 @@ struct ObjectMatch {
 // with `survey_enu` (ENU metres). Each answer's score is
 //   inliers - rms_m / inlier_m,
 // so an extra inlier outweighs any RMS. The best answer is returned; it is
-// `ambiguous` when an answer with a conflicting assignment (a SLAM or survey
-// object paired differently) scores within `ambiguity_margin` of it, or when
+// `ambiguous` when an answer with a conflicting assignment (a SLAM object
+// paired with another surveyed one, or a surveyed object with another SLAM
+// one more than 2 inlier_m away: nearer ones are copies of one object)
+// scores within `ambiguity_margin` of it, or when
 // its inliers are nearly collinear; an ambiguous answer still carries the
 // best pairs and transform. An answer with too few pairs (min_pairs,
 // min_inlier_fraction) fails with a reason but keeps its pairs for

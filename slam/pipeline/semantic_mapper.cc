@@ -63,7 +63,10 @@ SemanticMapper::SemanticMapper(const Camera& camera, const SemanticOptions& opti
     cv::initUndistortRectifyMap(k, d, cv::Mat(), k, cv::Size(camera.width, camera.height),
                                 CV_32FC1, undistort_x_, undistort_y_);
   }
-  if (survey_) geo_.emplace(options_.geo, *survey_);
+  if (survey_) {
+    geo_.emplace(options_.geo, *survey_);
+    association_.emplace(*survey_, options_.matching);
+  }
 }
 
 std::optional<Sim3d> SemanticMapper::EnuFromSlam() const {
@@ -309,28 +312,20 @@ void SemanticMapper::UpdateGeo(const BatchRecord& record,
                                const Rigid3d& world_from_reference) {
   if (!geo_) return;
   const std::vector<MappedObject>& objects = objects_.objects();
-  // (Re-)associate whenever the set of mapped objects has changed or none fit yet.
-  // A failed re-association (say an ambiguity while a copy of an object has
-  // not merged yet) keeps the last good one.
   std::vector<int> ids;
-  for (const MappedObject& o : objects) ids.push_back(o.id);
-  if (objects.size() >= 3 && (ids != matched_ids_ || !match_.ok())) {
-    std::vector<Eigen::Vector3d> slam_world, survey_enu;
-    for (const MappedObject& o : objects) slam_world.push_back(o.centroid_world);
-    for (const SurveyedObject& s : survey_->objects) survey_enu.push_back(s.enu_m);
-    ObjectMatch match = MatchObjects(slam_world, survey_enu, options_.matching);
-    if (match.ok() || !match_.ok()) {
-      match_ = std::move(match);
-      match_ids_.clear();
-      for (const auto& [slam_index, survey_index] : match_.pairs)
-        match_ids_.push_back({objects[slam_index].id, survey_index});
-    }
-    matched_ids_ = ids;
+  std::vector<Eigen::Vector3d> slam_world;
+  for (const MappedObject& o : objects) {
+    ids.push_back(o.id);
+    slam_world.push_back(o.centroid_world);
   }
-  if (!match_.ok()) return;
-  std::map<int, int> survey_of_object;  // object id -> survey index
-  for (const auto& [id, survey_index] : match_ids_)
-    survey_of_object[objects_.CurrentId(id)] = survey_index;
+  const auto current_id = [this](int id) { return objects_.CurrentId(id); };
+  if (association_->Update(ids, slam_world, current_id)) {
+    // Algorithm 1's history was gathered under pairs that no longer hold.
+    ++association_changes_;
+    geo_.emplace(options_.geo, *survey_);
+  }
+  if (!association_->match().ok()) return;
+  const std::map<int, int> survey_of_object = association_->SurveyOfObject(current_id);
 
   if (options_.geo_source == GeoSource::kObjectMap) {
     std::vector<Eigen::Vector3d> from, to;
@@ -370,11 +365,11 @@ void SemanticMapper::Reset() {
   window_.clear();
   objects_ = ObjectMap(options_.objects);
   clouds_.clear();
-  match_ = ObjectMatch();
-  match_ids_.clear();
-  matched_ids_.clear();
   object_map_fit_.reset();
-  if (survey_) geo_.emplace(options_.geo, *survey_);
+  if (survey_) {
+    geo_.emplace(options_.geo, *survey_);
+    association_.emplace(*survey_, options_.matching);
+  }
 }
 
 SemanticSnapshot SemanticMapper::Snapshot() const {
@@ -384,14 +379,14 @@ SemanticSnapshot SemanticMapper::Snapshot() const {
   s.pending_candidates = objects_.pending_candidates();
   s.culled = static_cast<int>(objects_.culled_ids().size());
   s.keyframes_skipped = keyframes_skipped_;
-  s.match = match_;
+  if (association_) s.match = association_->match();
+  s.association_changes = association_changes_;
   s.enu_from_slam = EnuFromSlam();
   s.geo_refined = geo_ && geo_->refined();
   std::map<int, int> survey_of_object;
-  if (match_.ok()) {
-    for (const auto& [id, survey_index] : match_ids_)
-      survey_of_object[objects_.CurrentId(id)] = survey_index;
-  }
+  if (association_)
+    survey_of_object =
+        association_->SurveyOfObject([this](int id) { return objects_.CurrentId(id); });
   // Objects merged since a batch named them live on under another id.
   auto lock = map_->Lock();
   for (BatchRecord& b : s.batches) {

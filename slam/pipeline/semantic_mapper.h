@@ -23,6 +23,7 @@
 #include "slam/geo/geo_positioner.h"
 #include "slam/geo/object_matching.h"
 #include "slam/geo/survey.h"
+#include "slam/geo/survey_association.h"
 #include "slam/map/map.h"
 #include "slam/semantic/batch_positioning.h"
 #include "slam/semantic/direct_depth.h"
@@ -106,8 +107,8 @@ struct BatchObjectRecord {
 struct BatchRecord {
   uint64_t batch = 0;
   KeyframeId reference = kNoId;
-  TimestampNs t_ns = 0;          // of the reference keyframe
-  int keyframes = 0;             // in the batch, reference included
+  TimestampNs t_ns = 0;                    // of the reference keyframe
+  int keyframes = 0;                       // in the batch, reference included
   std::vector<TimestampNs> keyframe_t_ns;  // those with a pose, reference first
   Rigid3d world_from_reference;  // as the map has it now (Snapshot), else at the batch
   std::vector<BatchObjectRecord> objects;
@@ -128,8 +129,9 @@ struct SemanticSnapshot {
   std::vector<double> segmentation_ms;
   int pending_candidates = 0;
   int culled = 0;  // objects removed as never re-observed (ObjectMap::culled_ids)
-  int keyframes_skipped = 0;  // too close to the previous one (min_baseline_x_depth)
-  ObjectMatch match;          // the latest SLAM-to-survey association
+  int keyframes_skipped = 0;    // too close to the previous one (min_baseline_x_depth)
+  ObjectMatch match;            // the latest SLAM-to-survey association
+  int association_changes = 0;  // good associations replaced, a pair dropped or changed
   std::optional<Sim3d> enu_from_slam;  // Algorithm 1's transform in use
   bool geo_refined = false;            // R_gol etc. from the 12-observation rule
 };
@@ -189,11 +191,10 @@ class SemanticMapper {
   std::vector<BoundCloud> clouds_;
   std::vector<BatchRecord> batches_;
   std::vector<double> segmentation_ms_;
-  ObjectMatch match_;
-  std::vector<std::pair<int, int>> match_ids_;  // match_ as (object id, survey index)
-  std::vector<int> matched_ids_;                // objects the latest association saw
-  std::optional<GeoPositioner> geo_;            // with a survey only
-  std::optional<Sim3d> object_map_fit_;         // GeoSource::kObjectMap's transform
+  std::optional<SurveyAssociation> association_;  // with a survey only
+  int association_changes_ = 0;                   // see SemanticSnapshot
+  std::optional<GeoPositioner> geo_;              // with a survey only
+  std::optional<Sim3d> object_map_fit_;           // GeoSource::kObjectMap's transform
   uint64_t next_batch_ = 0;
 };
 

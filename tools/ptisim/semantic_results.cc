@@ -333,6 +333,7 @@ void AddSemanticReport(const slam::System& system, const slam::SemanticSnapshot&
   nlohmann::json& geo = (*report)["geo"];
   geo["association_pairs"] = static_cast<int>(s.match.pairs.size());
   geo["association_ambiguous"] = s.match.ambiguous;
+  geo["association_changes"] = s.association_changes;
   if (!s.match.reason.empty()) geo["association_reason"] = s.match.reason;
   geo["refined"] = s.geo_refined;
   geo["frames"] = static_cast<int>(enu.size());

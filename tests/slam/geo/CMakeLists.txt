@@ -1,3 +1,4 @@
 ptisim_add_test(slam_geo_survey_test SRCS survey_test.cc LINK slam_geo)
 ptisim_add_test(slam_geo_object_matching_test SRCS object_matching_test.cc LINK slam_geo)
 ptisim_add_test(slam_geo_geo_positioner_test SRCS geo_positioner_test.cc LINK slam_geo)
+ptisim_add_test(slam_geo_survey_association_test SRCS survey_association_test.cc LINK slam_geo)

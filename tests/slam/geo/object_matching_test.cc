@@ -7,53 +7,16 @@
 #include <gtest/gtest.h>
 
 #include "slam/core/random.h"
+#include "tests/slam/geo/survey_layouts.h"
 
 namespace ptisim::slam {
 namespace {
 
-using Points = std::vector<Eigen::Vector3d>;
-
-// Insulators of the miniature_t_tower scene (survey.csv, ENU m): two on the
-// crossarm, one on the peak (off the axis, at north -0.54 m) and four on
-// stands. Without the peak string the layout is symmetric under a 180-degree
-// turn about the vertical to within 4 cm.
-Points MiniatureTower() {
-  return {{-0.93519, -0.01558, 1.54340}, {0.94870, -0.00553, 1.53601},
-          {-0.02223, -0.54268, 1.87681}, {-1.59054, -0.25262, 1.15518},
-          {-1.61264, 0.26499, 1.01543},  {1.59887, -0.25821, 0.98139},
-          {1.59756, 0.26603, 1.16438}};
-}
-
-// Insulators of the double_circuit scene: three crossarm pairs, symmetric
-// under a 180-degree turn about the vertical.
-Points DoubleCircuit() {
-  return {{-3.63376, -0.00176, 21.22229}, {3.58933, -0.03716, 21.22794},
-          {-4.78210, 0.02600, 25.23755},  {4.79840, 0.00711, 25.25423},
-          {-3.58417, -0.02886, 29.25187}, {3.58265, 0.02870, 29.23603}};
-}
-
-// A monocular map's frame: about 1/2.4 of the metric scale, turned, shifted.
-Sim3d TrueEnuFromSlam() {
-  return Sim3d(2.4,
-               Eigen::Quaterniond(
-                   Eigen::AngleAxisd(2.1, Eigen::Vector3d(0.3, -0.5, 0.8).normalized())),
-               Eigen::Vector3d(12.0, -4.0, 30.0));
-}
-
-// SLAM-frame objects: survey points `order[k]`, plus `noise_m` per axis (ENU
-// metres, seeded), mapped into the SLAM frame by the inverse of `enu_from_slam`.
-Points ToSlam(const Points& enu, const std::vector<int>& order,
-              const Sim3d& enu_from_slam, double noise_m, uint64_t seed) {
-  Rng rng(seed);
-  const Sim3d slam_from_enu = enu_from_slam.Inverse();
-  Points slam;
-  for (int index : order) {
-    const Eigen::Vector3d noise(rng.Normal(0, noise_m), rng.Normal(0, noise_m),
-                                rng.Normal(0, noise_m));
-    slam.push_back(slam_from_enu * (enu[index] + noise));
-  }
-  return slam;
-}
+using testing::DoubleCircuit;
+using testing::MiniatureTower;
+using testing::Points;
+using testing::ToSlam;
+using testing::TrueEnuFromSlam;
 
 double RotationErrorDeg(const Sim3d& a, const Sim3d& b) {
   return a.rotation.angularDistance(b.rotation) * 180.0 / M_PI;
@@ -124,6 +87,23 @@ TEST(ObjectMatching, IgnoresGhostsAndUnmappedSurveyedObjects) {
     EXPECT_EQ(e, order[s < 3 ? s : s - 1]);
     EXPECT_NE(e, 5);
   }
+}
+
+TEST(ObjectMatching, AnUnmergedCopyOfAnObjectIsNoAmbiguity) {
+  // All seven strings, and a second copy of survey 6 mapped 10 cm beside the
+  // first (seed 15 of the default orbit had one such pair for 20 s). Pairing
+  // the copy instead fits almost as well, but it moves no other pair: the
+  // layout is not ambiguous, and the nearer copy wins.
+  const Points enu = MiniatureTower();
+  const std::vector<int> order = {0, 1, 2, 3, 4, 5, 6};
+  const Sim3d truth = TrueEnuFromSlam();
+  Points slam = ToSlam(enu, order, truth, 0.02, 13);
+  slam.push_back(truth.Inverse() * (enu[6] + Eigen::Vector3d(0.0, -0.08, -0.06)));
+  const ObjectMatch m = MatchObjects(slam, enu, ObjectMatchingOptions());
+  EXPECT_FALSE(m.ambiguous) << m.reason;
+  ASSERT_TRUE(m.ok()) << m.reason;
+  ASSERT_EQ(m.pairs.size(), 7u);
+  for (const auto& [s, e] : m.pairs) EXPECT_EQ(e, order.at(s)) << "slam " << s;
 }
 
 TEST(ObjectMatching, RandomLayoutWithGhostsMissingAndFifteenObjects) {

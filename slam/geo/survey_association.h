@@ -1,0 +1,51 @@
+#pragma once
+// The association of a run's mapped objects with the surveyed ones, kept
+// current as the object map changes. MatchObjects runs again after every
+// batch, not only when an object appears: fusion keeps moving the objects,
+// and a pair that fitted when it was found can stop fitting later (seed 15
+// of the default orbit: a misplaced copy of one string, taken for its
+// neighbour, drifted 20 cm from it while the set of objects stayed the same).
+
+#include <functional>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "slam/geo/object_matching.h"
+#include "slam/geo/survey.h"
+
+namespace ptisim::slam {
+
+class SurveyAssociation {
+ public:
+  // Maps an object id given to an earlier Update to the id the object lives
+  // on as now (the object map merges copies); 0 once it is gone.
+  using CurrentId = std::function<int(int)>;
+
+  // Survey indices of the pairs refer to `survey.objects`.
+  SurveyAssociation(const Survey& survey, const ObjectMatchingOptions& options);
+
+  // Re-associates the objects as they are now: `ids[k]` at `slam_world[k]`.
+  // A good association is replaced only by a good one; a failed one (say an
+  // ambiguity) keeps it. Returns true when the new association drops or
+  // changes a pair of the one it replaces (pairs merely added do not count):
+  // what was fitted on the old pairs no longer holds.
+  bool Update(const std::vector<int>& ids, const std::vector<Eigen::Vector3d>& slam_world,
+              const CurrentId& current_id);
+
+  // The latest association (MatchObjects' answer, indices of the last
+  // Update's objects).
+  const ObjectMatch& match() const { return match_; }
+  // Object id (as now) -> survey index, while the association is good.
+  std::map<int, int> SurveyOfObject(const CurrentId& current_id) const;
+
+ private:
+  std::vector<Eigen::Vector3d> survey_enu_;
+  ObjectMatchingOptions options_;
+  ObjectMatch match_;
+  std::vector<std::pair<int, int>> pairs_;  // match_ as (object id, survey index)
+};
+
+}  // namespace ptisim::slam

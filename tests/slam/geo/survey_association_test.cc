@@ -1,0 +1,110 @@
+#include "slam/geo/survey_association.h"
+
+#include <map>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/slam/geo/survey_layouts.h"
+
+namespace ptisim::slam {
+namespace {
+
+using testing::MiniatureTower;
+using testing::Points;
+using testing::ToSlam;
+using testing::TrueEnuFromSlam;
+
+Survey MiniatureSurvey() {
+  Survey survey;
+  int instance = 1;
+  for (const Eigen::Vector3d& p : MiniatureTower()) {
+    SurveyedObject o;
+    o.instance = instance++;
+    o.enu_m = p;
+    survey.objects.push_back(o);
+  }
+  return survey;
+}
+
+int SameId(int id) { return id; }
+
+// Object ids 1..7 at survey objects 0..6, 2 cm noise.
+struct Objects {
+  std::vector<int> ids = {1, 2, 3, 4, 5, 6, 7};
+  Points slam =
+      ToSlam(MiniatureTower(), {0, 1, 2, 3, 4, 5, 6}, TrueEnuFromSlam(), 0.02, 3);
+};
+
+std::map<int, int> AllSeven() {
+  return {{1, 0}, {2, 1}, {3, 2}, {4, 3}, {5, 4}, {6, 5}, {7, 6}};
+}
+
+TEST(SurveyAssociation, DropsAPairThatStopsFittingWithTheSameObjects) {
+  SurveyAssociation association(MiniatureSurvey(), ObjectMatchingOptions());
+  Objects objects;
+  EXPECT_FALSE(association.Update(objects.ids, objects.slam, SameId));
+  ASSERT_TRUE(association.match().ok()) << association.match().reason;
+  EXPECT_EQ(association.SurveyOfObject(SameId), AllSeven());
+
+  // Fusion moves object 7 half a metre off its string; no object appears
+  // or goes. The pair must go, and the change is reported.
+  objects.slam[6] =
+      TrueEnuFromSlam().Inverse() * (MiniatureTower()[6] + Eigen::Vector3d(0, 0.5, 0));
+  EXPECT_TRUE(association.Update(objects.ids, objects.slam, SameId));
+  std::map<int, int> expected = AllSeven();
+  expected.erase(7);
+  EXPECT_EQ(association.SurveyOfObject(SameId), expected);
+}
+
+TEST(SurveyAssociation, AddedPairsAndMergedCopiesAreNoChange) {
+  SurveyAssociation association(MiniatureSurvey(), ObjectMatchingOptions());
+  Objects objects;
+  // First without object 5; survey 4 is then unpaired.
+  std::vector<int> ids = objects.ids;
+  Points slam = objects.slam;
+  ids.erase(ids.begin() + 4);
+  slam.erase(slam.begin() + 4);
+  EXPECT_FALSE(association.Update(ids, slam, SameId));
+  ASSERT_TRUE(association.match().ok()) << association.match().reason;
+  EXPECT_EQ(association.SurveyOfObject(SameId).size(), 6u);
+
+  // Object 5 appears: a pair is added, none is dropped.
+  EXPECT_FALSE(association.Update(objects.ids, objects.slam, SameId));
+  EXPECT_EQ(association.SurveyOfObject(SameId), AllSeven());
+
+  // Object 7 turns out to be a copy of object 9 and is merged into it: the
+  // pair lives on under the new id.
+  objects.ids[6] = 9;
+  const auto merged = [](int id) { return id == 7 ? 9 : id; };
+  EXPECT_FALSE(association.Update(objects.ids, objects.slam, merged));
+  std::map<int, int> expected = AllSeven();
+  expected.erase(7);
+  expected[9] = 6;
+  EXPECT_EQ(association.SurveyOfObject(merged), expected);
+}
+
+TEST(SurveyAssociation, AFailedReassociationKeepsTheLastGoodOne) {
+  SurveyAssociation association(MiniatureSurvey(), ObjectMatchingOptions());
+  Objects objects;
+  ASSERT_FALSE(association.Update(objects.ids, objects.slam, SameId));
+  ASSERT_TRUE(association.match().ok());
+
+  // Without the peak string (object 3) the layout is symmetric: ambiguous.
+  std::vector<int> ids = objects.ids;
+  Points slam = objects.slam;
+  ids.erase(ids.begin() + 2);
+  slam.erase(slam.begin() + 2);
+  EXPECT_FALSE(association.Update(ids, slam, SameId));
+  EXPECT_TRUE(association.match().ok());
+  EXPECT_EQ(association.SurveyOfObject(SameId), AllSeven());
+
+  // Before any good association, a failed one is what there is to report.
+  SurveyAssociation fresh(MiniatureSurvey(), ObjectMatchingOptions());
+  EXPECT_FALSE(fresh.Update(ids, slam, SameId));
+  EXPECT_TRUE(fresh.match().ambiguous) << fresh.match().reason;
+  EXPECT_TRUE(fresh.SurveyOfObject(SameId).empty());
+}
+
+}  // namespace
+}  // namespace ptisim::slam
