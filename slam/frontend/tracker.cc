@@ -23,7 +23,8 @@ bool Tracker::Options::Check() const {
   return orb.Check() && two_view.Check() && pose.Check() && min_init_matches >= 8 &&
          init_window_px > 0 && projection_radius_px > 0 && min_inliers > 0 &&
          min_inliers_after_reloc >= min_inliers && keyframe_max_frames > 0 &&
-         keyframe_min_frames >= 0 && keyframe_ratio > 0 && keyframe_ratio <= 1;
+         keyframe_min_frames >= 0 && keyframe_ratio > 0 && keyframe_ratio <= 1 &&
+         collapse_depth_ratio >= 0 && collapse_depth_ratio < 1;
 }
 
 Tracker::Tracker(const Camera& camera, const Options& options,
@@ -89,7 +90,18 @@ TrackResult Tracker::Track(const cv::Mat& gray, TimestampNs t_ns, uint64_t frame
       result.relocalised = ok;
     }
     if (ok) ok = TrackLocalMap();
-    if (ok) {
+    const bool young =
+        map_->KeyframeCount() <= static_cast<size_t>(options_.reset_below_keyframes);
+    bool collapsed = false;
+    if (ok && young && options_.collapse_depth_ratio > 0.0) {
+      const double depth = MedianTrackedDepth();
+      collapsed = depth > 0.0 && depth < options_.collapse_depth_ratio;
+    }
+    if (collapsed) {
+      velocity_.reset();
+      state_ = TrackingState::kLost;
+      result.reset = true;
+    } else if (ok) {
       if (state_ == TrackingState::kOk || result.relocalised) {
         velocity_ = current_.cam_from_world * last_.cam_from_world.Inverse();
       }
@@ -99,9 +111,7 @@ TrackResult Tracker::Track(const cv::Mat& gray, TimestampNs t_ns, uint64_t frame
     } else {
       velocity_.reset();
       if (state_ == TrackingState::kOk) state_ = TrackingState::kLost;
-      if (map_->KeyframeCount() <= static_cast<size_t>(options_.reset_below_keyframes)) {
-        result.reset = true;
-      }
+      result.reset = young;
     }
   }
   result.state = state_;
@@ -149,6 +159,17 @@ int Tracker::OptimizeCurrentPose() {
     }
   }
   return inliers;
+}
+
+double Tracker::MedianTrackedDepth() const {
+  std::vector<double> depths;
+  for (PointId id : current_.points) {
+    const MapPoint* p = id == kNoId ? nullptr : map_->point(id);
+    if (p != nullptr) depths.push_back((current_.cam_from_world * p->position).z());
+  }
+  if (depths.empty()) return 0.0;
+  std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+  return depths[depths.size() / 2];
 }
 
 bool Tracker::TrackWithMotionModel() {

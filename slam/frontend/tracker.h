@@ -74,6 +74,15 @@ class Tracker {
     // lost for 42-52 s; reset at 40 each re-initialised within 9-159 frames
     // and tracked on at 0.4-0.6 cm ATE (the first 600 frames).
     int reset_below_keyframes = 60;
+    // A map that small whose tracked frame sees its points at a median depth
+    // below this share of the initial one (1 after the initial scaling) is
+    // shrinking into the zero-baseline solution, where all cameras meet and
+    // any point fits on its ray: start over too (0: never). Seed 4's first
+    // map shrank 60-fold within 1.25 s, seed 18's second 130-fold in 1.3 s,
+    // while the flight kept its distance to the tower. A camera that truly
+    // closes in to a tenth of its starting distance within the map's first
+    // reset_below_keyframes keyframes is reset too: set 0 for such sequences.
+    double collapse_depth_ratio = 0.1;
     bool Check() const;
   };
 
@@ -102,7 +111,8 @@ class Tracker {
   bool TrackLocalMap();
   bool Relocalize();
   void UpdateLocalMap();
-  int OptimizeCurrentPose();  // returns inliers; drops outlier matches
+  int OptimizeCurrentPose();          // returns inliers; drops outlier matches
+  double MedianTrackedDepth() const;  // of the current frame's matched points; 0: none
   bool NeedNewKeyframe(bool mapper_idle) const;
   KeyframeId CreateKeyframe();
   void ComputeBow(Features* features) const;

@@ -29,6 +29,8 @@ void ReadTracking(const YamlMap& m, Tracker::Options* o) {
   o->keyframe_ratio = m.Number("keyframe_ratio", o->keyframe_ratio, 0.1, 1.0);
   o->reset_below_keyframes =
       m.Int("reset_below_keyframes", o->reset_below_keyframes, 0, 100000);
+  o->collapse_depth_ratio =
+      m.Number("collapse_depth_ratio", o->collapse_depth_ratio, 0.0, 0.99);
   m.Finish();
 }
 

@@ -18,3 +18,5 @@ if(NOT PTISIM_SANITIZE)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ptisim_sweep_cli_test.sh $<TARGET_FILE:ptisim>
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
+ptisim_add_test(tools_young_map_collapse_test SRCS young_map_collapse_test.cc
+  LINK ptisim_tool_common LABELS integration heavy)
