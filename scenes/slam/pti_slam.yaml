@@ -22,7 +22,7 @@ tracking:
   keyframe_min_frames: 0
   keyframe_ratio: 0.9     # new keyframe when tracked < ratio * reference's
   reset_below_keyframes: 60  # lost with a map this small: start over (tracker.h)
-  collapse_depth_ratio: 0.1  # or its median depth fell below 0.1 x the first: start over
+  collapse_depth_ratio: 0.1  # or its median depth fell below 0.1 x the first: start over (0: off)
 mapping:
   triangulation_neighbours: 20
   fusion_neighbours: 20

@@ -100,6 +100,7 @@ TrackResult Tracker::Track(const cv::Mat& gray, TimestampNs t_ns, uint64_t frame
     if (collapsed) {
       velocity_.reset();
       state_ = TrackingState::kLost;
+      result.relocalised = false;
       result.reset = true;
     } else if (ok) {
       if (state_ == TrackingState::kOk || result.relocalised) {

@@ -33,9 +33,9 @@ struct TrackResult {
   uint64_t frame_index = 0;
   TimestampNs t_ns = 0;
   TrackingState state = TrackingState::kNotInitialized;
-  bool relocalised = false;               // recovered from kLost on this frame
-  bool initialised = false;               // the map was created on this frame
-  bool reset = false;                     // the map was discarded (lost too early)
+  bool relocalised = false;  // recovered from kLost on this frame
+  bool initialised = false;  // the map was created on this frame
+  bool reset = false;        // the map was discarded (lost or collapsed while young)
   std::vector<KeyframeId> new_keyframes;  // for local mapping, oldest first
   Rigid3d cam_from_world;                 // valid when state == kOk
   int inliers = 0;                        // matched map points after pose optimisation
@@ -77,9 +77,10 @@ class Tracker {
     // A map that small whose tracked frame sees its points at a median depth
     // below this share of the initial one (1 after the initial scaling) is
     // shrinking into the zero-baseline solution, where all cameras meet and
-    // any point fits on its ray: start over too (0: never). Seed 4's first
-    // map shrank 60-fold within 1.25 s, seed 18's second 130-fold in 1.3 s,
-    // while the flight kept its distance to the tower. A camera that truly
+    // any point fits on its ray: start over too (0, or reset_below_keyframes
+    // 0: never). Seed 4's first map's path per true metre shrank 38-fold
+    // within 2.75 s, seed 18's second 130-fold in 1.3 s, while the flight
+    // kept its distance to the tower. A camera that truly
     // closes in to a tenth of its starting distance within the map's first
     // reset_below_keyframes keyframes is reset too: set 0 for such sequences.
     double collapse_depth_ratio = 0.1;

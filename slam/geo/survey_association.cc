@@ -1,6 +1,6 @@
 #include "slam/geo/survey_association.h"
 
-#include <algorithm>
+#include <map>
 
 #include "slam/core/check.h"
 
@@ -23,11 +23,26 @@ bool SurveyAssociation::Update(const std::vector<int>& ids,
   std::vector<std::pair<int, int>> pairs;
   for (const auto& [slam_index, survey_index] : match.pairs)
     pairs.push_back({ids[slam_index], survey_index});
+  // An old pair is kept when the surveyed object still pairs with the same
+  // object (as now, after merges), or with a copy of it: another object
+  // within 2 inlier_m in ENU, which MatchObjects does not count as a
+  // different layout either.
+  std::map<int, Eigen::Vector3d> enu_of_id;
+  for (size_t k = 0; k < ids.size(); ++k)
+    enu_of_id[ids[k]] = match.enu_from_slam * slam_world[k];
+  const auto same_or_copy = [&](int a, int b) {
+    if (a == b) return true;
+    const auto pa = enu_of_id.find(a), pb = enu_of_id.find(b);
+    return pa != enu_of_id.end() && pb != enu_of_id.end() &&
+           (pa->second - pb->second).norm() <= 2.0 * options_.inlier_m;
+  };
   bool keeps_every_pair = true;
   for (const auto& [id, survey_index] : pairs_) {
-    const std::pair<int, int> now{current_id(id), survey_index};
-    keeps_every_pair =
-        keeps_every_pair && std::find(pairs.begin(), pairs.end(), now) != pairs.end();
+    const int now = current_id(id);
+    bool kept = false;
+    for (const auto& [new_id, new_survey_index] : pairs)
+      kept = kept || (new_survey_index == survey_index && same_or_copy(now, new_id));
+    keeps_every_pair = keeps_every_pair && kept;
   }
   const bool changed = match.ok() && match_.ok() && !keeps_every_pair;
   match_ = std::move(match);
@@ -38,9 +53,17 @@ bool SurveyAssociation::Update(const std::vector<int>& ids,
 std::map<int, int> SurveyAssociation::SurveyOfObject(const CurrentId& current_id) const {
   std::map<int, int> survey_of_object;
   if (!match_.ok()) return survey_of_object;
+  std::map<int, int> pairs_of_id;  // objects merged since may carry two pairs
   for (const auto& [id, survey_index] : pairs_) {
-    if (const int now = current_id(id); now != 0) survey_of_object[now] = survey_index;
+    const int now = current_id(id);
+    if (now == 0) continue;  // culled
+    survey_of_object[now] = survey_index;
+    ++pairs_of_id[now];
   }
+  // Two paired objects merged into one: which surveyed object it is is for
+  // the next good association to say.
+  for (const auto& [id, count] : pairs_of_id)
+    if (count > 1) survey_of_object.erase(id);
   return survey_of_object;
 }
 

@@ -30,15 +30,17 @@ class SurveyAssociation {
   // Re-associates the objects as they are now: `ids[k]` at `slam_world[k]`.
   // A good association is replaced only by a good one; a failed one (say an
   // ambiguity) keeps it. Returns true when the new association drops or
-  // changes a pair of the one it replaces (pairs merely added do not count):
-  // what was fitted on the old pairs no longer holds.
+  // changes a pair of the one it replaces: what was fitted on the old pairs
+  // no longer holds. Pairs merely added do not count, nor a pair moving to a
+  // copy of its object (within 2 inlier_m, as in MatchObjects).
   bool Update(const std::vector<int>& ids, const std::vector<Eigen::Vector3d>& slam_world,
               const CurrentId& current_id);
 
   // The latest association (MatchObjects' answer, indices of the last
   // Update's objects).
   const ObjectMatch& match() const { return match_; }
-  // Object id (as now) -> survey index, while the association is good.
+  // Object id (as now) -> survey index, while the association is good. An
+  // object that two paired objects merged into is left out.
   std::map<int, int> SurveyOfObject(const CurrentId& current_id) const;
 
  private:

@@ -320,9 +320,11 @@ void SemanticMapper::UpdateGeo(const BatchRecord& record,
   }
   const auto current_id = [this](int id) { return objects_.CurrentId(id); };
   if (association_->Update(ids, slam_world, current_id)) {
-    // Algorithm 1's history was gathered under pairs that no longer hold.
+    // Algorithm 1's history, and the object-map fit, were made under pairs
+    // that no longer hold.
     ++association_changes_;
     geo_.emplace(options_.geo, *survey_);
+    object_map_fit_.reset();
   }
   if (!association_->match().ok()) return;
   const std::map<int, int> survey_of_object = association_->SurveyOfObject(current_id);

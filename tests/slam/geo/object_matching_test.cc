@@ -103,7 +103,10 @@ TEST(ObjectMatching, AnUnmergedCopyOfAnObjectIsNoAmbiguity) {
   EXPECT_FALSE(m.ambiguous) << m.reason;
   ASSERT_TRUE(m.ok()) << m.reason;
   ASSERT_EQ(m.pairs.size(), 7u);
-  for (const auto& [s, e] : m.pairs) EXPECT_EQ(e, order.at(s)) << "slam " << s;
+  for (const auto& [s, e] : m.pairs) {
+    ASSERT_LT(s, 7) << "the farther copy was paired";
+    EXPECT_EQ(e, order[s]) << "slam " << s;
+  }
 }
 
 TEST(ObjectMatching, RandomLayoutWithGhostsMissingAndFifteenObjects) {

@@ -57,7 +57,7 @@ TEST(SurveyAssociation, DropsAPairThatStopsFittingWithTheSameObjects) {
   EXPECT_EQ(association.SurveyOfObject(SameId), expected);
 }
 
-TEST(SurveyAssociation, AddedPairsAndMergedCopiesAreNoChange) {
+TEST(SurveyAssociation, AnAddedPairIsNoChange) {
   SurveyAssociation association(MiniatureSurvey(), ObjectMatchingOptions());
   Objects objects;
   // First without object 5; survey 4 is then unpaired.
@@ -72,16 +72,43 @@ TEST(SurveyAssociation, AddedPairsAndMergedCopiesAreNoChange) {
   // Object 5 appears: a pair is added, none is dropped.
   EXPECT_FALSE(association.Update(objects.ids, objects.slam, SameId));
   EXPECT_EQ(association.SurveyOfObject(SameId), AllSeven());
+}
 
-  // Object 7 turns out to be a copy of object 9 and is merged into it: the
-  // pair lives on under the new id.
-  objects.ids[6] = 9;
-  const auto merged = [](int id) { return id == 7 ? 9 : id; };
-  EXPECT_FALSE(association.Update(objects.ids, objects.slam, merged));
+// The objects with object 7 and a later copy of it, object 8, at the given
+// offsets (ENU) from string 6.
+Points WithCopy(const Objects& objects, const Eigen::Vector3d& offset_7,
+                const Eigen::Vector3d& offset_8) {
+  const Sim3d slam_from_enu = TrueEnuFromSlam().Inverse();
+  Points slam = objects.slam;
+  slam[6] = slam_from_enu * (MiniatureTower()[6] + offset_7);
+  slam.push_back(slam_from_enu * (MiniatureTower()[6] + offset_8));
+  return slam;
+}
+
+TEST(SurveyAssociation, APairMovingToACopyOrThroughAMergeIsNoChange) {
+  SurveyAssociation association(MiniatureSurvey(), ObjectMatchingOptions());
+  Objects objects;
+  std::vector<int> ids = objects.ids;
+  ids.push_back(8);
+  const Eigen::Vector3d near(0.0, 0.02, 0.0), far(0.0, -0.06, 0.0);
+  EXPECT_FALSE(association.Update(ids, WithCopy(objects, far, near), SameId));
+  ASSERT_TRUE(association.match().ok()) << association.match().reason;
   std::map<int, int> expected = AllSeven();
   expected.erase(7);
-  expected[9] = 6;
-  EXPECT_EQ(association.SurveyOfObject(merged), expected);
+  expected[8] = 6;  // the nearer copy
+  EXPECT_EQ(association.SurveyOfObject(SameId), expected);
+
+  // Fusion moves the copies: now object 7 is the nearer. The pair moves to
+  // it, and nothing else changes.
+  EXPECT_FALSE(association.Update(ids, WithCopy(objects, near, far), SameId));
+  EXPECT_EQ(association.SurveyOfObject(SameId), AllSeven());
+
+  // The object map merges the later copy into the earlier one (8 -> 7): the
+  // pair lives on under the surviving id.
+  EXPECT_FALSE(association.Update(ids, WithCopy(objects, far, near), SameId));
+  const auto merged = [](int id) { return id == 8 ? 7 : id; };
+  EXPECT_FALSE(association.Update(objects.ids, objects.slam, merged));
+  EXPECT_EQ(association.SurveyOfObject(merged), AllSeven());
 }
 
 TEST(SurveyAssociation, AFailedReassociationKeepsTheLastGoodOne) {
