@@ -37,6 +37,7 @@ loop:
   global_ba: true         # full bundle adjustment after a closure
 semantic:                 # segmentation + semantic positioning threads (Section 3.2)
   enabled: true           # needs a segmenter (ptisim run: the simulated one)
+  segment_class: insulator  # what the segmenter's masks show; the surveyed class matched
   window: 10              # N, keyframes per batch (Section 4.5.1)
   depth_window: sliding   # sliding (the paper) | long_term (ablation: one reference
                           #   tracked over long_term_keyframes later keyframes)

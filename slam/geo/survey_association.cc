@@ -6,11 +6,15 @@
 
 namespace ptisim::slam {
 
-SurveyAssociation::SurveyAssociation(const Survey& survey,
+SurveyAssociation::SurveyAssociation(const Survey& survey, const std::string& class_name,
                                      const ObjectMatchingOptions& options)
     : options_(options) {
   PTISIM_CHECK(options_.Check());
-  for (const SurveyedObject& o : survey.objects) survey_enu_.push_back(o.enu_m);
+  for (size_t i = 0; i < survey.objects.size(); ++i) {
+    if (!class_name.empty() && survey.objects[i].class_name != class_name) continue;
+    survey_enu_.push_back(survey.objects[i].enu_m);
+    survey_index_.push_back(static_cast<int>(i));
+  }
 }
 
 bool SurveyAssociation::Update(const std::vector<int>& ids,
@@ -22,7 +26,7 @@ bool SurveyAssociation::Update(const std::vector<int>& ids,
   if (!match.ok() && match_.ok()) return false;
   std::vector<std::pair<int, int>> pairs;
   for (const auto& [slam_index, survey_index] : match.pairs)
-    pairs.push_back({ids[slam_index], survey_index});
+    pairs.push_back({ids[slam_index], survey_index_[survey_index]});
   // An old pair is kept when the surveyed object still pairs with the same
   // object (as now, after merges), or with a copy of it: another object
   // within 2 inlier_m in ENU, which MatchObjects does not count as a

@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <map>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -24,8 +25,10 @@ class SurveyAssociation {
   // on as now (the object map merges copies); 0 once it is gone.
   using CurrentId = std::function<int(int)>;
 
-  // Survey indices of the pairs refer to `survey.objects`.
-  SurveyAssociation(const Survey& survey, const ObjectMatchingOptions& options);
+  // Survey indices of the pairs refer to `survey.objects`; only the objects
+  // of class `class_name` take part ("" for all).
+  SurveyAssociation(const Survey& survey, const std::string& class_name,
+                    const ObjectMatchingOptions& options);
 
   // Re-associates the objects as they are now: `ids[k]` at `slam_world[k]`.
   // A good association is replaced only by a good one; a failed one (say an
@@ -36,15 +39,16 @@ class SurveyAssociation {
   bool Update(const std::vector<int>& ids, const std::vector<Eigen::Vector3d>& slam_world,
               const CurrentId& current_id);
 
-  // The latest association (MatchObjects' answer, indices of the last
-  // Update's objects).
+  // The latest association (MatchObjects' answer: indices of the last
+  // Update's objects and of the class's surveyed objects, in survey order).
   const ObjectMatch& match() const { return match_; }
   // Object id (as now) -> survey index, while the association is good. An
   // object that two paired objects merged into is left out.
   std::map<int, int> SurveyOfObject(const CurrentId& current_id) const;
 
  private:
-  std::vector<Eigen::Vector3d> survey_enu_;
+  std::vector<Eigen::Vector3d> survey_enu_;  // of the class's objects
+  std::vector<int> survey_index_;            // their indices in the survey
   ObjectMatchingOptions options_;
   ObjectMatch match_;
   std::vector<std::pair<int, int>> pairs_;  // match_ as (object id, survey index)

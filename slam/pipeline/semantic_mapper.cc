@@ -38,11 +38,11 @@ const char* GeoSourceName(GeoSource source) {
 }
 
 bool SemanticOptions::Check() const {
-  return window >= 2 && long_term_keyframes >= 1 && min_baseline_x_depth >= 0.0 &&
-         segment_margin_px >= -1 && min_prior_points >= 1 &&
-         cluster_tolerance_x_depth > 0.0 && min_cluster_share >= 0.0 && roi.Check() &&
-         depth.Check() && positioning.Check() && objects.Check() && matching.Check() &&
-         geo.Check();
+  return !segment_class.empty() && window >= 2 && long_term_keyframes >= 1 &&
+         min_baseline_x_depth >= 0.0 && segment_margin_px >= -1 &&
+         min_prior_points >= 1 && cluster_tolerance_x_depth > 0.0 &&
+         min_cluster_share >= 0.0 && roi.Check() && depth.Check() &&
+         positioning.Check() && objects.Check() && matching.Check() && geo.Check();
 }
 
 SemanticMapper::SemanticMapper(const Camera& camera, const SemanticOptions& options,
@@ -65,7 +65,7 @@ SemanticMapper::SemanticMapper(const Camera& camera, const SemanticOptions& opti
   }
   if (survey_) {
     geo_.emplace(options_.geo, *survey_);
-    association_.emplace(*survey_, options_.matching);
+    association_.emplace(*survey_, options_.segment_class, options_.matching);
   }
 }
 
@@ -370,7 +370,7 @@ void SemanticMapper::Reset() {
   object_map_fit_.reset();
   if (survey_) {
     geo_.emplace(options_.geo, *survey_);
-    association_.emplace(*survey_, options_.matching);
+    association_.emplace(*survey_, options_.segment_class, options_.matching);
   }
 }
 
@@ -381,6 +381,7 @@ SemanticSnapshot SemanticMapper::Snapshot() const {
   s.pending_candidates = objects_.pending_candidates();
   s.culled = static_cast<int>(objects_.culled_ids().size());
   s.keyframes_skipped = keyframes_skipped_;
+  s.object_class = options_.segment_class;
   if (association_) s.match = association_->match();
   s.association_changes = association_changes_;
   s.enu_from_slam = EnuFromSlam();

@@ -51,7 +51,10 @@ const char* DepthWindowName(DepthWindow window);
 
 struct SemanticOptions {
   bool enabled = true;  // run the segmentation and semantic threads
-  int window = 10;      // N, keyframes per batch (Section 4.5.1)
+  // The class the segmenter's nonzero pixels show: the class of every mapped
+  // object, and the only surveyed class the geo association uses.
+  std::string segment_class = "insulator";
+  int window = 10;  // N, keyframes per batch (Section 4.5.1)
   DepthWindow depth_window = DepthWindow::kSliding;
   int long_term_keyframes = 30;  // kLongTerm: later keyframes per reference
   // A keyframe joins the window only once the camera has moved this share of
@@ -130,6 +133,7 @@ struct SemanticSnapshot {
   int pending_candidates = 0;
   int culled = 0;  // objects removed as never re-observed (ObjectMap::culled_ids)
   int keyframes_skipped = 0;    // too close to the previous one (min_baseline_x_depth)
+  std::string object_class;     // SemanticOptions::segment_class
   ObjectMatch match;            // the latest SLAM-to-survey association
   int association_changes = 0;  // good associations replaced, a pair dropped or changed
   std::optional<Sim3d> enu_from_slam;  // Algorithm 1's transform in use

@@ -56,6 +56,8 @@ void ReadLoop(const YamlMap& m, SystemOptions* o) {
 
 void ReadSemantic(const YamlMap& m, SemanticOptions* o) {
   o->enabled = m.Bool("enabled", o->enabled);
+  o->segment_class = m.String("segment_class", o->segment_class);
+  if (o->segment_class.empty()) m.Fail("segment_class", "must name a class");
   o->window = m.Int("window", o->window, 2, 100);
   o->depth_window = ParseDepthWindow(m.Choice(
       "depth_window", DepthWindowName(o->depth_window), {"sliding", "long_term"}));

@@ -25,12 +25,14 @@ nlohmann::json Stats(const std::vector<double>& values, const std::string& unit)
 
 std::string ObjectsCsv(const slam::SemanticSnapshot& s,
                        const std::optional<slam::Survey>& survey) {
-  std::string text = "id,weight,observations,x,y,z,east_m,north_m,up_m,survey_instance\n";
+  std::string text =
+      "id,class,weight,observations,x,y,z,east_m,north_m,up_m,survey_instance\n";
   char line[256];
   for (const slam::ObjectSnapshot& o : s.objects) {
     const Eigen::Vector3d& p = o.object.centroid_world;
-    std::snprintf(line, sizeof(line), "%d,%.0f,%zu,%.6f,%.6f,%.6f", o.object.id,
-                  o.object.weight, o.object.observations.size(), p.x(), p.y(), p.z());
+    std::snprintf(line, sizeof(line), "%d,%s,%.0f,%zu,%.6f,%.6f,%.6f", o.object.id,
+                  s.object_class.c_str(), o.object.weight, o.object.observations.size(),
+                  p.x(), p.y(), p.z());
     text += line;
     if (s.enu_from_slam) {
       const Eigen::Vector3d enu = *s.enu_from_slam * p;

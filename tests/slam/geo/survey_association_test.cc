@@ -1,6 +1,7 @@
 #include "slam/geo/survey_association.h"
 
 #include <map>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -21,6 +22,7 @@ Survey MiniatureSurvey() {
   for (const Eigen::Vector3d& p : MiniatureTower()) {
     SurveyedObject o;
     o.instance = instance++;
+    o.class_name = "insulator";
     o.enu_m = p;
     survey.objects.push_back(o);
   }
@@ -41,7 +43,7 @@ std::map<int, int> AllSeven() {
 }
 
 TEST(SurveyAssociation, DropsAPairThatStopsFittingWithTheSameObjects) {
-  SurveyAssociation association(MiniatureSurvey(), ObjectMatchingOptions());
+  SurveyAssociation association(MiniatureSurvey(), "insulator", ObjectMatchingOptions());
   Objects objects;
   EXPECT_FALSE(association.Update(objects.ids, objects.slam, SameId));
   ASSERT_TRUE(association.match().ok()) << association.match().reason;
@@ -58,7 +60,7 @@ TEST(SurveyAssociation, DropsAPairThatStopsFittingWithTheSameObjects) {
 }
 
 TEST(SurveyAssociation, AnAddedPairIsNoChange) {
-  SurveyAssociation association(MiniatureSurvey(), ObjectMatchingOptions());
+  SurveyAssociation association(MiniatureSurvey(), "insulator", ObjectMatchingOptions());
   Objects objects;
   // First without object 5; survey 4 is then unpaired.
   std::vector<int> ids = objects.ids;
@@ -86,7 +88,7 @@ Points WithCopy(const Objects& objects, const Eigen::Vector3d& offset_7,
 }
 
 TEST(SurveyAssociation, APairMovingToACopyOrThroughAMergeIsNoChange) {
-  SurveyAssociation association(MiniatureSurvey(), ObjectMatchingOptions());
+  SurveyAssociation association(MiniatureSurvey(), "insulator", ObjectMatchingOptions());
   Objects objects;
   std::vector<int> ids = objects.ids;
   ids.push_back(8);
@@ -112,7 +114,7 @@ TEST(SurveyAssociation, APairMovingToACopyOrThroughAMergeIsNoChange) {
 }
 
 TEST(SurveyAssociation, AFailedReassociationKeepsTheLastGoodOne) {
-  SurveyAssociation association(MiniatureSurvey(), ObjectMatchingOptions());
+  SurveyAssociation association(MiniatureSurvey(), "insulator", ObjectMatchingOptions());
   Objects objects;
   ASSERT_FALSE(association.Update(objects.ids, objects.slam, SameId));
   ASSERT_TRUE(association.match().ok());
@@ -127,10 +129,44 @@ TEST(SurveyAssociation, AFailedReassociationKeepsTheLastGoodOne) {
   EXPECT_EQ(association.SurveyOfObject(SameId), AllSeven());
 
   // Before any good association, a failed one is what there is to report.
-  SurveyAssociation fresh(MiniatureSurvey(), ObjectMatchingOptions());
+  SurveyAssociation fresh(MiniatureSurvey(), "insulator", ObjectMatchingOptions());
   EXPECT_FALSE(fresh.Update(ids, slam, SameId));
   EXPECT_TRUE(fresh.match().ambiguous) << fresh.match().reason;
   EXPECT_TRUE(fresh.SurveyOfObject(SameId).empty());
+}
+
+TEST(SurveyAssociation, MatchesOnlyTheSegmentedClass) {
+  // The survey also lists a fitting 0.27 m above each string (its link),
+  // first in the file: any of them could stand in for a string, but only
+  // insulators are segmented. Pairs name the survey's own indices.
+  Survey survey;
+  for (const SurveyedObject& insulator : MiniatureSurvey().objects) {
+    SurveyedObject link = insulator;
+    link.class_name = "fitting";
+    link.enu_m.z() += 0.27;
+    survey.objects.insert(survey.objects.begin(), link);
+    survey.objects.push_back(insulator);
+  }
+  SurveyAssociation association(survey, "insulator", ObjectMatchingOptions());
+  Objects objects;
+  EXPECT_FALSE(association.Update(objects.ids, objects.slam, SameId));
+  ASSERT_TRUE(association.match().ok()) << association.match().reason;
+  std::map<int, int> expected;
+  for (const auto& [id, index] : AllSeven()) expected[id] = index + 7;
+  EXPECT_EQ(association.SurveyOfObject(SameId), expected);
+
+  // Every class: the links are the strings' layout shifted up, which a
+  // Sim(3) absorbs, so the association cannot tell which it sees.
+  SurveyAssociation any(survey, "", ObjectMatchingOptions());
+  any.Update(objects.ids, objects.slam, SameId);
+  EXPECT_TRUE(any.match().ambiguous) << any.match().reason;
+
+  // A class the survey does not list: nothing to match, and the reason says so.
+  SurveyAssociation none(survey, "tower", ObjectMatchingOptions());
+  EXPECT_FALSE(none.Update(objects.ids, objects.slam, SameId));
+  EXPECT_FALSE(none.match().ok());
+  EXPECT_NE(none.match().reason.find("0 surveyed"), std::string::npos)
+      << none.match().reason;
 }
 
 }  // namespace
