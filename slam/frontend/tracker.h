@@ -80,8 +80,8 @@ class Tracker {
     // any point fits on its ray: start over too (0, or reset_below_keyframes
     // 0: never). Seed 4's first map's path per true metre shrank 38-fold
     // within 2.75 s, seed 18's second 130-fold in 1.3 s, while the flight
-    // kept its distance to the tower. A camera that truly
-    // closes in to a tenth of its starting distance within the map's first
+    // kept its distance to the tower. A camera that truly closes in to a
+    // tenth of its starting distance within the map's first
     // reset_below_keyframes keyframes is reset too: set 0 for such sequences.
     double collapse_depth_ratio = 0.1;
     bool Check() const;

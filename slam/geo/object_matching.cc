@@ -331,7 +331,7 @@ ObjectMatch MatchObjects(const std::vector<Eigen::Vector3d>& slam_world,
     const Answer& other = answers[a];
     if (other.pairs.size() < need ||
         !Conflicts(best.pairs, other.pairs, best.enu_from_slam, slam_world,
-                   2.0 * options.inlier_m))
+                   options.copy_m()))
       continue;
     if (best.score - other.score < options.ambiguity_margin) {
       std::ostringstream why;

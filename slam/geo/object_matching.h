@@ -32,6 +32,10 @@ struct ObjectMatchingOptions {
   // or four pairs always fit some wrong layout (even a mirror image), so an
   // answer that leaves most objects unexplained is refused.
   double min_inlier_fraction = 0.6;
+  // Two SLAM objects nearer than this to each other (ENU metres, after the
+  // fit) are copies of one object the object map has not merged yet: both
+  // can lie within inlier_m of one surveyed object.
+  double copy_m() const { return 2.0 * inlier_m; }
   bool Check()
       const;  // positive inlier_m, min_pairs >= 3, sane bounds, fraction in [0, 1]
 };
@@ -54,7 +58,7 @@ struct ObjectMatch {
 // so an extra inlier outweighs any RMS. The best answer is returned; it is
 // `ambiguous` when an answer with a conflicting assignment (a SLAM object
 // paired with another surveyed one, or a surveyed object with another SLAM
-// one more than 2 inlier_m away: nearer ones are copies of one object)
+// one more than copy_m() away: nearer ones are copies of one object)
 // scores within `ambiguity_margin` of it, or when
 // its inliers are nearly collinear; an ambiguous answer still carries the
 // best pairs and transform. An answer with too few pairs (min_pairs,

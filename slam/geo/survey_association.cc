@@ -28,9 +28,8 @@ bool SurveyAssociation::Update(const std::vector<int>& ids,
   for (const auto& [slam_index, survey_index] : match.pairs)
     pairs.push_back({ids[slam_index], survey_index_[survey_index]});
   // An old pair is kept when the surveyed object still pairs with the same
-  // object (as now, after merges), or with a copy of it: another object
-  // within 2 inlier_m in ENU, which MatchObjects does not count as a
-  // different layout either.
+  // object (as now, after merges), or with a copy of it (within copy_m(),
+  // which MatchObjects does not count as a different layout either).
   std::map<int, Eigen::Vector3d> enu_of_id;
   for (size_t k = 0; k < ids.size(); ++k)
     enu_of_id[ids[k]] = match.enu_from_slam * slam_world[k];
@@ -38,7 +37,7 @@ bool SurveyAssociation::Update(const std::vector<int>& ids,
     if (a == b) return true;
     const auto pa = enu_of_id.find(a), pb = enu_of_id.find(b);
     return pa != enu_of_id.end() && pb != enu_of_id.end() &&
-           (pa->second - pb->second).norm() <= 2.0 * options_.inlier_m;
+           (pa->second - pb->second).norm() <= options_.copy_m();
   };
   bool keeps_every_pair = true;
   for (const auto& [id, survey_index] : pairs_) {

@@ -35,7 +35,7 @@ class SurveyAssociation {
   // ambiguity) keeps it. Returns true when the new association drops or
   // changes a pair of the one it replaces: what was fitted on the old pairs
   // no longer holds. Pairs merely added do not count, nor a pair moving to a
-  // copy of its object (within 2 inlier_m, as in MatchObjects).
+  // copy of its object (ObjectMatchingOptions::copy_m, as in MatchObjects).
   bool Update(const std::vector<int>& ids, const std::vector<Eigen::Vector3d>& slam_world,
               const CurrentId& current_id);
 
