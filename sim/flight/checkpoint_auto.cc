@@ -298,7 +298,8 @@ std::vector<Checkpoint> GenerateCheckpoints(const Scene& scene,
     p.position = *at;
     p.hover_s = o.hover_s;
     p.where = o.where;
-    AimDeg(p.position, frame.ToEnu(t.look), &p);
+    p.look_at = frame.ToEnu(t.look);
+    AimDeg(p.position, *p.look_at, &p);
     points.push_back(p);
   }
   if (points.empty()) throw slam::InputError(o.where, "no targets found in the scene");
@@ -353,6 +354,17 @@ struct Router {
     via.via = true;
     via.hover_s = 0.0;
     via.position = enu;
+    via.look_at.reset();
+    if (a.look_at && b.look_at) {
+      // Aim between the two targets, so the structure stays in view over a
+      // detour that climbs over it (halving the angles can look away).
+      const Eigen::Vector3d look = 0.5 * (*a.look_at + *b.look_at);
+      if ((look - enu).head<2>().norm() > 1e-3) {
+        via.look_at = look;
+        AimDeg(enu, look, &via);
+        return via;
+      }
+    }
     via.yaw_deg =
         a.yaw_deg + 0.5 * WrapAngle((b.yaw_deg - a.yaw_deg) * kDegToRad) / kDegToRad;
     via.pitch_deg = 0.5 * (a.pitch_deg + b.pitch_deg);

@@ -137,6 +137,7 @@ Checkpoint ReadPoint(const YamlMap& m, double hover_s) {
     if (d.head<2>().norm() < 1e-3) m.Fail("look_at", "straight above or below the point");
     p.yaw_deg = std::atan2(d.y(), d.x()) * 180.0 / M_PI;
     p.pitch_deg = std::atan2(d.z(), d.head<2>().norm()) * 180.0 / M_PI;
+    p.look_at = look;
     if (m.Has("pitch_deg")) m.Fail("pitch_deg", "give either look_at or yaw/pitch");
   } else {
     p.yaw_deg = m.Number("yaw_deg", -360.0, 360.0);

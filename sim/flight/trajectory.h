@@ -5,6 +5,7 @@
 // z forward).
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,9 @@ struct Checkpoint {
   double arrive_s = 0.0;      // filled by the plan: when the hover begins, s
   double leave_s = 0.0;       // when the hover ends, s
   slam::InputLocation where;  // where the plan file defines it (messages)
+  // The point aimed at (world ENU, m) when the plan names one; pass points
+  // inserted between two aimed points aim between their targets.
+  std::optional<Eigen::Vector3d> look_at;
 };
 
 // The flown trajectory: a plan's motion with its perturbations, recorded by

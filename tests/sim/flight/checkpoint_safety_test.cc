@@ -31,8 +31,8 @@ double BruteForceDistance(const Scene& scene, const Eigen::Vector3d& p) {
     for (const Eigen::Vector3i& t : m.triangles) {
       // Every triangle, without the BVH that the Embree query prunes with.
       const Eigen::Vector3f pf = p.cast<float>();
-      const Eigen::Vector3f q =
-          ClosestPointOnTriangle(pf, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]);
+      const Eigen::Vector3f q = ClosestPointOnTriangle(
+          pf, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]);
       best = std::min(best, static_cast<double>((q - pf).norm()));
     }
   }
@@ -126,6 +126,44 @@ TEST(CheckpointSafety, AutoPlanKeepsSafetyDistanceOnDoubleCircuit) {
   }
   for (const Checkpoint& p : tr.checkpoints())
     EXPECT_GE(BruteForceDistance(w.scene, p.position), 2.5) << p.name;
+}
+
+// A detour keeps the structure in view: every pass point aims at a point
+// between the targets of the checkpoints before and after it, so its optical
+// axis lies on the arc between the two directions (the angles from the axis
+// to each add up to the angle between them). Halving the two points' yaw and
+// pitch instead turned the camera 50-70 deg away from the tower on the climb
+// over its top (tower top -> first string): 22 s of distant ground, over
+// which the SLAM's scale drifted by 6 %.
+TEST(CheckpointSafety, PassPointsAimBetweenTheTargetsTheyJoin) {
+  const World& w = DoubleCircuit();
+  const FlightPlan plan = LoadFlightPlan("flightplans/checkpoints_double_circuit.yaml");
+  const Trajectory tr = BuildTrajectory(plan, w.Context());
+  const std::vector<Checkpoint>& points = tr.checkpoints();
+  const auto angle_deg = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180.0 /
+           M_PI;
+  };
+  int vias = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].via) continue;
+    size_t before = i, after = i;
+    while (points[before].via) --before;  // the first point is never a pass point
+    while (points[after].via) ++after;    // nor the last
+    ASSERT_TRUE(points[before].look_at && points[after].look_at) << points[i].name;
+    ++vias;
+    const slam::Rigid3d pose = tr.WorldFromCam(points[i].arrive_s);
+    const Eigen::Vector3d axis = pose.rotation * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d to_before = *points[before].look_at - pose.translation;
+    const Eigen::Vector3d to_after = *points[after].look_at - pose.translation;
+    const double off_before = angle_deg(axis, to_before);
+    const double off_after = angle_deg(axis, to_after);
+    const double between = angle_deg(to_before, to_after);
+    std::printf("  %-34s %5.1f + %5.1f deg off the targets, %5.1f apart\n",
+                points[i].name.c_str(), off_before, off_after, between);
+    EXPECT_NEAR(off_before + off_after, between, 0.1) << points[i].name;
+  }
+  EXPECT_GT(vias, 0);  // the plan climbs over the tower top at least once
 }
 
 TEST(CheckpointSafety, PointTooCloseIsRefusedByName) {
