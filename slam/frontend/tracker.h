@@ -51,9 +51,12 @@ class Tracker {
     // 1: on the orbit's slow start, a map made at 1 degree had depths poor
     // enough to shrink the estimated motion until triangulation stopped
     // (measured: scale drift 3.4 -> 39 within 1.5 s; 2 degrees: none).
+    // Its RANSAC seed is 1, as the loop closer's and the YAML's `seed`, so
+    // SystemOptions() draws what `ptisim run` draws.
     TwoViewOptions two_view = [] {
       TwoViewOptions o;
       o.min_parallax_deg = 2.0;
+      o.seed = 1;
       return o;
     }();
     PoseOptimizerOptions pose;           // motion-only BA
