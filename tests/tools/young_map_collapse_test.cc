@@ -3,9 +3,8 @@
 // 4 of the default orbit initialises from a poor two-view solution whose
 // estimated path per true metre then shrinks many-fold within a second,
 // while the UAV keeps its distance to the tower. The poor solution is a
-// matter of RANSAC draws too: with seed 1 (the built-in YAML's, and since
-// the tracker's default changed from 0, SystemOptions' own) it collapses,
-// with two-view RANSAC seed 0 it does not. If rendering or
+// matter of RANSAC draws too: with the two-view seed 1 (the default, as in
+// the built-in YAML) it collapses, with seed 0 it does not. If rendering or
 // initialisation changes and seed 4 no longer collapses, the first test says
 // so; pick another seed whose `ptisim run --seed S --set
 // slam.tracking.collapse_depth_ratio=0` path shrinks within a second.

@@ -132,9 +132,9 @@ TEST(CheckpointSafety, AutoPlanKeepsSafetyDistanceOnDoubleCircuit) {
 // between the targets of the checkpoints before and after it, so its optical
 // axis lies on the arc between the two directions (the angles from the axis
 // to each add up to the angle between them). Halving the two points' yaw and
-// pitch instead turned the camera 50-70 deg away from the tower on the climb
-// over its top (tower top -> first string): 22 s of distant ground, over
-// which the SLAM's scale drifted by 6 %.
+// pitch instead turned the camera 51-54 deg away from both targets on the
+// climb over the tower top (tower top -> first string): 22 s of distant
+// ground, over which the SLAM's scale grew by 20-30 %.
 TEST(CheckpointSafety, PassPointsAimBetweenTheTargetsTheyJoin) {
   const World& w = DoubleCircuit();
   const FlightPlan plan = LoadFlightPlan("flightplans/checkpoints_double_circuit.yaml");
