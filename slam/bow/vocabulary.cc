@@ -12,6 +12,7 @@
 
 #include "slam/core/check.h"
 #include "slam/core/error.h"
+#include "slam/core/hamming.h"
 #include "slam/core/random.h"
 
 namespace ptisim::slam {
@@ -403,14 +404,6 @@ FileNodes ReadNodesV2(const std::string& path, const Header& h, Reader* in) {
     nodes.weight[leaves[w]] = weight;
   }
   return nodes;
-}
-
-// popcount without relying on the POPCNT instruction (generic x86-64 build).
-inline int PopCount64(uint64_t x) {
-  x = x - ((x >> 1) & 0x5555555555555555ULL);
-  x = (x & 0x3333333333333333ULL) + ((x >> 2) & 0x3333333333333333ULL);
-  x = (x + (x >> 4)) & 0x0f0f0f0f0f0f0f0fULL;
-  return static_cast<int>((x * 0x0101010101010101ULL) >> 56);
 }
 
 }  // namespace

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 #include "slam/core/check.h"
@@ -91,19 +90,6 @@ int DropRotationOutliers(const std::vector<float>& changes, const std::vector<in
 }
 
 }  // namespace
-
-int DescriptorDistance(const cv::Mat& a, const cv::Mat& b) {
-  const uint8_t* pa = a.ptr<uint8_t>();
-  const uint8_t* pb = b.ptr<uint8_t>();
-  int distance = 0;
-  for (int i = 0; i < 32; i += 8) {
-    uint64_t x, y;
-    std::memcpy(&x, pa + i, 8);
-    std::memcpy(&y, pb + i, 8);
-    distance += __builtin_popcountll(x ^ y);
-  }
-  return distance;
-}
 
 std::vector<bool> OrbMatcher::RotationConsistent(
     const std::vector<float>& angle_changes_deg) {

@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 
 #include "slam/core/camera.h"
+#include "slam/core/hamming.h"
 #include "slam/core/transform.h"
 #include "slam/map/map.h"
 
@@ -21,11 +22,16 @@ namespace ptisim::slam {
 constexpr int kMatchThresholdLow = 50;    // Hamming distance of a confident match
 constexpr int kMatchThresholdHigh = 100;  // Hamming distance of an acceptable match
 
-// Hamming distance between two 32-byte ORB descriptors.
-int DescriptorDistance(const cv::Mat& a, const cv::Mat& b);
+// Hamming distance between two 32-byte ORB descriptors (CV_8U rows).
+inline int DescriptorDistance(const cv::Mat& a, const cv::Mat& b) {
+  return HammingDistance256(a.ptr<uint8_t>(), b.ptr<uint8_t>());
+}
+// The same between rows of two descriptor matrices, without a cv::Mat header
+// per row (this runs millions of times a flight).
 inline int DescriptorDistance(const cv::Mat& descriptors_a, int row_a,
                               const cv::Mat& descriptors_b, int row_b) {
-  return DescriptorDistance(descriptors_a.row(row_a), descriptors_b.row(row_b));
+  return HammingDistance256(descriptors_a.ptr<uint8_t>(row_a),
+                            descriptors_b.ptr<uint8_t>(row_b));
 }
 
 // An image taking part in a search: its features, pose and per-keypoint points.

@@ -4,14 +4,16 @@
 #include <cmath>
 
 #include "slam/core/check.h"
+#include "slam/core/hamming.h"
 
 namespace ptisim::slam {
 namespace {
 
 constexpr int kCovisibilityMinWeight = 15;  // ORB-SLAM's edge threshold
 
+// Between two 32-byte descriptor rows (CV_8U).
 int HammingDistance(const cv::Mat& a, const cv::Mat& b) {
-  return static_cast<int>(cv::norm(a, b, cv::NORM_HAMMING));
+  return HammingDistance256(a.ptr<uint8_t>(), b.ptr<uint8_t>());
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "slam/frontend/orb_extractor.h"
+#include "slam/frontend/orb_matcher.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/features2d.hpp>
@@ -33,6 +34,29 @@ TEST(OrbExtractor, ExtractsTheRequestedNumberOverAllLevels) {
     EXPECT_NEAR(kp.size, 31.0 * extractor.LevelScale(kp.octave), 1e-3);
   }
   EXPECT_EQ(levels.size(), 8u);
+}
+
+TEST(OrbMatcher, DescriptorDistanceIsOpenCvsHammingNorm) {
+  // Real descriptors, every pair of the first 60 rows and of rows from two
+  // images: the row overload reads the matrices in place, the Mat overload
+  // takes single rows; both must count the differing bits as OpenCV does.
+  const OrbExtractor extractor(OrbExtractor::Options{});
+  const cv::Mat a = extractor.Extract(TexturedImage(320, 240, 2)).descriptors;
+  const cv::Mat b = extractor.Extract(TexturedImage(320, 240, 3)).descriptors;
+  ASSERT_GE(a.rows, 60);
+  ASSERT_GE(b.rows, 60);
+  for (int i = 0; i < 60; ++i) {
+    for (int j = 0; j < 60; ++j) {
+      const int expected =
+          static_cast<int>(cv::norm(a.row(i), b.row(j), cv::NORM_HAMMING));
+      EXPECT_EQ(DescriptorDistance(a, i, b, j), expected) << i << " " << j;
+      EXPECT_EQ(DescriptorDistance(a.row(i), b.row(j)), expected) << i << " " << j;
+    }
+    EXPECT_EQ(DescriptorDistance(a, i, a, i), 0);
+  }
+  cv::Mat inverted;
+  cv::bitwise_not(a.row(0), inverted);
+  EXPECT_EQ(DescriptorDistance(a.row(0), inverted), 256);
 }
 
 TEST(OrbExtractor, SpreadsFeaturesUniformly) {
