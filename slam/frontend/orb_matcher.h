@@ -26,8 +26,8 @@ constexpr int kMatchThresholdHigh = 100;  // Hamming distance of an acceptable m
 inline int DescriptorDistance(const cv::Mat& a, const cv::Mat& b) {
   return HammingDistance256(a.ptr<uint8_t>(), b.ptr<uint8_t>());
 }
-// The same between rows of two descriptor matrices, without a cv::Mat header
-// per row (this runs millions of times a flight).
+// The same between rows of two descriptor matrices, without building a
+// cv::Mat header per row (the matcher's inner loops call this).
 inline int DescriptorDistance(const cv::Mat& descriptors_a, int row_a,
                               const cv::Mat& descriptors_b, int row_b) {
   return HammingDistance256(descriptors_a.ptr<uint8_t>(row_a),

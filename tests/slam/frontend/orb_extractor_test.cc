@@ -1,11 +1,12 @@
 #include "slam/frontend/orb_extractor.h"
-#include "slam/frontend/orb_matcher.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <set>
+
+#include "slam/frontend/orb_matcher.h"
 
 namespace ptisim::slam {
 namespace {
@@ -37,9 +38,9 @@ TEST(OrbExtractor, ExtractsTheRequestedNumberOverAllLevels) {
 }
 
 TEST(OrbMatcher, DescriptorDistanceIsOpenCvsHammingNorm) {
-  // Real descriptors, every pair of the first 60 rows and of rows from two
-  // images: the row overload reads the matrices in place, the Mat overload
-  // takes single rows; both must count the differing bits as OpenCV does.
+  // Real descriptors, every pair of the first 60 rows of two images: the row
+  // overload reads the matrices in place, the Mat overload takes single rows;
+  // both must count the differing bits as OpenCV does.
   const OrbExtractor extractor(OrbExtractor::Options{});
   const cv::Mat a = extractor.Extract(TexturedImage(320, 240, 2)).descriptors;
   const cv::Mat b = extractor.Extract(TexturedImage(320, 240, 3)).descriptors;
