@@ -11,11 +11,6 @@ namespace {
 
 constexpr int kCovisibilityMinWeight = 15;  // ORB-SLAM's edge threshold
 
-// Between two 32-byte descriptor rows (CV_8U).
-int HammingDistance(const cv::Mat& a, const cv::Mat& b) {
-  return HammingDistance256(a.ptr<uint8_t>(), b.ptr<uint8_t>());
-}
-
 }  // namespace
 
 ScalePyramid ScalePyramid::Make(int levels, double factor) {
@@ -252,7 +247,10 @@ void Map::UpdatePointStatistics(PointId point_id) {
   for (int i = 0; i < n; ++i) {
     std::vector<int> d;
     for (int j = 0; j < n; ++j) {
-      if (i != j) d.push_back(HammingDistance(descriptors[i], descriptors[j]));
+      if (i != j) {
+        d.push_back(HammingDistance256(descriptors[i].ptr<uint8_t>(),
+                                       descriptors[j].ptr<uint8_t>()));
+      }
     }
     if (d.empty()) break;
     std::nth_element(d.begin(), d.begin() + (d.size() - 1) / 2, d.end());
