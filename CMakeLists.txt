@@ -22,7 +22,15 @@ if(NOT DEFINED CMAKE_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)
 endif()
 # Never tune for the build machine's CPU: Debian's PCL is built for generic x86-64 and Eigen's
-# alignment must match it.
+# alignment must match it. The baseline is x86-64-v2 instead (SSE4.2 and POPCNT, on every x86-64
+# CPU since 2009): without AVX, Eigen keeps its 16-byte alignment, and without FMA every result
+# is the same bit for bit (the default run's outputs are identical); the whole default run took
+# 117.7 s of CPU against 122.0 s for generic x86-64. -DPTISIM_CPU_BASELINE= builds for the
+# compiler's default.
+set(PTISIM_CPU_BASELINE "x86-64-v2" CACHE STRING "-march for x86-64 builds (empty: none)")
+if(PTISIM_CPU_BASELINE AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_compile_options(-march=${PTISIM_CPU_BASELINE})
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/tools/cmake)
 include(PtisimHelpers)

@@ -17,6 +17,12 @@ target_compile_definitions(ptisim PRIVATE PTISIM_SOURCE_DIR="${PROJECT_SOURCE_DI
 if(PTISIM_SANITIZE)
   # No sanitizer test runs the tool (tests/tools/CMakeLists.txt).
   set_target_properties(ptisim PROPERTIES EXCLUDE_FROM_ALL ON)
+else()
+  # TBB's scalable allocator replaces glibc's malloc in the tool (the sanitizers
+  # bring their own): Ceres, the map's containers and the threads' queues
+  # allocate all the time. The default bench with the library preloaded took
+  # 113.2 s of CPU against 117.7 s (one run each), with the same outputs.
+  target_link_libraries(ptisim PRIVATE TBB::tbbmalloc_proxy)
 endif()
 
 ptisim_add_benchmark(render_bench SRCS bench/render_bench.cc LINK sim_render embree TBB::tbb)
