@@ -129,7 +129,8 @@ void Run(RunCliOptions o) {
   std::vector<sim::LightingRecord> light;
   std::vector<double> render_frame_ms;
   const auto start = std::chrono::steady_clock::now();
-  RenderAhead rendering(&simulation, frames, 1, o.render_in_turn ? 0 : 2);
+  RenderAhead rendering(&simulation, frames, 1,
+                        o.render_in_turn ? 0 : RenderAhead::kDefaultDepth);
   while (std::optional<RenderAhead::Item> item = rendering.Next()) {
     const SimulatedFrame& s = item->simulated;
     const sim::RenderedFrame& frame = item->frame;

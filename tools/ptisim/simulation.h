@@ -91,12 +91,20 @@ class RenderAhead {
     double render_ms = 0.0;    // wall time of Render (overlaps the caller's work)
   };
 
+  // Frames rendered ahead by default: enough to keep rendering through a
+  // keyframe's local mapping in lockstep (about 100 ms, two frames), about
+  // 11 MB each. The default bench: 63.3 s wall with 8 against 64.9 s with 2,
+  // peak memory 517 against 450 MiB (one run each); 32 gained under 1 s more
+  // for 200 MiB.
+  static constexpr size_t kDefaultDepth = 8;
+
   // Renders output frames 0..frames-1 (plan frame k * stride): on a thread
   // of its own up to `depth` frames ahead, or with depth 0 in the caller's
   // thread at each Next() (rendering in turn: module timings free of the
   // contention). `simulation` must outlive this object and not be used
   // meanwhile.
-  RenderAhead(Simulation* simulation, int frames, int stride = 1, size_t depth = 2);
+  RenderAhead(Simulation* simulation, int frames, int stride = 1,
+              size_t depth = kDefaultDepth);
   // Stops the thread (frames not taken are dropped).
   ~RenderAhead();
   RenderAhead(const RenderAhead&) = delete;
