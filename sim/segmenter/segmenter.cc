@@ -46,13 +46,21 @@ std::vector<InstanceStats> CollectInstances(const RenderedFrame& f) {
   std::unordered_map<uint32_t, size_t> slot;
   std::vector<InstanceStats> stats;
   const bool with_depth = !f.depth.empty();
+  // Row by row in runs of one (id, class): the sums of integer coordinates are
+  // exact in doubles, so a run adds what its pixels would one by one.
   for (int y = 0; y < f.instance.rows; ++y) {
     const uint16_t* id = f.instance.ptr<uint16_t>(y);
     const uint8_t* cls = f.object_class.ptr<uint8_t>(y);
+    const float* depth = with_depth ? f.depth.ptr<float>(y) : nullptr;
     uint32_t last_key = ~0u;
     size_t last = 0;
-    for (int x = 0; x < f.instance.cols; ++x) {
-      if (cls[x] == static_cast<uint8_t>(ObjectClass::kSky)) continue;
+    for (int x = 0; x < f.instance.cols;) {
+      if (cls[x] == static_cast<uint8_t>(ObjectClass::kSky)) {
+        ++x;
+        continue;
+      }
+      int end = x + 1;  // one past the run
+      while (end < f.instance.cols && id[end] == id[x] && cls[end] == cls[x]) ++end;
       const uint32_t key = static_cast<uint32_t>(id[x]) << 8 | cls[x];
       if (key != last_key) {
         auto [it, added] = slot.emplace(key, stats.size());
@@ -66,14 +74,18 @@ std::vector<InstanceStats> CollectInstances(const RenderedFrame& f) {
         last = it->second;
       }
       InstanceStats& s = stats[last];
-      ++s.area;
-      s.x0 = std::min(s.x0, x), s.x1 = std::max(s.x1, x);
+      const int length = end - x;
+      s.area += length;
+      s.x0 = std::min(s.x0, x), s.x1 = std::max(s.x1, end - 1);
       s.y0 = std::min(s.y0, y), s.y1 = std::max(s.y1, y);
-      s.sum_x += x, s.sum_y += y;
-      if (with_depth && s.object_class == ObjectClass::kInsulator) {
-        const float d = f.depth.at<float>(y, x);
-        if (std::isfinite(d)) s.depths.push_back(d);
+      s.sum_x += 0.5 * (static_cast<double>(x) + (end - 1)) * length;
+      s.sum_y += static_cast<double>(y) * length;
+      if (depth != nullptr && s.object_class == ObjectClass::kInsulator) {
+        for (int i = x; i < end; ++i) {
+          if (std::isfinite(depth[i])) s.depths.push_back(depth[i]);
+        }
       }
+      x = end;
     }
   }
   std::sort(stats.begin(), stats.end(),

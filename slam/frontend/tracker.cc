@@ -1,6 +1,7 @@
 #include "slam/frontend/tracker.h"
 
 #include <algorithm>
+#include <iterator>
 #include <map>
 #include <set>
 
@@ -232,29 +233,34 @@ void Tracker::UpdateLocalMap() {
   reference_keyframe_ = best;
   current_.reference_keyframe = best;
   local_keyframes_.assign(local.begin(), local.end());
-  std::set<PointId> points;
+  // Sorted and unique, gathered in a vector (thousands of points per frame:
+  // a tree node each cost more than the sort).
+  local_points_.clear();
   for (KeyframeId id : local_keyframes_) {
     const Keyframe* kf = map_->keyframe(id);
     if (kf == nullptr) continue;
     for (PointId p : kf->points) {
-      if (p != kNoId) points.insert(p);
+      if (p != kNoId) local_points_.push_back(p);
     }
   }
-  local_points_.assign(points.begin(), points.end());
+  std::sort(local_points_.begin(), local_points_.end());
+  local_points_.erase(std::unique(local_points_.begin(), local_points_.end()),
+                      local_points_.end());
 }
 
 bool Tracker::TrackLocalMap() {
   UpdateLocalMap();
-  std::set<PointId> matched;
+  std::vector<PointId> matched;
   for (PointId id : current_.points) {
     if (id == kNoId) continue;
-    matched.insert(id);
+    matched.push_back(id);
     if (MapPoint* p = map_->point(id)) ++p->visible;
   }
+  std::sort(matched.begin(), matched.end());
+  // Local points not matched yet, in ascending id order.
   std::vector<PointId> candidates;
-  for (PointId id : local_points_) {
-    if (matched.count(id) == 0) candidates.push_back(id);
-  }
+  std::set_difference(local_points_.begin(), local_points_.end(), matched.begin(),
+                      matched.end(), std::back_inserter(candidates));
   const MatchImage image{&current_.features, current_.cam_from_world, &current_.points};
   matcher_.SearchLocalPoints(map_, image, candidates, relocalised_recently_ ? 5.0 : 1.0);
   const int inliers = OptimizeCurrentPose();

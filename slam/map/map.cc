@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "slam/core/check.h"
 #include "slam/core/hamming.h"
@@ -226,12 +227,18 @@ void Map::UpdatePointStatistics(PointId point_id) {
   MapPoint* p = point(point_id);
   if (p == nullptr || p->observations.empty()) return;
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
-  std::vector<cv::Mat> descriptors;
+  // Rows by pointer: a cv::Mat row header per view takes an atomic reference
+  // count, and this runs for every local point after each BA.
+  std::vector<const uint8_t*> descriptors;
+  std::vector<std::pair<const Keyframe*, int>> views;
+  descriptors.reserve(p->observations.size());
+  views.reserve(p->observations.size());
   for (const auto& [kf_id, index] : p->observations) {
     const Keyframe* kf = keyframe(kf_id);
     if (kf == nullptr) continue;
     normal += (p->position - kf->Center()).normalized();
-    descriptors.push_back(kf->features.descriptors.row(index));
+    descriptors.push_back(kf->features.descriptors.ptr<uint8_t>(index));
+    views.emplace_back(kf, index);
   }
   if (descriptors.empty()) return;
   p->normal = normal.normalized();
@@ -241,18 +248,24 @@ void Map::UpdatePointStatistics(PointId point_id) {
   const int level = ref->features.level(p->observations.at(ref->id));
   p->max_distance = distance * pyramid_.scale[static_cast<size_t>(level)];
   p->min_distance = p->max_distance / pyramid_.scale.back();
-  // The representative descriptor has the least median distance to the others.
-  int best = 0, best_median = 1 << 30;
+  // The representative descriptor has the least median distance to the others
+  // (the distance matrix is symmetric: each pair is measured once).
   const int n = static_cast<int>(descriptors.size());
+  std::vector<int> distances(static_cast<size_t>(n) * n, 0);
   for (int i = 0; i < n; ++i) {
-    std::vector<int> d;
-    for (int j = 0; j < n; ++j) {
-      if (i != j) {
-        d.push_back(HammingDistance256(descriptors[i].ptr<uint8_t>(),
-                                       descriptors[j].ptr<uint8_t>()));
-      }
+    for (int j = i + 1; j < n; ++j) {
+      distances[static_cast<size_t>(i) * n + j] =
+          distances[static_cast<size_t>(j) * n + i] =
+              HammingDistance256(descriptors[i], descriptors[j]);
     }
-    if (d.empty()) break;
+  }
+  int best = 0, best_median = 1 << 30;
+  std::vector<int> d;
+  for (int i = 0; i < n && n > 1; ++i) {
+    d.clear();
+    for (int j = 0; j < n; ++j) {
+      if (i != j) d.push_back(distances[static_cast<size_t>(i) * n + j]);
+    }
     std::nth_element(d.begin(), d.begin() + (d.size() - 1) / 2, d.end());
     const int median = d[(d.size() - 1) / 2];
     if (median < best_median) {
@@ -260,7 +273,8 @@ void Map::UpdatePointStatistics(PointId point_id) {
       best = i;
     }
   }
-  p->descriptor = descriptors[static_cast<size_t>(best)].clone();
+  const auto& [best_kf, best_index] = views[static_cast<size_t>(best)];
+  p->descriptor = best_kf->features.descriptors.row(best_index).clone();
 }
 
 void Map::EraseKeyframe(KeyframeId keyframe_id) {

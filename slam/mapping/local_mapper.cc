@@ -221,12 +221,15 @@ bool LocalMapper::LocalBundleAdjustment(KeyframeId current) {
     for (KeyframeId n : kf->BestCovisible(-1)) {
       if (map_->keyframe(n) != nullptr) add_camera(n, false);
     }
-    std::set<PointId> points;
+    // Sorted and unique (a vector: cheaper than a tree of thousands of nodes).
+    std::vector<PointId> points;
     for (KeyframeId id : std::vector<KeyframeId>(camera_ids)) {
       for (PointId p : map_->keyframe(id)->points) {
-        if (p != kNoId && map_->point(p) != nullptr) points.insert(p);
+        if (p != kNoId && map_->point(p) != nullptr) points.push_back(p);
       }
     }
+    std::sort(points.begin(), points.end());
+    points.erase(std::unique(points.begin(), points.end()), points.end());
     // Keyframes that see local points but are not local are held fixed.
     for (PointId pid : points) {
       for (const auto& [obs_kf, index] : map_->point(pid)->observations) {
