@@ -7,14 +7,9 @@
 
 namespace ptisim::slam {
 
-// Set bits of x. Bit arithmetic instead of __builtin_popcountll, which is a
-// library call on the generic x86-64 target we build for (no POPCNT).
-inline int PopCount64(uint64_t x) {
-  x = x - ((x >> 1) & 0x5555555555555555ULL);
-  x = (x & 0x3333333333333333ULL) + ((x >> 2) & 0x3333333333333333ULL);
-  x = (x + (x >> 4)) & 0x0f0f0f0f0f0f0f0fULL;
-  return static_cast<int>((x * 0x0101010101010101ULL) >> 56);
-}
+// Set bits of x: one POPCNT instruction on the x86-64-v2 baseline we build
+// for (CMakeLists.txt), a libgcc call on generic x86-64.
+inline int PopCount64(uint64_t x) { return __builtin_popcountll(x); }
 
 // Bits that differ between two 32-byte descriptors.
 inline int HammingDistance256(const uint8_t* a, const uint8_t* b) {

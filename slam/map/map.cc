@@ -227,20 +227,22 @@ void Map::UpdatePointStatistics(PointId point_id) {
   MapPoint* p = point(point_id);
   if (p == nullptr || p->observations.empty()) return;
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
-  // Rows by pointer: a cv::Mat row header per view takes an atomic reference
-  // count, and this runs for every local point after each BA.
-  std::vector<const uint8_t*> descriptors;
-  std::vector<std::pair<const Keyframe*, int>> views;
+  // Each view's descriptor matrix and row, read in place: a cv::Mat row header
+  // per view takes an atomic reference count, and this runs for every local
+  // point after each BA.
+  std::vector<std::pair<const cv::Mat*, int>> descriptors;
   descriptors.reserve(p->observations.size());
-  views.reserve(p->observations.size());
   for (const auto& [kf_id, index] : p->observations) {
     const Keyframe* kf = keyframe(kf_id);
     if (kf == nullptr) continue;
     normal += (p->position - kf->Center()).normalized();
-    descriptors.push_back(kf->features.descriptors.ptr<uint8_t>(index));
-    views.emplace_back(kf, index);
+    descriptors.emplace_back(&kf->features.descriptors, index);
   }
   if (descriptors.empty()) return;
+  const auto bytes = [&](int i) {
+    const auto& [matrix, row] = descriptors[static_cast<size_t>(i)];
+    return matrix->ptr<uint8_t>(row);
+  };
   p->normal = normal.normalized();
   const Keyframe* ref = keyframe(p->reference_keyframe);
   if (ref == nullptr) ref = keyframe(p->observations.begin()->first);
@@ -256,12 +258,12 @@ void Map::UpdatePointStatistics(PointId point_id) {
     for (int j = i + 1; j < n; ++j) {
       distances[static_cast<size_t>(i) * n + j] =
           distances[static_cast<size_t>(j) * n + i] =
-              HammingDistance256(descriptors[i], descriptors[j]);
+              HammingDistance256(bytes(i), bytes(j));
     }
   }
   int best = 0, best_median = 1 << 30;
   std::vector<int> d;
-  for (int i = 0; i < n && n > 1; ++i) {
+  for (int i = 0; n > 1 && i < n; ++i) {  // one view: it is the representative
     d.clear();
     for (int j = 0; j < n; ++j) {
       if (i != j) d.push_back(distances[static_cast<size_t>(i) * n + j]);
@@ -273,8 +275,8 @@ void Map::UpdatePointStatistics(PointId point_id) {
       best = i;
     }
   }
-  const auto& [best_kf, best_index] = views[static_cast<size_t>(best)];
-  p->descriptor = best_kf->features.descriptors.row(best_index).clone();
+  const auto& [best_matrix, best_row] = descriptors[static_cast<size_t>(best)];
+  p->descriptor = best_matrix->row(best_row).clone();
 }
 
 void Map::EraseKeyframe(KeyframeId keyframe_id) {
