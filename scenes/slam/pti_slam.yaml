@@ -28,7 +28,7 @@ mapping:
   fusion_neighbours: 20
   redundancy_ratio: 0.9   # keyframe culling: the 90 % rule
   cull_min_age: 8         # keyframes younger than this many are never culled
-  scale_anchor: false     # local BA holds the young map's scale (ours; off: see README)
+  scale_anchor_min_keyframes: 30  # a whole-map local BA this big holds the scale (ours; 0: off; README)
   ba_iterations: 10
 loop:
   enabled: true

@@ -18,7 +18,8 @@ constexpr double kMinAnchorDistance = 1e-2;
 bool LocalMapper::Options::Check() const {
   return triangulation_neighbours > 0 && fusion_neighbours > 0 &&
          min_baseline_ratio >= 0 && redundancy_ratio > 0 && redundancy_ratio <= 1 &&
-         redundancy_observers > 0 && cull_min_age >= 0 && ba.Check();
+         redundancy_observers > 0 && cull_min_age >= 0 &&
+         scale_anchor_min_keyframes >= 0 && ba.Check();
 }
 
 LocalMapper::LocalMapper(const Camera& camera, const Options& options, Map* map,
@@ -45,7 +46,7 @@ LocalMapper::Result LocalMapper::Process(KeyframeId id, bool more_queued) {
   }
   if (!more_queued && map_->KeyframeCount() > 2) {
     const Stopwatch ba_stopwatch;
-    result.ran_ba = LocalBundleAdjustment(id);
+    result.ran_ba = LocalBundleAdjustment(id, &result.scale_anchored);
     result.ba_ms = ba_stopwatch.ElapsedMs();
   }
   {
@@ -197,7 +198,7 @@ int LocalMapper::FuseWithNeighbours(KeyframeId current) {
   return fused;
 }
 
-bool LocalMapper::LocalBundleAdjustment(KeyframeId current) {
+bool LocalMapper::LocalBundleAdjustment(KeyframeId current, bool* scale_anchored) {
   // Copy the local problem out under the lock, solve unlocked, write back if
   // no loop closure moved the map meanwhile.
   BaProblem problem;
@@ -247,14 +248,22 @@ bool LocalMapper::LocalBundleAdjustment(KeyframeId current) {
       problem.camera_fixed[fixed_index] = true;
       fixed_count = 1;
     }
-    // With Options::scale_anchor: when the only fixed keyframe is the map's first (at the
-    // origin: the young map) the window can shrink or grow as a whole, and did: on
-    // light_change seed 3 the first 8 s drifted to 0.26 m ATE and tracking was
-    // lost (0.009 m over those 8 s with this, 2.4 cm over the whole flight).
-    // The oldest free keyframe other than the new one then keeps its distance
-    // to the origin, which fixes only that scale freedom.
-    if (options_.scale_anchor && fixed_count == 1 &&
-        map_->keyframe(camera_ids[fixed_index])->fixed) {
+    // When the only fixed keyframe is the map's first (at the origin), no
+    // keyframe outside the window sees its points (in practice the window
+    // is the whole map), and it can shrink or grow as a whole. The oldest
+    // free keyframe other than the new one then keeps its distance to the
+    // origin, which fixes only that scale freedom: the anchored and free
+    // solutions have the same reprojection RMS (within 1e-4 px over 123
+    // such BAs of the checkpoint plan), but free, the anchor keyframe's
+    // distance to the origin fell by 43 % over that plan's first 125
+    // keyframes (4 % over keyframes 50-125). Anchoring from 30 keyframes on
+    // took its ATE from 0.435 to 0.218 m (from 26 on: 0.199 m, 34: 0.302 m,
+    // 40: 0.429 m); anchoring young maps as well (from 1: 0.217 m there)
+    // was worse under rapid rotation and for the orbit's geo error (README,
+    // "The scale anchor").
+    const int min_keyframes = options_.scale_anchor_min_keyframes;
+    if (min_keyframes > 0 && camera_ids.size() >= static_cast<size_t>(min_keyframes) &&
+        fixed_count == 1 && map_->keyframe(camera_ids[fixed_index])->fixed) {
       for (size_t c = 1; c < camera_ids.size(); ++c) {
         // A keyframe almost at the origin would hold nothing (the first
         // keyframe's median depth is 1 map unit).
@@ -280,6 +289,7 @@ bool LocalMapper::LocalBundleAdjustment(KeyframeId current) {
     }
   }
   if (problem.observations.empty()) return false;
+  *scale_anchored = problem.scale_anchor >= 0;
   const BaSummary summary = BundleAdjust(options_.ba, camera_, &problem);
   auto lock = map_->Lock();
   if (map_->generation() != generation) return false;

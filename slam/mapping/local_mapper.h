@@ -29,11 +29,11 @@ class LocalMapper {
     // on the default orbit: inliers fell from ~250 to ~50 in 25 s).
     int cull_min_age = 8;
     BundleAdjustmentOptions ba;  // local BA (single-threaded Ceres)
-    // Hold the young map's scale in local BA (see LocalBundleAdjustment).
-    // Off by default: over 10 seeds it gave light_change 8 clean runs
-    // against 6 without, but rapid_rotation 3 against 7, seed 2 failing
-    // (ATE 2.68 m against 0.80 cm). Why rapid rotation suffers: not found.
-    bool scale_anchor = false;
+    // Hold the map's scale in a local BA whose window is the whole map (see
+    // LocalBundleAdjustment), once that window has this many keyframes; 0: off.
+    // 1 anchors young maps too, which was measured worse under rapid rotation
+    // (README, "The scale anchor").
+    int scale_anchor_min_keyframes = 30;
     bool Check() const;
   };
 
@@ -45,6 +45,7 @@ class LocalMapper {
     int fused_points = 0;      // duplicates merged
     int culled_keyframes = 0;  // redundant keyframes removed
     bool ran_ba = false;
+    bool scale_anchored = false;  // the BA held the map's scale
     double ba_ms = 0.0;
     double total_ms = 0.0;
   };
@@ -65,7 +66,9 @@ class LocalMapper {
   int CullRecentPoints(KeyframeId current);
   int TriangulateNewPoints(KeyframeId current);
   int FuseWithNeighbours(KeyframeId current);
-  bool LocalBundleAdjustment(KeyframeId current);
+  // True when it ran and its result was kept; `scale_anchored` tells whether
+  // it held the map's scale.
+  bool LocalBundleAdjustment(KeyframeId current, bool* scale_anchored);
   int CullRedundantKeyframes(KeyframeId current);
 
   Camera camera_;

@@ -62,6 +62,7 @@ void System::MappingLoop() {
       std::lock_guard<std::mutex> lock(stats_mutex_);
       stats_.mapping_ms.push_back(r.total_ms);
       if (r.ran_ba) stats_.local_ba_ms.push_back(r.ba_ms);
+      if (r.scale_anchored) ++stats_.scale_anchored_bas;
     }
     mapper_busy_ = false;
     if (options_.loop_closing) {

@@ -75,6 +75,7 @@ struct SystemStats {
   int relocalisations = 0;
   int resets = 0;
   int loops_closed = 0;
+  int scale_anchored_bas = 0;  // local BAs that held the map's scale (LocalMapper)
   std::vector<LoopCloser::Result> loop_closures;  // the closed ones, in order
   int keyframes = 0;                              // in the map at the end
   int points = 0;

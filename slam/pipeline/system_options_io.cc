@@ -40,7 +40,8 @@ void ReadMapping(const YamlMap& m, LocalMapper::Options* o) {
   o->fusion_neighbours = m.Int("fusion_neighbours", o->fusion_neighbours, 1, 100);
   o->redundancy_ratio = m.Number("redundancy_ratio", o->redundancy_ratio, 0.5, 1.0);
   o->cull_min_age = m.Int("cull_min_age", o->cull_min_age, 0, 1000);
-  o->scale_anchor = m.Bool("scale_anchor", o->scale_anchor);
+  o->scale_anchor_min_keyframes =
+      m.Int("scale_anchor_min_keyframes", o->scale_anchor_min_keyframes, 0, 100000);
   o->ba.max_iterations = m.Int("ba_iterations", o->ba.max_iterations, 1, 100);
   m.Finish();
 }

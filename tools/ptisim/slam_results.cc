@@ -94,6 +94,7 @@ nlohmann::json WriteSlamResults(const slam::System& system, const std::string& d
                         {"resets", stats.resets},
                         {"keyframes", stats.keyframes},
                         {"map_points", stats.points}};
+  report["mapping"] = {{"scale_anchored_bas", stats.scale_anchored_bas}};
   report["loops"] = {{"closed", stats.loops_closed},
                      {"closures", nlohmann::json::array()}};
   for (const slam::LoopCloser::Result& r : stats.loop_closures) {

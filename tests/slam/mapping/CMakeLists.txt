@@ -1,0 +1,1 @@
+ptisim_add_test(slam_mapping_local_mapper_test SRCS local_mapper_test.cc LINK slam_mapping)
