@@ -289,10 +289,10 @@ bool LocalMapper::LocalBundleAdjustment(KeyframeId current, bool* scale_anchored
     }
   }
   if (problem.observations.empty()) return false;
-  *scale_anchored = problem.scale_anchor >= 0;
   const BaSummary summary = BundleAdjust(options_.ba, camera_, &problem);
   auto lock = map_->Lock();
   if (map_->generation() != generation) return false;
+  *scale_anchored = problem.scale_anchor >= 0;
   for (size_t c = 0; c < camera_ids.size(); ++c) {
     if (problem.camera_fixed[c]) continue;
     if (Keyframe* k = map_->keyframe(camera_ids[c]))
