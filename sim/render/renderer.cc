@@ -264,7 +264,7 @@ Renderer::~Renderer() = default;
   const float n_dot_l = hit.normal.dot(sky.sun_dir);
   if (sun_visibility > 0.0f && n_dot_l > 0.0f) {
     diffuse += diffuse_weight.cwiseProduct(sky.sun_irradiance) *
-               (n_dot_l / 3.14159265f * sun_visibility);
+               (n_dot_l / kPiF * sun_visibility);
     // The solar disc widens the highlight of very smooth surfaces.
     SurfaceSample widened = s;
     widened.alpha =

@@ -20,7 +20,7 @@ SkyModel::SkyModel(const SunSky& ss)
       cloud_offset_m(ss.cloud_offset_m) {
   sun_radius_rad = static_cast<float>(0.5 * ss.sun_angular_diameter_deg * M_PI / 180.0);
   cos_sun_radius = std::cos(sun_radius_rad);
-  const float solid_angle = 2.0f * kShadingPi * (1.0f - cos_sun_radius);
+  const float solid_angle = 2.0f * kPiF * (1.0f - cos_sun_radius);
   sun_disc_radiance = sun_irradiance / std::max(solid_angle, 1e-9f);
 }
 

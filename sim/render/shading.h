@@ -10,6 +10,7 @@
 
 #include "sim/render/sun_sky.h"
 #include "sim/scene/scene.h"
+#include "slam/core/angles.h"
 
 namespace ptisim::sim {
 
@@ -76,8 +77,6 @@ struct SkyModel {
 // and Resolve (renderer.cc flattens both), rendering takes about 5 % less CPU
 // than with out-of-line calls, for the same images.
 
-inline constexpr float kShadingPi = 3.14159265358979f;
-
 namespace internal {
 
 // One mip level, bilinear, wrapping.
@@ -138,7 +137,7 @@ inline SurfaceSample EvaluateMaterial(const Material& m, const Texture* texture,
 inline float GgxD(float n_dot_h, float alpha) {
   const float a2 = alpha * alpha;
   const float d = n_dot_h * n_dot_h * (a2 - 1.0f) + 1.0f;
-  return a2 / (kShadingPi * d * d);
+  return a2 / (kPiF * d * d);
 }
 
 inline float SmithVisibility(float n_dot_l, float n_dot_v, float alpha) {

@@ -148,7 +148,7 @@ void Speckle(Canvas* canvas, Rng* rng, int count, float r_min, float r_max, Rgb 
     const float r = rng->Uniform(r_min, r_max), a = rng->Uniform(alpha_min, 1.0);
     const Rgb c = rng->Uniform() < 0.5 ? dark : light;
     ForEllipse(
-        cx, cy, r, r * rng->Uniform(0.6, 1.0), rng->Uniform(0, kPi), 1.0f,
+        cx, cy, r, r * rng->Uniform(0.6, 1.0), rng->Uniform(0, kPiF), 1.0f,
         [&](int x, int y, float cov, float, float) { canvas->Blend(x, y, c, a * cov); });
   }
 }
@@ -157,7 +157,7 @@ void Speckle(Canvas* canvas, Rng* rng, int count, float r_min, float r_max, Rgb 
 // faceted rock (crushed ballast) or a rounded pebble, with a contact shadow.
 void DrawStone(Canvas* canvas, Rng* rng, float cx, float cy, float radius, Rgb color) {
   const float rx = radius, ry = radius * rng->Uniform(0.6, 1.0),
-              angle = rng->Uniform(0, kPi);
+              angle = rng->Uniform(0, kPiF);
   if (radius > 2.5f) {
     ForEllipse(cx + 0.3f * rx, cy + 0.35f * rx, 1.1f * rx, 1.1f * ry, angle,
                0.4f * rx + 1, [&](int x, int y, float cov, float, float) {
@@ -166,9 +166,9 @@ void DrawStone(Canvas* canvas, Rng* rng, float cx, float cy, float radius, Rgb c
   }
   const int facets = rng->Uniform() < 0.7 ? static_cast<int>(rng->UniformInt(5, 8)) : 0;
   float nx[8], ny[8];  // outward facet normals in ellipse coordinates
-  const float phase = rng->Uniform(0, 2 * kPi);
+  const float phase = rng->Uniform(0, 2 * kPiF);
   for (int f = 0; f < facets; ++f) {
-    const float a = phase + 2 * kPi * f / facets + rng->Uniform(-0.3, 0.3);
+    const float a = phase + 2 * kPiF * f / facets + rng->Uniform(-0.3, 0.3);
     nx[f] = std::cos(a), ny[f] = std::sin(a);
   }
   const float tilt = rng->Uniform(0.45, 0.8), top = rng->Uniform(0.3, 0.6);
@@ -246,7 +246,7 @@ void DrawDrain(Canvas* canvas, float cx, float cy, float r) {
   FillDisc(canvas, cx, cy, 1.4f * r, {0.66f, 0.66f, 0.63f});
   ForEllipse(cx, cy, r, r, 0, 1, [&](int x, int y, float cov, float u, float v) {
     const float q = std::sqrt(u * u + v * v);
-    const float spoke = std::fmod(std::atan2(v, u) * 8 / kPi + 16.0f, 2.0f);
+    const float spoke = std::fmod(std::atan2(v, u) * 8 / kPiF + 16.0f, 2.0f);
     const bool slot = (q > 0.62f && spoke < 0.9f) || (q > 0.3f && q < 0.45f) || q < 0.12f;
     canvas->Blend(x, y, slot ? Rgb{0.05f, 0.05f, 0.05f} : Rgb{0.42f, 0.42f, 0.4f}, cov);
   });

@@ -10,12 +10,10 @@
 #include <vector>
 
 #include "sim/scene/scene.h"
+#include "slam/core/angles.h"
 #include "slam/core/random.h"
 
 namespace ptisim::sim::paint {
-
-// Pi as a float.
-inline constexpr float kPi = 3.14159265358979f;
 
 // A display-referred (sRGB-encoded) colour, components in [0, 1].
 struct Rgb {

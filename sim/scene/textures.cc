@@ -29,7 +29,6 @@ using paint::ForEllipse;
 using paint::ForRect;
 using paint::ForSegment;
 using paint::Grain;
-using paint::kPi;
 using paint::kWhite;
 using paint::Lerp;
 using paint::Rgb;
@@ -239,7 +238,7 @@ Texture MakeGravelTexture(uint64_t seed, int size) {
       const float radius = std::max(1.5f, k * (2.0f + 9.0f * u * u) * big);
       const float shade = rng.Uniform(0.75, 1.2) * (1.0f + 0.07f * region.At(cx, cy));
       DrawStone(&canvas, &rng, cx, cy, radius, kStones[Pick(rng.Uniform(), 6)] * shade);
-      area += 0.8f * kPi * radius * radius;
+      area += 0.8f * kPiF * radius * radius;
     }
   }
   Grain(&canvas, rng.Fork(), 0.06f);
@@ -339,7 +338,7 @@ Texture MakeConcreteTexture(uint64_t seed, int size) {
   }
   for (int c = static_cast<int>(rng.UniformInt(2, 4)); c > 0; --c) {
     DrawCrack(&canvas, &rng, rng.Uniform(0, size), rng.Uniform(0, size),
-              rng.Uniform(0, 2 * kPi), static_cast<int>(rng.UniformInt(40, 120)),
+              rng.Uniform(0, 2 * kPiF), static_cast<int>(rng.UniformInt(40, 120)),
               rng.Uniform(0.5, 0.9) * k, {0.2f, 0.19f, 0.18f});
   }
   const int quarter = static_cast<int>(panel / 4);
@@ -397,7 +396,7 @@ Texture MakeBrickTexture(uint64_t seed, int size) {
     const float cx = (rng.UniformInt(0, per_course - 1) - (course % 2) * 0.5f) * brick_l;
     const float cy = (course + (rng.Uniform() < 0.5 ? 0 : 1)) * course_h;
     const float r = rng.Uniform(2, 4) * k;
-    ForEllipse(cx, cy, r, 0.7f * r, rng.Uniform(0, kPi), 1,
+    ForEllipse(cx, cy, r, 0.7f * r, rng.Uniform(0, kPiF), 1,
                [&](int x, int y, float cov, float, float) {
                  canvas.Blend(x, y, mortar * 0.6f, cov);
                });
@@ -481,10 +480,10 @@ Texture MakeGrassTexture(uint64_t seed, int size) {
   // Two wheel ruts wandering across the tile (wrapping in x and y).
   const float rut_y = rng.Uniform(0, size), gauge = 70 * k, rut_w = 7 * k;
   const float amp1 = rng.Uniform(10, 60) * k, amp2 = rng.Uniform(5, 20) * k;
-  const float phase = rng.Uniform(0, 2 * kPi);
+  const float phase = rng.Uniform(0, 2 * kPiF);
   std::vector<float> rut_centre(size);
   for (int x = 0; x < size; ++x) {
-    const float t = 2 * kPi * (x + 0.5f) / size;
+    const float t = 2 * kPiF * (x + 0.5f) / size;
     rut_centre[x] = rut_y + amp1 * std::sin(t + phase) + amp2 * std::sin(2 * t);
   }
   auto rut_offset = [&](int x, float y) {  // texels below the first rut, wrapped
@@ -516,7 +515,7 @@ Texture MakeGrassTexture(uint64_t seed, int size) {
   // Blades, lighter or darker than the sward around them, except on bare soil.
   for (int b = 0; b < static_cast<int>(45000 * k * k); ++b) {
     const float x = rng.Uniform(0, size), y = rng.Uniform(0, size),
-                a = rng.Uniform(0, 2 * kPi);
+                a = rng.Uniform(0, 2 * kPiF);
     const float len = rng.Uniform(4, 14) * k, shade = rng.Uniform() < 0.5 ? 0.45f : 1.55f;
     if (bare.At(x, y) > 1.0f || in_rut(rut_offset(static_cast<int>(x), y)) < rut_w) {
       continue;
@@ -543,7 +542,7 @@ Texture MakeGalvanisedSteelTexture(uint64_t seed, int size) {
   Canvas canvas(size, kWhite);
   ForEachTexel(size, [&](int x, int y, int i) {
     const CellNoise::Hit h = spangle.At(x, y, size);
-    const float a = 2 * kPi * spangle.Value(h.id, 1);
+    const float a = 2 * kPiF * spangle.Value(h.id, 1);
     const float v = (0.84f + 0.14f * spangle.Value(h.id, 0)) *
                         (1 - 0.05f * SmoothStep(0.06f, 0.0f, h.f2 - h.f1)) +
                     0.06f * (h.dx * std::cos(a) + h.dy * std::sin(a));  // crystal sheen
