@@ -14,9 +14,9 @@
 namespace fs = std::filesystem;
 
 namespace ptisim::sim {
-SequenceWriter::SequenceWriter(const std::string& out_dir, bool force,
-                               const Options& options, const slam::Camera& camera)
-    : options_(options), camera_(camera), dir_(out_dir, force) {
+SequenceWriter::SequenceWriter(const slam::OutputRequest& out, const Options& options,
+                               const slam::Camera& camera)
+    : options_(options), camera_(camera), dir_(out) {
   std::vector<std::string> folders = {"masks", "segmentation"};
   if (options_.tum) folders.insert(folders.end(), {"rgb", "depth"});
   if (options_.euroc) {

@@ -39,8 +39,9 @@ class SequenceWriter {
     uint64_t seed = 1;             // survey error draw
   };
 
-  // Refuses a non-empty `out_dir` unless `force` (slam::InputError).
-  SequenceWriter(const std::string& out_dir, bool force, const Options& options,
+  // Refuses an output folder that may not be replaced (see
+  // slam::CheckReplaceableFolder) with slam::InputError.
+  SequenceWriter(const slam::OutputRequest& out, const Options& options,
                  const slam::Camera& camera);
 
   // Writes one frame: images, depth, masks, segmentation (empty Mat: none),

@@ -1,5 +1,7 @@
 #include "sim/flight/flight_plan.h"
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "sim/flight/messages.h"
@@ -28,8 +30,41 @@ std::string PartAt(const std::vector<Checkpoint>& points, double t_s,
   return "checkpoint '" + points.back().name + "'";
 }
 
+// Distance queries of one safety check at most (1.26 million took 0.5 s on
+// the miniature tower, measured here). A plan asking for more (a long path
+// at a fine check_step_m) is refused before the check runs, instead of
+// checking for minutes without a word.
+constexpr double kMaxSafetySamples = 5e6;
+
+// The samples FindViolation will take: the path length over the step, or
+// the duration over its 0.05 s cap, whichever is more. The length is summed
+// over 10,000 coarse samples, which the true length exceeds but little.
+double SafetySamples(const Trajectory& trajectory, double step_m) {
+  constexpr int kCoarse = 10000;
+  const double duration = trajectory.duration_s();
+  double length_m = 0.0;
+  Eigen::Vector3d last = trajectory.Evaluate(0.0).world_from_cam.translation;
+  for (int i = 1; i <= kCoarse; ++i) {
+    const Eigen::Vector3d p =
+        trajectory.Evaluate(duration * i / kCoarse).world_from_cam.translation;
+    length_m += (p - last).norm();
+    last = p;
+  }
+  return std::max(length_m / step_m, duration / 0.05);
+}
+
 void CheckWholePath(const Trajectory& trajectory, const FlightPlan& plan,
                     const FlightContext& context, double safety) {
+  const double samples = SafetySamples(trajectory, plan.check_step_m);
+  if (samples > kMaxSafetySamples) {
+    throw slam::InputError(
+        plan.safety_where,
+        "the safety check of this " + Num(trajectory.duration_s()) +
+            " s path would take " + std::to_string(std::llround(samples)) +
+            " distance queries at check_step_m " + Num(plan.check_step_m) +
+            " m; at most " + std::to_string(std::llround(kMaxSafetySamples)) +
+            ": raise check_step_m or shorten the plan");
+  }
   const std::optional<Clearance> v =
       FindViolation(trajectory, context.distance, safety, plan.check_step_m, 0.0,
                     trajectory.duration_s());

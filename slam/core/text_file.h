@@ -7,7 +7,7 @@
 
 namespace ptisim::slam {
 
-// The file's whole content.
+// The file's whole content; a folder, FIFO or device is refused.
 std::string ReadTextFile(const std::string& path);
 // Replaces `path` with `text`, atomically.
 void WriteTextFile(const std::string& path, const std::string& text);

@@ -3,6 +3,7 @@
 #include "slam/core/text_file.h"
 
 #include <cmath>
+#include <map>
 #include <sstream>
 
 namespace ptisim::slam {
@@ -45,7 +46,60 @@ void ApplyOverride(YAML::Node root, const YamlOverride& o, const std::string& so
   chain.back()[parts.back()] = value;
 }
 
+YAML::Node ParseDocument(const std::string& text, const std::string& name) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(InputLocation{name, e.mark.line + 1, e.mark.column + 1, ""},
+                     "YAML syntax error: " + e.msg);
+  }
+}
+
+// Throws for the first mapping that holds a key twice (yaml-cpp keeps both
+// and answers lookups with the first, so the second would be ignored).
+void RejectDuplicateKeys(const YAML::Node& root, const std::string& name) {
+  std::vector<YAML::Node> pending{root};  // iterative: documents may nest deeply
+  while (!pending.empty()) {
+    const YAML::Node node = pending.back();
+    pending.pop_back();
+    if (node.IsSequence()) {
+      for (const YAML::Node& item : node) pending.push_back(item);
+      continue;
+    }
+    if (!node.IsMap()) continue;
+    std::map<std::string, int> lines;
+    for (const auto& kv : node) {
+      pending.push_back(kv.second);
+      if (!kv.first.IsScalar()) continue;
+      const std::string key = kv.first.Scalar();
+      const int line = kv.first.Mark().line + 1;
+      const auto [it, fresh] = lines.emplace(key, line);
+      if (!fresh) {
+        throw InputError(InputLocation{name, line, kv.first.Mark().column + 1, key},
+                         "field given twice (first on line " +
+                             std::to_string(it->second) + "); keep one");
+      }
+    }
+  }
+}
+
 }  // namespace
+
+void CheckOverridePrefixes(const std::vector<YamlOverride>& overrides,
+                           const std::vector<std::string>& prefixes) {
+  for (const YamlOverride& o : overrides) {
+    bool read = false;
+    for (const std::string& p : prefixes) {
+      read = read || (o.key.size() > p.size() && o.key.compare(0, p.size(), p) == 0);
+    }
+    if (!read) {
+      throw InputError(InputLocation{"--set", 0, 0, o.key},
+                       "no input of this command has the field '" + o.key +
+                           "'; its keys start with " + Join(prefixes) + " (e.g. --set " +
+                           prefixes.front() + "FIELD=VALUE)");
+    }
+  }
+}
 
 YamlOverride ParseOverride(const std::string& text) {
   const size_t eq = text.find('=');
@@ -65,24 +119,31 @@ YamlMap::YamlMap(YAML::Node node, std::shared_ptr<const std::string> file,
 
 YamlMap YamlMap::Load(const std::string& path, const std::vector<YamlOverride>& overrides,
                       const std::string& override_prefix) {
-  return Parse(ReadTextFile(path), path, overrides, override_prefix);
+  YAML::Node root = ParseDocument(ReadTextFile(path), path);
+  if (root.IsNull()) {
+    throw InputError(InputLocation{path, 0, 0, ""},
+                     "the file has no fields (empty, or only comments); give a file "
+                     "with settings, or leave the option out for the defaults");
+  }
+  return FromRoot(root, path, overrides, override_prefix);
 }
 
 YamlMap YamlMap::Parse(const std::string& text, const std::string& name,
                        const std::vector<YamlOverride>& overrides,
                        const std::string& override_prefix) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(InputLocation{name, e.mark.line + 1, e.mark.column + 1, ""},
-                     "YAML syntax error: " + e.msg);
-  }
+  YAML::Node root = ParseDocument(text, name);
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  return FromRoot(root, name, overrides, override_prefix);
+}
+
+YamlMap YamlMap::FromRoot(YAML::Node root, const std::string& name,
+                          const std::vector<YamlOverride>& overrides,
+                          const std::string& override_prefix) {
   if (!root.IsMap()) {
     throw InputError(InputLocation{name, root.Mark().line + 1, 0, ""},
                      "expected a mapping of fields at the top level");
   }
+  RejectDuplicateKeys(root, name);
   for (const YamlOverride& o : overrides) {
     if (o.key.rfind(override_prefix, 0) != 0) continue;
     ApplyOverride(root, {o.key.substr(override_prefix.size()), o.value}, name);

@@ -25,12 +25,18 @@ struct YamlOverride {
 
 // Parses "a.b.c=value"; throws InputError naming the option when malformed.
 YamlOverride ParseOverride(const std::string& text);
+// Throws InputError for the first override that no loader of the command
+// will read: its key must be one of `prefixes` ("scene.", "slam.") followed
+// by a field name. The error lists the prefixes.
+void CheckOverridePrefixes(const std::vector<YamlOverride>& overrides,
+                           const std::vector<std::string>& prefixes);
 
 class YamlMap {
  public:
   // Loads `path`, applies overrides whose key starts with `override_prefix`
   // (the prefix is stripped: "plan." for a flight plan), and returns the root
-  // mapping. Throws InputError on a missing file or a syntax error.
+  // mapping. Throws InputError on a missing, empty or non-regular file, a
+  // syntax error, or a key given twice in one mapping (both lines named).
   static YamlMap Load(const std::string& path,
                       const std::vector<YamlOverride>& overrides = {},
                       const std::string& override_prefix = "");
@@ -70,6 +76,10 @@ class YamlMap {
 
  private:
   YamlMap(YAML::Node node, std::shared_ptr<const std::string> file, std::string path);
+  // The root mapping of a parsed document, checked, with the overrides applied.
+  static YamlMap FromRoot(YAML::Node root, const std::string& name,
+                          const std::vector<YamlOverride>& overrides,
+                          const std::string& override_prefix);
   YAML::Node Get(const std::string& key) const;  // marks the key as read
   InputLocation Where(const std::string& key) const;
   std::string FieldPath(const std::string& key) const;

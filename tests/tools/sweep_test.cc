@@ -8,6 +8,7 @@
 
 #include "slam/core/error.h"
 #include "slam/core/text_file.h"
+#include "tests/testing/expect_input_error.h"
 
 namespace ptisim::tools {
 namespace {
@@ -68,6 +69,19 @@ TEST(ParseSeeds, ACountOrAList) {
   EXPECT_EQ(ParseSeeds("7..7"), (std::vector<uint64_t>{7}));
   EXPECT_THROW(ParseSeeds("0"), slam::InputError);
   EXPECT_THROW(ParseSeeds("two"), slam::InputError);
+  EXPECT_THROW(ParseSeeds(""), slam::InputError);
+  EXPECT_THROW(ParseSeeds("-1"), slam::InputError);
+  EXPECT_EQ(ParseSeeds(std::to_string(kMaxSweepJobs)).size(), kMaxSweepJobs);
+  EXPECT_THROW(ParseSeeds(std::to_string(kMaxSweepJobs + 1)), slam::InputError);
+  EXPECT_THROW(ParseSeeds("1000000000"), slam::InputError);  // was bad_alloc
+}
+
+TEST(ExpandSweep, RefusesMoreJobsThanTheLimitBeforeExpanding) {
+  const SweepAxis axis = SetAxis("slam.semantic.window=1..101");
+  const std::vector<uint64_t> seeds = ParseSeeds("100");  // 101 x 100 jobs
+  testing::ExpectInputError([&] { ExpandSweep({axis}, seeds, {}); },
+                            {"10100 jobs", "at most 10000"});
+  EXPECT_EQ(ExpandSweep({axis}, ParseSeeds("99"), {}).size(), 101u * 99u);
 }
 
 TEST(ExpandSweep, IsTheProductOfTheAxesWithTheSeedInnermost) {
@@ -143,8 +157,13 @@ class MergeTest : public ::testing::Test {
     slam::WriteTextFile(dir_ + "/runs/" + job + "/report.json", text);
   }
 
+  // What every run report holds, whatever else it says.
+  static nlohmann::json RunReport() {
+    return {{"configuration", nlohmann::json::object()}, {"tracking", {{"frames", 100}}}};
+  }
+
   static std::string Report(bool success, double ate, double batch_ms, bool right) {
-    nlohmann::json r;
+    nlohmann::json r = RunReport();
     r["success"]["success"] = success;
     r["ate"]["sim3"]["rmse_m"] = ate;
     r["objects"] = {{"truth_visible", 7}, {"mapped_visible", 7}, {"duplicates", 0},
@@ -206,9 +225,15 @@ TEST_F(MergeTest, ListsMissingAndCorruptJobsAndMergesTheRest) {
 }
 
 TEST_F(MergeTest, OddReportsDoNotStopTheMerge) {
-  WriteReport("job_0001", R"({"success": "no"})");
-  WriteReport("job_0002", "[1, 2]");
-  WriteReport("job_0003", R"({"success": {"success": false, "reason": 7}})");
+  nlohmann::json odd = RunReport();
+  odd["success"] = "no";
+  WriteReport("job_0001", odd.dump());
+  odd["success"] = {{"success", false}, {"reason", 7}};
+  WriteReport("job_0002", odd.dump());
+  odd = RunReport();
+  odd["ate"] = {1, 2};
+  odd["objects"] = "many";
+  WriteReport("job_0003", odd.dump());
   WriteReport("job_0004", Report(true, 0.01, 100, true));
   const MergeInput input = ReadResults({dir_});
   ASSERT_EQ(input.results.size(), 4u);
@@ -216,11 +241,53 @@ TEST_F(MergeTest, OddReportsDoNotStopTheMerge) {
   std::string summary;
   ASSERT_NO_THROW(summary = FormatSummary(input, cells));
   // Only the well-formed failure is listed, undated.
-  EXPECT_NE(summary.find("seed 1: failed; failure not dated"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("seed 2: failed; failure not dated"), std::string::npos)
+      << summary;
   nlohmann::json json;
   ASSERT_NO_THROW(json = SummaryJson(input, cells));
   EXPECT_EQ(json["failures"].size(), 1u);
   EXPECT_NO_THROW(ResultsCsv(input.results));
+}
+
+TEST_F(MergeTest, ReportsThatAreNotRunReportsAreListedNotCounted) {
+  WriteReport("job_0001", "[1, 2]");
+  WriteReport("job_0002", R"({"success": {"success": true}})");  // no configuration
+  nlohmann::json no_frames = RunReport();
+  no_frames["tracking"] = {{"frames", "many"}};
+  WriteReport("job_0003", no_frames.dump());
+  WriteReport("job_0004", Report(true, 0.01, 100, true));
+  const MergeInput input = ReadResults({dir_});
+  ASSERT_EQ(input.results.size(), 1u);
+  ASSERT_EQ(input.problems.size(), 3u);
+  EXPECT_NE(input.problems[0].find("job_0001: "), std::string::npos);
+  EXPECT_NE(input.problems[0].find("not a ptisim run report (not a JSON object)"),
+            std::string::npos);
+  EXPECT_NE(input.problems[1].find("no configuration object"), std::string::npos);
+  EXPECT_NE(input.problems[2].find("no tracking.frames count"), std::string::npos);
+  // A run folder named on the command line is refused by name.
+  testing::ExpectInputError([&] { ReadResults({dir_ + "/runs/job_0001"}); },
+                            {"job_0001", "not a ptisim run report"});
+  EXPECT_NO_THROW(ReadResults({dir_ + "/runs/job_0004"}));
+}
+
+TEST_F(MergeTest, TheSameRunsNamedTwiceAreRefused) {
+  WriteReport("job_0001", Report(true, 0.01, 100, true));
+  testing::ExpectInputError([&] { ReadResults({dir_, dir_ + "/"}); }, {"the same runs"});
+  testing::ExpectInputError(
+      [&] {
+        ReadResults({dir_, dir_ + "/runs/job_0001"});
+      },
+      {"job_0001", "the same runs as " + dir_});
+  testing::ExpectInputError(
+      [&] {
+        ReadResults({dir_ + "/runs/job_0001", dir_});
+      },
+      {"the same runs"});
+  testing::ExpectInputError(
+      [&] {
+        ReadResults({dir_ + "/runs/job_0001", dir_ + "/runs/../runs/job_0001"});
+      },
+      {"the same runs"});
 }
 
 TEST_F(MergeTest, AFolderThatIsNeitherASweepNorARunIsBadInput) {

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "slam/core/error.h"
+#include "slam/core/output_dir.h"
 #include "slam/core/sequence.h"
 #include "slam/core/text_file.h"
 #include "slam/eval/association.h"
@@ -43,18 +44,13 @@ std::vector<slam::StampedPose> ReadTrajectory(const std::string& path,
 
 void Run(const EvalOptions& o) {
   const slam::Alignment alignment = slam::ParseAlignment(o.align, "--align");
-  // Bounds keep the nanosecond conversions finite and the RPE step non-zero.
-  if (!(o.max_dt_ms >= 0.0 && o.max_dt_ms <= 1e9)) {
-    throw slam::InputError("--max-dt-ms: must be a number in [0, 1e9]");
-  }
+  // The RPE step is 0 or non-zero but bounded (--max-dt-ms is checked by its
+  // option): the nanosecond conversions stay finite.
   if (!(o.rpe_delta_s == 0.0 || (o.rpe_delta_s >= 1e-6 && o.rpe_delta_s <= 1e6))) {
     throw slam::InputError("--rpe-delta-s: must be 0 (skip RPE) or in [1e-6, 1e6] s");
   }
-  std::error_code ec;
-  if (!o.json.empty() && std::filesystem::exists(o.json, ec) && !o.force) {
-    throw slam::InputError(slam::InputLocation{o.json, 0, 0, "--json"},
-                           "file exists; choose another or pass --force");
-  }
+  if (!o.json.empty())
+    slam::CheckWritableFile({o.json, o.force, {o.estimate, o.truth}, "--json"});
   const auto estimate = ReadTrajectory(o.estimate, "--estimate");
   const auto truth = ReadTrajectory(o.truth, "--truth");
 
@@ -106,6 +102,7 @@ void AddEvalCommand(CLI::App* app) {
       ->capture_default_str();
   cmd->add_option("--max-dt-ms", o->max_dt_ms,
                   "largest timestamp difference for matching poses, ms")
+      ->check(FiniteRange(0.0, 1e9, "ms"))
       ->capture_default_str();
   cmd->add_option("--rpe-delta-s", o->rpe_delta_s,
                   "time step of the relative pose error, s (0 skips RPE)")

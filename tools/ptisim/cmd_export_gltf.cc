@@ -22,7 +22,9 @@ void AddExportGltfCommand(CLI::App* app) {
   cmd->add_option("--out", options->out, "output .glb file")->required();
   cmd->add_flag("--force", options->force, "replace an existing file");
   cmd->callback([options] {
-    slam::CheckWritableFile(options->out, options->force);
+    CheckSets(options->scene.sets, kSceneSetPrefixes);
+    slam::CheckWritableFile(
+        {options->out, options->force, {ResolveDataPath(options->scene.scene)}});
     const sim::Scene scene = LoadScene(options->scene);
     sim::ExportGlb(scene, options->out);
     std::printf("wrote %s\n", options->out.c_str());

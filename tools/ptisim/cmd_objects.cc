@@ -27,7 +27,10 @@ void AddObjectsCommand(CLI::App* app) {
   cmd->add_option("--out", options->out, "write CSV here instead of printing a table");
   cmd->add_flag("--force", options->force, "replace an existing file");
   cmd->callback([options] {
-    if (!options->out.empty()) slam::CheckWritableFile(options->out, options->force);
+    CheckSets(options->scene.sets, kSceneSetPrefixes);
+    if (!options->out.empty())
+      slam::CheckWritableFile(
+          {options->out, options->force, {ResolveDataPath(options->scene.scene)}});
     const sim::Scene scene = LoadScene(options->scene);
     const std::string text = sim::ObjectsCsv(scene);
     if (options->out.empty()) {

@@ -88,6 +88,7 @@ nlohmann::json Configuration(const RenderOptions& o, const sim::Scene& scene,
 }
 
 void Run(RenderOptions o) {
+  CheckSets(o.sim.scene.sets, kFlightSetPrefixes);
   if (o.format != "tum" && o.format != "euroc" && o.format != "both") {
     throw slam::InputError(slam::InputLocation{"--format", 0, 0, ""},
                            "expected tum, euroc or both");
@@ -105,7 +106,8 @@ void Run(RenderOptions o) {
   writer_options.fps = simulation.fps() / o.stride;
   writer_options.survey_sigma_m = o.survey_sigma_m;
   writer_options.seed = o.sim.scene.seed;
-  sim::SequenceWriter writer(o.out, o.force, writer_options, camera);
+  sim::SequenceWriter writer({o.out, o.force, o.sim.InputPaths()}, writer_options,
+                             camera);
 
   Progress progress(frames, o.quiet);
   tbb::task_group writing;  // frame k is written while frame k + 1 renders
@@ -156,7 +158,7 @@ void AddRenderCommand(CLI::App* app) {
       ->capture_default_str();
   cmd->add_option("--format", o->format, "tum, euroc or both")->capture_default_str();
   cmd->add_option("--survey-sigma", o->survey_sigma_m, "survey error per axis, metres")
-      ->check(CLI::Range(0.0, 10.0))
+      ->check(FiniteRange(0.0, 10.0, "m"))
       ->capture_default_str();
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_flag("--force", o->force, "replace an existing output folder");

@@ -5,6 +5,7 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -103,11 +104,12 @@ void AddRenderInTurnFlag(CLI::App* cmd, bool* flag) {
 }
 
 void Run(RunCliOptions o) {
+  CheckSets(o.sim.scene.sets, kRunSetPrefixes);
   slam::SystemOptions options = o.slam.Load(o.sim.scene.sets);
   options.tracker.keyframe_max_frames = std::max(1, options.tracker.keyframe_max_frames);
   Simulation simulation(o.sim);
   const auto vocabulary = LoadVocabulary(o.slam.vocabulary);
-  slam::StagedOutputDir out(o.slam.out, o.slam.force);
+  slam::StagedOutputDir out(o.slam.Output(simulation.options().InputPaths()));
 
   // What the UAV is given: images, intrinsics, the network's masks and the
   // surveyed insulator positions. The exact objects are for scoring only.
@@ -191,14 +193,35 @@ void Run(RunCliOptions o) {
 
 }  // namespace
 
+void AddRunOptions(CLI::App* cmd, RunCliOptions* o) {
+  o->sim.AddTo(cmd);
+  o->slam.AddTo(cmd);
+  AddRenderInTurnFlag(cmd, &o->render_in_turn);
+}
+
 void AddRunCommand(CLI::App* app) {
   auto o = std::make_shared<RunCliOptions>();
   CLI::App* cmd = app->add_subcommand(
       "run", "Render a flight, run PTI-SLAM on it in the same process and evaluate it");
-  o->sim.AddTo(cmd);
-  o->slam.AddTo(cmd);
-  AddRenderInTurnFlag(cmd, &o->render_in_turn);
+  AddRunOptions(cmd, o.get());
   cmd->callback([o] { Run(*o); });
+}
+
+void CheckRunArguments(const std::vector<std::string>& args) {
+  CLI::App cmd;
+  RunCliOptions o;
+  AddRunOptions(&cmd, &o);
+  std::vector<std::string> reversed = args;  // CLI11 takes the words last first
+  reversed.insert(reversed.end(), {"--out", "unused"});
+  std::reverse(reversed.begin(), reversed.end());
+  try {
+    cmd.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    throw slam::InputError(e.what());
+  }
+  CheckSets(o.sim.scene.sets, kRunSetPrefixes);
+  o.slam.Load(o.sim.scene.sets);
+  LoadSimulationInputs(o.sim);
 }
 
 void AddBenchCommand(CLI::App* app) {
@@ -209,9 +232,7 @@ void AddBenchCommand(CLI::App* app) {
       "ptisim run, then the Table 8 layout: ms per module (median, min, max), the share "
       "of "
       "each in the wall time, rendering frames/s, the real-time factor and peak memory");
-  o->sim.AddTo(cmd);
-  o->slam.AddTo(cmd);
-  AddRenderInTurnFlag(cmd, &o->render_in_turn);
+  AddRunOptions(cmd, o.get());
   cmd->callback([o] { Run(*o); });
 }
 

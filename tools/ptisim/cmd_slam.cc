@@ -30,6 +30,7 @@ struct SlamCliOptions {
 };
 
 void Run(const SlamCliOptions& o) {
+  CheckSets(o.sets, kSlamSetPrefixes);
   const slam::SystemOptions options = o.slam.Load(o.sets);
   const slam::Sequence sequence = slam::OpenSequence(o.sequence);
   if (sequence.frames.empty()) {
@@ -60,7 +61,7 @@ void Run(const SlamCliOptions& o) {
   if (std::filesystem::exists(lighting_path))
     light = sim::ParseLightingCsv(slam::ReadTextFile(lighting_path), lighting_path);
   const auto vocabulary = LoadVocabulary(o.slam.vocabulary);
-  slam::StagedOutputDir out(o.slam.out, o.slam.force);
+  slam::StagedOutputDir out(o.slam.Output({o.sequence}));
 
   slam::System system(sequence.camera, options, vocabulary, segmenter, survey);
   CameraClock clock(options.mode, sequence.fps);

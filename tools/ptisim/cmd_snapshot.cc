@@ -42,10 +42,11 @@ slam::Rigid3d CameraPose(const SnapshotOptions& o) {
 }
 
 void Run(const SnapshotOptions& o) {
+  CheckSets(o.scene.sets, kSceneSetPrefixes);
   const slam::Camera camera = o.render.MakeCamera();
   const slam::Rigid3d pose = CameraPose(o);
   const sim::SunSky sun_sky = MakeSunSky(o.render);
-  slam::StagedOutputDir out(o.out, o.force);
+  slam::StagedOutputDir out({o.out, o.force, {ResolveDataPath(o.scene.scene)}});
   const sim::Scene scene = LoadScene(o.scene);
   const sim::Renderer renderer(scene, MakeRendererOptions(o.render, o.scene.seed));
   sim::RenderRequest request;

@@ -12,9 +12,11 @@
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "slam/core/error.h"
+#include "slam/core/output_dir.h"
 #include "slam/core/text_file.h"
 #include "tools/ptisim/common.h"
 #include "tools/ptisim/run_report.h"
@@ -32,7 +34,8 @@ struct SweepCliOptions {
   std::string lighting, plan;     // lists
   std::string scenarios = "normal,rapid_rotation,light_change";  // stress
   std::string seeds = "1";
-  int runs = 10;  // stress: seeds 1..runs unless --seeds
+  bool seeds_given = false;  // --seeds was on the command line
+  int runs = 10;             // stress: seeds 1..runs unless --seeds
   int jobs = 1;
   std::string emit_jobs;
   std::string out;
@@ -73,9 +76,38 @@ std::vector<SweepJob> Plan(const SweepCliOptions& o) {
   if (o.kind == "stress") axes.insert(axes.begin(), ScenarioAxis(o.scenarios));
   if (!o.plan.empty()) axes.push_back(PlanAxis(o.plan));
   if (!o.lighting.empty()) axes.push_back(LightingAxis(o.lighting));
-  const std::vector<uint64_t> seeds =
-      o.seeds.empty() ? ParseSeeds(std::to_string(o.runs)) : ParseSeeds(o.seeds);
-  return ExpandSweep(axes, seeds, fixed);
+  const bool by_runs = o.kind == "stress" && !o.seeds_given;
+  return ExpandSweep(axes, ParseSeeds(by_runs ? std::to_string(o.runs) : o.seeds), fixed);
+}
+
+// Checks every job's command line as `ptisim run` would, before anything is
+// written or run; jobs that differ only in their seed are checked once.
+void CheckJobs(const std::vector<SweepJob>& jobs) {
+  std::set<std::vector<std::string>> checked;
+  for (const SweepJob& job : jobs) {
+    const std::vector<std::string> without_seed(job.args.begin(), job.args.end() - 2);
+    if (!checked.insert(without_seed).second) continue;
+    try {
+      CheckRunArguments(job.args);
+    } catch (const slam::InputError& e) {
+      throw slam::InputError(job.name + " (" + job.cell + "): " + e.what());
+    }
+  }
+}
+
+// The files the jobs read (--scene, --plan, --lighting, --config,
+// --vocabulary values), which no --force may replace.
+std::vector<std::string> JobInputs(const std::vector<SweepJob>& jobs) {
+  std::set<std::string> inputs;
+  for (const SweepJob& job : jobs) {
+    for (size_t i = 0; i + 1 < job.args.size(); ++i) {
+      const std::string& a = job.args[i];
+      if (a == "--scene" || a == "--plan" || a == "--lighting" || a == "--config" ||
+          a == "--vocabulary")
+        inputs.insert(ResolveDataPath(job.args[i + 1]));
+    }
+  }
+  return {inputs.begin(), inputs.end()};
 }
 
 // Runs `line` under /bin/sh; its exit status (128 + signal when killed).
@@ -160,10 +192,12 @@ std::vector<size_t> PrepareFolder(const SweepCliOptions& o,
                                " exists and is not empty; --resume continues the sweep "
                                "in it, --force replaces it");
   } else if (exists) {
+    slam::CheckReplaceableFolder({o.out, true, JobInputs(jobs)});
     fs::remove_all(o.out);
   }
   fs::create_directories(o.out + "/runs");
   fs::create_directories(o.out + "/logs");
+  slam::WriteOutputMarker(o.out);
   slam::WriteTextFile(manifest_path, manifest.dump(2) + "\n");
   std::string lines;
   for (const std::string& c : commands) lines += c + "\n";
@@ -246,13 +280,17 @@ void RunSweep(const SweepCliOptions& o) {
         "--emit-jobs writes the jobs without running them; drop --resume");
   }
   const std::vector<SweepJob> jobs = Plan(o);
+  CheckJobs(jobs);
   const std::string ptisim = fs::read_symlink("/proc/self/exe").string();
   const std::string out = fs::absolute(o.out).lexically_normal().string();
   SweepCliOptions absolute = o;
   absolute.out = out;
   std::vector<std::string> commands;
   for (const SweepJob& job : jobs) commands.push_back(JobCommand(ptisim, job, out));
-  if (!o.emit_jobs.empty()) slam::CheckWritableFile(o.emit_jobs, o.force);
+  if (!o.emit_jobs.empty()) {
+    for (const std::string& file : {o.emit_jobs, o.emit_jobs + ".sbatch"})
+      slam::CheckWritableFile({file, o.force, JobInputs(jobs), "--emit-jobs"});
+  }
   const bool fresh = !fs::exists(out) || fs::is_empty(out);
   const std::vector<size_t> todo = PrepareFolder(absolute, jobs, commands);
 
@@ -329,12 +367,12 @@ void AddSweepCommands(CLI::App* app) {
       "Table 5 layout and the recommended window N");
   AddSweepOptions(s, sweep.get());
   s->add_option("--seeds", sweep->seeds, "a count K (seeds 1..K) or a list (3,7,11..20)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->each([sweep](const std::string&) { sweep->seeds_given = true; });
   s->callback([sweep] { RunSweep(*sweep); });
 
   auto stress = std::make_shared<SweepCliOptions>();
   stress->kind = "stress";
-  stress->seeds.clear();  // --runs unless --seeds
   CLI::App* t = app->add_subcommand(
       "stress",
       "Run the robustness scenarios (Section 4.6) over seeds; print the Table 7 layout");
@@ -345,7 +383,8 @@ void AddSweepCommands(CLI::App* app) {
   t->add_option("--runs", stress->runs, "runs per scenario (seeds 1..runs)")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
-  t->add_option("--seeds", stress->seeds, "seeds instead of --runs (list, ranges)");
+  t->add_option("--seeds", stress->seeds, "seeds instead of --runs (list, ranges)")
+      ->each([stress](const std::string&) { stress->seeds_given = true; });
   t->callback([stress] { RunSweep(*stress); });
 
   auto dirs = std::make_shared<std::vector<std::string>>();
@@ -363,7 +402,7 @@ void AddSweepCommands(CLI::App* app) {
   m->callback([dirs, out, force] {
     if (!out->empty()) {
       for (const char* f : {"/results.csv", "/summary.md", "/summary.json", "/report.md"})
-        slam::CheckWritableFile(*out + f, *force);
+        slam::CheckWritableFile({*out + f, *force, {}, "--out"});
     }
     MergeAndWrite(*dirs, *out);
   });

@@ -79,8 +79,9 @@ struct ViewsOptions {
 };
 
 void Run(const ViewsOptions& o) {
+  CheckSets(o.scene.sets, kSceneSetPrefixes);
   const slam::Camera camera = o.render.MakeCamera();
-  slam::StagedOutputDir out(o.out, o.force);
+  slam::StagedOutputDir out({o.out, o.force, {ResolveDataPath(o.scene.scene)}});
   const sim::Scene scene = LoadScene(o.scene);
   const sim::Renderer renderer(scene, MakeRendererOptions(o.render, o.scene.seed));
   std::vector<cv::Mat> thumbs;
@@ -134,11 +135,16 @@ void AddViewsCommand(CLI::App* app) {
       "Render the default views (side light, backlight, specular flash) of a scene");
   options->scene.AddTo(cmd);
   options->render.AddTo(cmd);
+  // Bounds: the camera stays outside the miniature's footprint and within a
+  // few hundred metres of the tower, where the scene's ground and sky hold.
   cmd->add_option("--radius", options->radius_m, "orbit radius, metres")
+      ->check(FiniteRange(0.1, 1000.0, "m"))
       ->capture_default_str();
   cmd->add_option("--height", options->height_m, "camera height, metres")
+      ->check(FiniteRange(-100.0, 1000.0, "m"))
       ->capture_default_str();
   cmd->add_option("--target-height", options->target_height_m, "look-at height, metres")
+      ->check(FiniteRange(-100.0, 1000.0, "m"))
       ->capture_default_str();
   cmd->add_option("--out", options->out, "output folder")->required();
   cmd->add_flag("--force", options->force, "replace an existing output folder");

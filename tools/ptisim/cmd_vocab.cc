@@ -21,6 +21,7 @@
 #include "slam/bow/vocabulary.h"
 #include "slam/core/error.h"
 #include "slam/core/image_io.h"
+#include "slam/core/output_dir.h"
 #include "slam/frontend/orb_extractor.h"
 #include "tools/ptisim/common.h"
 
@@ -158,11 +159,8 @@ void RunTrain(const VocabTrainOptions& o) {
                            "branching^depth must be at most 2^24 words");
   }
   // Inputs and output checked before the long part.
+  slam::CheckWritableFile({o.out, o.force, o.inputs});
   std::error_code ec;
-  if (fs::exists(o.out, ec) && !o.force) {
-    throw slam::InputError(slam::InputLocation{o.out, 0, 0, ""},
-                           "exists; pass --force to replace it");
-  }
   const fs::path parent = fs::absolute(o.out).parent_path();
   if (!fs::is_directory(parent, ec)) {
     throw slam::InputError(slam::InputLocation{o.out, 0, 0, ""},
@@ -242,6 +240,7 @@ void AddVocabCommand(CLI::App* app) {
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   train->add_option("--seed", o->seed, "seed of the k-means++ draws")
+      ->check(kSeedCheck)
       ->capture_default_str();
   train->add_flag("--force", o->force, "replace an existing file");
   train->add_flag("--quiet", o->quiet, "no progress line");

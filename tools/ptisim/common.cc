@@ -1,6 +1,9 @@
 #include "tools/ptisim/common.h"
 
+#include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -30,6 +33,32 @@ std::string ResolveDataPath(const std::string& path) {
 std::string DefaultScenePath() {
   return ResolveDataPath("scenes/miniature_t_tower.yaml");
 }
+
+CLI::Validator FiniteRange(double min, double max, const std::string& unit) {
+  const std::string range = "[" + Fmt("%g", min) + ", " + Fmt("%g", max) + "]" +
+                            (unit.empty() ? "" : " " + unit);
+  return CLI::Validator(
+      [min, max, range](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0' || !std::isfinite(v) || v < min ||
+            v > max)
+          return "expected a number in " + range + ", got '" + text + "'";
+        return "";
+      },
+      "NUMBER in " + range);
+}
+
+const CLI::Validator kSeedCheck(
+    [](std::string& text) -> std::string {
+      uint64_t value = 0;
+      const char* end = text.data() + text.size();
+      const auto [at, error] = std::from_chars(text.data(), end, value);
+      if (text.empty() || error != std::errc() || at != end)
+        return "expected a whole number in [0, 2^64), got '" + text + "'";
+      return "";
+    },
+    "SEED >= 0");
 
 void ParseSize(const std::string& text, const std::string& option, int* width,
                int* height) {
@@ -75,12 +104,24 @@ std::vector<slam::YamlOverride> ParseOverrides(const std::vector<std::string>& s
   return out;
 }
 
+const std::vector<std::string> kSceneSetPrefixes = {"scene."};
+const std::vector<std::string> kFlightSetPrefixes = {"scene.", "plan.", "lighting."};
+const std::vector<std::string> kRunSetPrefixes = {"scene.", "plan.", "lighting.",
+                                                  "slam."};
+const std::vector<std::string> kSlamSetPrefixes = {"slam."};
+
+void CheckSets(const std::vector<std::string>& sets,
+               const std::vector<std::string>& prefixes) {
+  slam::CheckOverridePrefixes(ParseOverrides(sets), prefixes);
+}
+
 void SceneOptions::AddTo(CLI::App* app) {
   scene = DefaultScenePath();
   app->add_option("--scene", scene, "scene YAML file (built-in: scenes/*.yaml)")
       ->capture_default_str()
       ->each([this](const std::string&) { scene_given = true; });
   app->add_option("--seed", seed, "the run's seed: textures, clutter, noise")
+      ->check(kSeedCheck)
       ->capture_default_str();
   app->add_option(
       "--set", sets,
@@ -88,9 +129,13 @@ void SceneOptions::AddTo(CLI::App* app) {
 }
 
 sim::Scene LoadScene(const SceneOptions& options) {
-  const sim::SceneSpec spec =
-      sim::LoadSceneSpec(ResolveDataPath(options.scene), ParseOverrides(options.sets));
-  sim::Scene scene = sim::BuildScene(spec, options.seed);
+  return BuildSceneLogged(
+      sim::LoadSceneSpec(ResolveDataPath(options.scene), ParseOverrides(options.sets)),
+      options.seed);
+}
+
+sim::Scene BuildSceneLogged(const sim::SceneSpec& spec, uint64_t seed) {
+  sim::Scene scene = sim::BuildScene(spec, seed);
   std::fprintf(stderr,
                "scene %s: %zu meshes, %zu triangles, %zu components, %zu textures\n",
                scene.name.c_str(), scene.meshes.size(), scene.TriangleCount(),
@@ -101,7 +146,7 @@ sim::Scene LoadScene(const SceneOptions& options) {
 void RenderCliOptions::AddTo(CLI::App* app) {
   app->add_option("--size", size, "image size WxH")->capture_default_str();
   app->add_option("--hfov", hfov_deg, "horizontal field of view, degrees")
-      ->check(CLI::Range(5.0, 170.0))
+      ->check(FiniteRange(5.0, 170.0, "deg"))
       ->capture_default_str();
   app->add_option("--spp", samples_per_pixel, "samples per pixel (anti-aliasing)")
       ->check(CLI::Range(1, 256))

@@ -11,6 +11,7 @@
 #include "sim/render/frame.h"
 #include "sim/render/renderer.h"
 #include "sim/scene/scene.h"
+#include "sim/scene/scene_spec.h"
 #include "slam/core/camera.h"
 #include "slam/core/yaml_reader.h"
 
@@ -22,6 +23,12 @@ std::string ResolveDataPath(const std::string& path);
 // The default scene file.
 std::string DefaultScenePath();
 
+// A CLI11 check: a finite number in [min, max], with the unit in the message
+// (CLI::Range lets NaN through).
+CLI::Validator FiniteRange(double min, double max, const std::string& unit = "");
+// A CLI11 check for seeds: a whole number in [0, 2^64) ("-1" would wrap).
+extern const CLI::Validator kSeedCheck;
+
 // Parses "WxH" (e.g. 640x480); throws InputError naming `option`.
 void ParseSize(const std::string& text, const std::string& option, int* width,
                int* height);
@@ -32,6 +39,15 @@ std::vector<double> ParseNumbers(const std::string& text, const std::string& opt
 std::string Fmt(const char* format, double value);
 // Parses all --set options.
 std::vector<slam::YamlOverride> ParseOverrides(const std::vector<std::string>& sets);
+// The --set prefixes read by what a command loads: a scene; a simulated
+// flight (scene, plan, lighting); a flight and the SLAM; the SLAM alone.
+extern const std::vector<std::string> kSceneSetPrefixes;
+extern const std::vector<std::string> kFlightSetPrefixes;
+extern const std::vector<std::string> kRunSetPrefixes;
+extern const std::vector<std::string> kSlamSetPrefixes;
+// Throws InputError for a --set that no input of the command reads.
+void CheckSets(const std::vector<std::string>& sets,
+               const std::vector<std::string>& prefixes);
 
 // Options shared by commands that load a scene.
 struct SceneOptions {
@@ -55,6 +71,8 @@ struct RenderCliOptions {
 
 // Loads and builds the scene, printing a one-line summary to stderr.
 sim::Scene LoadScene(const SceneOptions& options);
+// Builds the scene of `spec`, printing the same summary.
+sim::Scene BuildSceneLogged(const sim::SceneSpec& spec, uint64_t seed);
 
 // Writes every layer of a rendered frame into `dir` with prefix `stem`:
 // rgb.png, gray.png, depth.exr, depth.png (TUM 16-bit, 5000/m), instance.png
@@ -66,6 +84,11 @@ void WriteFrameLayers(const sim::RenderedFrame& frame, const std::string& dir,
 sim::Renderer::Options MakeRendererOptions(const RenderCliOptions& cli, uint64_t seed);
 // Sun and sky with the sun at the --sun azimuth and elevation.
 sim::SunSky MakeSunSky(const RenderCliOptions& cli);
+
+// Checks a `ptisim run` command line (its words without --out) as the
+// command would, without rendering: options, --set keys, and every input
+// file with the overrides applied. Throws InputError.
+void CheckRunArguments(const std::vector<std::string>& args);
 
 // Adds one subcommand each.
 void AddSnapshotCommand(CLI::App* app);

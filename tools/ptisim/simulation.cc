@@ -16,7 +16,7 @@ void SimulationOptions::AddTo(CLI::App* app) {
       ->capture_default_str();
   app->add_option("--size", size, "image size WxH")->capture_default_str();
   app->add_option("--hfov", hfov_deg, "horizontal field of view, degrees")
-      ->check(CLI::Range(5.0, 170.0))
+      ->check(FiniteRange(5.0, 170.0, "deg"))
       ->capture_default_str();
   app->add_option("--spp", samples_per_pixel, "samples per pixel (> 1 adds motion blur)")
       ->check(CLI::Range(1, 64))
@@ -26,21 +26,35 @@ void SimulationOptions::AddTo(CLI::App* app) {
       ->capture_default_str();
 }
 
-Simulation::Simulation(SimulationOptions o) : options_(std::move(o)) {
-  const std::vector<slam::YamlOverride> overrides = ParseOverrides(options_.scene.sets);
+std::vector<std::string> SimulationOptions::InputPaths() const {
+  return {ResolveDataPath(scene.scene), ResolveDataPath(plan), ResolveDataPath(lighting)};
+}
+
+SimulationInputs LoadSimulationInputs(const SimulationOptions& o) {
+  const std::vector<slam::YamlOverride> overrides = ParseOverrides(o.scene.sets);
+  SimulationInputs in;
   int width = 0, height = 0;
-  ParseSize(options_.size, "--size", &width, &height);
-  camera_ = slam::Camera::FromFov(width, height, options_.hfov_deg);
+  ParseSize(o.size, "--size", &width, &height);
+  in.camera = slam::Camera::FromFov(width, height, o.hfov_deg);
+  in.plan = sim::LoadFlightPlan(ResolveDataPath(o.plan), overrides);
+  in.scene_path =
+      !o.scene.scene_given && !in.plan.scene.empty() ? in.plan.scene : o.scene.scene;
+  in.lighting = sim::LoadLightingOptions(ResolveDataPath(o.lighting), overrides);
+  in.lighting.seed = o.scene.seed;
+  in.segmenter = sim::SimulatedSegmenter::Profile(o.segmenter);
+  in.scene = sim::LoadSceneSpec(ResolveDataPath(in.scene_path), overrides);
+  return in;
+}
+
+Simulation::Simulation(SimulationOptions o) : options_(std::move(o)) {
   // Inputs first, so bad files fail before anything is built or written.
-  plan_ = sim::LoadFlightPlan(ResolveDataPath(options_.plan), overrides);
-  if (!options_.scene.scene_given && !plan_.scene.empty())
-    options_.scene.scene = plan_.scene;
-  lighting_options_ =
-      sim::LoadLightingOptions(ResolveDataPath(options_.lighting), overrides);
-  lighting_options_.seed = options_.scene.seed;
-  segmenter_ = std::make_unique<sim::SimulatedSegmenter>(
-      sim::SimulatedSegmenter::Profile(options_.segmenter));
-  scene_ = std::make_unique<sim::Scene>(LoadScene(options_.scene));
+  SimulationInputs in = LoadSimulationInputs(options_);
+  camera_ = in.camera;
+  plan_ = std::move(in.plan);
+  options_.scene.scene = in.scene_path;
+  lighting_options_ = in.lighting;
+  segmenter_ = std::make_unique<sim::SimulatedSegmenter>(in.segmenter);
+  scene_ = std::make_unique<sim::Scene>(BuildSceneLogged(in.scene, options_.scene.seed));
   sim::Renderer::Options render_options;
   render_options.samples_per_pixel = options_.samples_per_pixel;
   render_options.seed = options_.scene.seed;

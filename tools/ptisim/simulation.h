@@ -19,6 +19,7 @@
 #include "sim/lighting/lighting_record.h"
 #include "sim/render/renderer.h"
 #include "sim/scene/scene.h"
+#include "sim/scene/scene_spec.h"
 #include "sim/segmenter/segmenter.h"
 #include "slam/core/bounded_queue.h"
 #include "slam/core/camera.h"
@@ -36,7 +37,22 @@ struct SimulationOptions {
   std::string segmenter = "segnet-paper";
   // Adds --plan, --lighting, --size, --hfov, --spp, --segmenter (and the scene options).
   void AddTo(CLI::App* app);
+  // The files read: scene, plan and lighting (resolved as they are loaded).
+  std::vector<std::string> InputPaths() const;
 };
+
+// What a simulation reads from its files, checked, before anything is built.
+struct SimulationInputs {
+  slam::Camera camera;
+  sim::FlightPlan plan;
+  sim::Lighting::Options lighting;
+  sim::SimulatedSegmenter::Options segmenter;
+  sim::SceneSpec scene;
+  std::string scene_path;  // the plan's scene unless --scene was given
+};
+// Reads every input of `options` with its --set overrides applied; throws
+// InputError naming the file, line and field. Cheap: nothing is built.
+SimulationInputs LoadSimulationInputs(const SimulationOptions& options);
 
 // One rendered camera frame and what is known about it.
 struct SimulatedFrame {

@@ -24,6 +24,18 @@ void SlamCommandOptions::AddTo(CLI::App* app) {
   app->add_flag("--force", force, "replace an existing output folder");
 }
 
+std::vector<std::string> SlamCommandOptions::InputPaths() const {
+  std::vector<std::string> paths;
+  if (!config.empty()) paths.push_back(ResolveDataPath(config));
+  if (!vocabulary.empty()) paths.push_back(vocabulary);
+  return paths;
+}
+
+slam::OutputRequest SlamCommandOptions::Output(std::vector<std::string> inputs) const {
+  for (std::string& path : InputPaths()) inputs.push_back(std::move(path));
+  return {out, force, std::move(inputs)};
+}
+
 slam::SystemOptions SlamCommandOptions::Load(
     const std::vector<std::string>& overrides) const {
   slam::SystemOptions options = slam::LoadSystemOptions(

@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/core.hpp>
 
+#include "slam/core/output_dir.h"
 #include "slam/core/sequence.h"
 #include "slam/pipeline/system.h"
 #include "slam/semantic/segmenter.h"
@@ -29,6 +30,10 @@ struct SlamCommandOptions {
   bool force = false;      // replace an existing output folder
   // Adds --config, --mode, --vocabulary, --frames, --out, --force.
   void AddTo(CLI::App* app);
+  // The files read: --config and --vocabulary when given.
+  std::vector<std::string> InputPaths() const;
+  // The output request of --out and --force, guarding `inputs` and InputPaths().
+  slam::OutputRequest Output(std::vector<std::string> inputs) const;
   // The settings with `overrides` (slam.KEY=VALUE) and --mode applied.
   slam::SystemOptions Load(const std::vector<std::string>& overrides) const;
 };

@@ -125,6 +125,19 @@ JobResult RunFolderResult(const std::string& dir, nlohmann::json report) {
   return r;
 }
 
+// What is wrong with a parsed report.json, or "" when it is a run's report
+// (an object with the run's configuration and tracking counts).
+std::string ReportFault(const nlohmann::json& report) {
+  if (!report.is_object()) return "not a JSON object";
+  if (!report.contains("configuration") || !report["configuration"].is_object())
+    return "no configuration object";
+  if (!report.contains("tracking") || !report["tracking"].is_object() ||
+      !report["tracking"].contains("frames") ||
+      !report["tracking"]["frames"].is_number_integer())
+    return "no tracking.frames count";
+  return "";
+}
+
 // report.json of `dir`, or a problem.
 std::optional<nlohmann::json> ReadReport(const std::string& dir, const std::string& name,
                                          std::vector<std::string>* problems) {
@@ -133,11 +146,41 @@ std::optional<nlohmann::json> ReadReport(const std::string& dir, const std::stri
     problems->push_back(name + ": no report.json (not run, still running or failed)");
     return std::nullopt;
   }
+  nlohmann::json report;
   try {
-    return nlohmann::json::parse(slam::ReadTextFile(path));
+    report = nlohmann::json::parse(slam::ReadTextFile(path));
   } catch (const std::exception& e) {
     problems->push_back(name + ": corrupt " + path + ": " + e.what());
     return std::nullopt;
+  }
+  const std::string fault = ReportFault(report);
+  if (!fault.empty()) {
+    problems->push_back(name + ": " + path + " is not a ptisim run report (" + fault +
+                        ")");
+    return std::nullopt;
+  }
+  return report;
+}
+
+// Throws when two of `dirs` are the same folder, or one holds another (a
+// run folder inside a sweep also given): its runs would count twice.
+void RejectOverlappingFolders(const std::vector<std::string>& dirs) {
+  std::vector<fs::path> seen;
+  for (const std::string& dir : dirs) {
+    std::error_code ec;
+    fs::path p = fs::weakly_canonical(fs::absolute(dir), ec);
+    if (p.filename().empty()) p = p.parent_path();  // a trailing separator
+    for (size_t i = 0; i < seen.size(); ++i) {
+      const auto [a, b] =
+          std::mismatch(p.begin(), p.end(), seen[i].begin(), seen[i].end());
+      if (a == p.end() || b == seen[i].end()) {
+        throw slam::InputError(slam::InputLocation{dir, 0, 0, ""},
+                               "the same runs as " + dirs[i] +
+                                   " (one folder holds the other, or both are one); "
+                                   "name each folder once");
+      }
+    }
+    seen.push_back(p);
   }
 }
 
@@ -233,10 +276,12 @@ std::vector<uint64_t> ParseSeeds(const std::string& text) {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != item.size() || value < (count ? 1 : 0)) {
-      throw slam::InputError(
-          slam::InputLocation{"--seeds", 0, 0, ""},
-          "expected a count K >= 1 or a list of seeds, got '" + text + "'");
+    if (used != item.size() || value < (count ? 1 : 0) ||
+        (count && value > static_cast<long long>(kMaxSweepJobs))) {
+      throw slam::InputError(slam::InputLocation{"--seeds", 0, 0, ""},
+                             "expected a count K in [1, " +
+                                 std::to_string(kMaxSweepJobs) +
+                                 "] or a list of seeds >= 0, got '" + text + "'");
     }
     seeds.push_back(static_cast<uint64_t>(value));
   }
@@ -251,6 +296,15 @@ std::vector<uint64_t> ParseSeeds(const std::string& text) {
 std::vector<SweepJob> ExpandSweep(const std::vector<SweepAxis>& axes,
                                   const std::vector<uint64_t>& seeds,
                                   const std::vector<std::string>& fixed) {
+  // Counted before anything is expanded: a mistyped count must not exhaust memory.
+  double count = static_cast<double>(seeds.size());
+  for (const SweepAxis& axis : axes) count *= static_cast<double>(axis.values.size());
+  if (count > kMaxSweepJobs) {
+    throw slam::InputError(slam::InputLocation{"--seeds", 0, 0, ""},
+                           "the sweep would have " + NumberText(count) +
+                               " jobs; at most " + std::to_string(kMaxSweepJobs) +
+                               " (fewer seeds or values)");
+  }
   std::vector<SweepJob> points(1);
   for (const SweepAxis& axis : axes) {
     std::vector<SweepJob> next;
@@ -346,6 +400,7 @@ nlohmann::json SweepManifest(const std::vector<SweepJob>& jobs,
 }
 
 MergeInput ReadResults(const std::vector<std::string>& dirs) {
+  RejectOverlappingFolders(dirs);
   MergeInput input;
   std::set<std::string> kinds;
   for (const std::string& dir : dirs) {
@@ -382,8 +437,11 @@ MergeInput ReadResults(const std::vector<std::string>& dirs) {
         input.results.push_back(std::move(r));
       }
     } else if (fs::exists(dir + "/report.json")) {
-      std::optional<nlohmann::json> report = ReadReport(dir, dir, &input.problems);
-      if (report) input.results.push_back(RunFolderResult(dir, std::move(*report)));
+      // A run folder named on the command line must hold a run's report.
+      std::vector<std::string> problems;
+      std::optional<nlohmann::json> report = ReadReport(dir, dir, &problems);
+      if (!report) throw slam::InputError(problems.front());
+      input.results.push_back(RunFolderResult(dir, std::move(*report)));
     } else {
       throw slam::InputError(slam::InputLocation{dir, 0, 0, ""},
                              "neither a sweep folder (sweep.json) nor a run folder "

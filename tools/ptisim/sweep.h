@@ -45,7 +45,12 @@ SweepAxis PlanAxis(const std::string& list);
 // `ptisim stress --scenarios`: the paper's Section 4.6 scenarios as plan and
 // lighting pairs (normal, rapid_rotation, light_change, against_sun, flashes).
 SweepAxis ScenarioAxis(const std::string& list);
-// `--seeds`: a count K (seeds 1..K) or a list with ranges ("3,7", "11..20").
+// The most jobs one sweep may hold (a sweep folder of that many runs is
+// already hundreds of GB).
+inline constexpr size_t kMaxSweepJobs = 10000;
+
+// `--seeds`: a count K (seeds 1..K, K <= kMaxSweepJobs) or a list with
+// ranges ("3,7", "11..20").
 std::vector<uint64_t> ParseSeeds(const std::string& text);
 
 struct SweepJob {
@@ -59,6 +64,7 @@ struct SweepJob {
 
 // Every axis value combination times every seed, in that nesting (the seed
 // innermost), each job's args the `fixed` ones, then its axes', then --seed.
+// InputError beyond kMaxSweepJobs jobs.
 std::vector<SweepJob> ExpandSweep(const std::vector<SweepAxis>& axes,
                                   const std::vector<uint64_t>& seeds,
                                   const std::vector<std::string>& fixed);
@@ -93,9 +99,11 @@ struct MergeInput {
 };
 
 // Reads the jobs of sweep folders (sweep.json) or single `ptisim run`
-// folders (report.json; their cell from its configuration). A missing or
-// corrupt job is listed in `problems` and the rest are merged; InputError
-// when a folder is neither.
+// folders (report.json; their cell from its configuration). A sweep's
+// missing, corrupt or foreign (not a run report) job is listed in `problems`
+// and the rest are merged; InputError when a folder is neither, when a run
+// folder's report is not a run's, or when two folders overlap (the same
+// runs would count twice).
 MergeInput ReadResults(const std::vector<std::string>& dirs);
 
 // One cell over its seeds.

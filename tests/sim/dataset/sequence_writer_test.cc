@@ -42,7 +42,7 @@ struct Rendered {
 TEST(SequenceWriter, WriteThenReadGivesSamePosesAndPixels) {
   const Rendered data;
   const std::string out = TempDir("roundtrip");
-  SequenceWriter writer(out, false, SequenceWriter::Options{}, data.camera);
+  SequenceWriter writer({out}, SequenceWriter::Options{}, data.camera);
   for (const RenderedFrame& f : data.frames) {
     cv::Mat seg = (f.object_class == static_cast<uint8_t>(ObjectClass::kInsulator)) / 255;
     writer.AddFrame(f, seg, FrameTruth{}, LightingRecord{});
@@ -89,7 +89,7 @@ TEST(SequenceWriter, InterruptedWriteLeavesNothing) {
   const Rendered data;
   const std::string out = TempDir("interrupted");
   {
-    SequenceWriter writer(out, false, SequenceWriter::Options{}, data.camera);
+    SequenceWriter writer({out}, SequenceWriter::Options{}, data.camera);
     writer.AddFrame(data.frames[0], cv::Mat(), FrameTruth{}, LightingRecord{});
     // Destroyed without Commit(), as when a run is interrupted.
   }
@@ -105,7 +105,7 @@ TEST(SequenceWriter, RefusesNonEmptyFolderWithoutForce) {
   const std::string out = TempDir("busy");
   fs::create_directories(out);
   std::ofstream(out + "/keep.txt") << "x";
-  EXPECT_THROW(SequenceWriter(out, false, SequenceWriter::Options{}, data.camera),
+  EXPECT_THROW(SequenceWriter({out}, SequenceWriter::Options{}, data.camera),
                slam::InputError);
   EXPECT_TRUE(fs::exists(out + "/keep.txt"));
 }

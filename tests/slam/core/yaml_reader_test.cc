@@ -1,6 +1,14 @@
 #include "slam/core/yaml_reader.h"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
 #include <gtest/gtest.h>
+
+#include "tests/testing/expect_input_error.h"
 
 namespace ptisim::slam {
 namespace {
@@ -46,6 +54,47 @@ TEST(YamlMap, ErrorNamesFileLineField) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("f.yaml:2"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("'y'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(YamlMap, AKeyGivenTwiceNamesBothLines) {
+  // yaml-cpp keeps both and answers with the first: the second was ignored.
+  testing::ExpectInputError([] { YamlMap::Parse("a: 1\nb: 2\na: 3\n", "d.yaml"); },
+                            {"d.yaml:3", "'a'", "given twice (first on line 1)"});
+  testing::ExpectInputError(
+      [] { YamlMap::Parse("top:\n  list:\n    - {x: 1, x: 2}\n", "n.yaml"); },
+      {"n.yaml:3", "'x'", "twice"});
+  EXPECT_NO_THROW(YamlMap::Parse("a: {x: 1}\nb: {x: 1}\n", "ok.yaml"));
+}
+
+TEST(YamlMap, LoadRefusesEmptyAndNonRegularFiles) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("ptisim_yaml_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string empty = (dir / "empty.yaml").string();
+  std::ofstream(empty) << "# only a comment\n";
+  testing::ExpectInputError([&] { YamlMap::Load(empty); }, {"empty.yaml", "no fields"});
+  testing::ExpectInputError([&] { YamlMap::Load(dir.string()); }, {"is a folder"});
+  testing::ExpectInputError([] { YamlMap::Load("/dev/null"); },
+                            {"/dev/null", "not a regular file"});
+  // A FIFO would block open() until a writer came.
+  const std::string fifo = (dir / "fifo.yaml").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  testing::ExpectInputError([&] { YamlMap::Load(fifo); }, {"fifo.yaml", "FIFO"});
+  // Parse stays lenient: built-in defaults are parsed from "{}" or "".
+  EXPECT_NO_THROW(YamlMap::Parse("", "<defaults>"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CheckOverridePrefixes, RefusesKeysNoLoaderReads) {
+  const std::vector<std::string> prefixes = {"scene.", "plan."};
+  EXPECT_NO_THROW(CheckOverridePrefixes(
+      {ParseOverride("scene.tower.panels=3"), ParseOverride("plan.laps=2")}, prefixes));
+  for (const char* key : {"bogus.key=1", "Scene.tower.x=3", "segmenter.x=1", "scene.=1",
+                          "plan=1", "slam.orb.features=9"}) {
+    testing::ExpectInputError(
+        [&] { CheckOverridePrefixes({ParseOverride(key)}, prefixes); },
+        {"--set", "scene., plan."});
   }
 }
 
