@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "slam/core/error.h"
+#include "slam/core/text_file.h"
 
 namespace ptisim::slam {
 namespace {
@@ -150,11 +151,27 @@ void WriteImage(const std::string& path, const cv::Mat& image) {
   }
 }
 
-cv::Mat ReadImage(const std::string& path, ReadMode mode) {
+namespace {
+
+// The depth ReadMode::kAsIs gives a file whose samples are `format`.
+int FileDepth(const OIIO::TypeDesc& format) {
+  if (format.basetype == OIIO::TypeDesc::UINT8) return CV_8U;
+  if (format.basetype == OIIO::TypeDesc::UINT16) return CV_16U;
+  return CV_32F;
+}
+
+std::string ShapeText(int width, int height, int depth) {
+  const char* samples = depth == CV_8U ? "8-bit" : depth == CV_16U ? "16-bit" : "float";
+  return std::to_string(width) + "x" + std::to_string(height) + " " + samples;
+}
+
+// Opens `path` and checks its header: a flat 2D image, of `expected` shape
+// when given. OpenImageIO reads only the header here; pixels come later.
+OIIO::ImageInput::unique_ptr OpenImage(const std::string& path,
+                                       const ImageShape* expected) {
   std::error_code error;
   if (!fs::exists(path, error)) throw InputError(At(path), "no such image file");
-  if (fs::is_directory(path, error))
-    throw InputError(At(path), "is a folder, not an image");
+  RequireRegularFile(path);  // a FIFO would block OpenImageIO's open() forever
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw InputError(At(path), "cannot read the image: " + OiioErrors(""));
   const OIIO::ImageSpec& spec = in->spec();
@@ -162,15 +179,26 @@ cv::Mat ReadImage(const std::string& path, ReadMode mode) {
       spec.deep) {
     throw InputError(At(path), "not a flat 2D image");
   }
-  const int channels = spec.nchannels >= 3 ? 3 : 1;  // drops alpha
-  int depth = CV_8U;
-  if (mode == ReadMode::kAsIs) {
-    if (spec.format.basetype == OIIO::TypeDesc::UINT16) {
-      depth = CV_16U;
-    } else if (spec.format.basetype != OIIO::TypeDesc::UINT8) {
-      depth = CV_32F;
-    }
+  const int depth = FileDepth(spec.format);
+  if (expected != nullptr &&
+      (spec.width != expected->width || spec.height != expected->height ||
+       depth != expected->depth)) {
+    InputLocation where = At(path);
+    where.field = "size";
+    throw InputError(where,
+                     "the image is " + ShapeText(spec.width, spec.height, depth) +
+                         "; expected " +
+                         ShapeText(expected->width, expected->height, expected->depth) +
+                         " (the camera's size and bit depth)");
   }
+  return in;
+}
+
+cv::Mat Decode(const std::string& path, ReadMode mode, const ImageShape* expected) {
+  const OIIO::ImageInput::unique_ptr in = OpenImage(path, expected);
+  const OIIO::ImageSpec& spec = in->spec();
+  const int channels = spec.nchannels >= 3 ? 3 : 1;  // drops alpha
+  const int depth = mode == ReadMode::kAsIs ? FileDepth(spec.format) : CV_8U;
   cv::Mat image(spec.height, spec.width, CV_MAKETYPE(depth, channels));
   if (!in->read_image(0, 0, 0, channels, OiioType(depth), image.data)) {
     throw InputError(At(path), "cannot read the image: " + OiioErrors(in->geterror()));
@@ -182,6 +210,16 @@ cv::Mat ReadImage(const std::string& path, ReadMode mode) {
     cv::cvtColor(image, image, cv::COLOR_GRAY2RGB);
   }
   return image;
+}
+
+}  // namespace
+
+cv::Mat ReadImage(const std::string& path, ReadMode mode) {
+  return Decode(path, mode, nullptr);
+}
+
+cv::Mat ReadImage(const std::string& path, ReadMode mode, const ImageShape& expected) {
+  return Decode(path, mode, &expected);
 }
 
 void WriteDepthPng16(const std::string& path, const cv::Mat& depth_m, double scale) {

@@ -38,6 +38,19 @@ void WriteImage(const std::string& path, const cv::Mat& image);
 // file when it is missing or unreadable.
 cv::Mat ReadImage(const std::string& path, ReadMode mode = ReadMode::kAsIs);
 
+// The size and sample depth an image file must have.
+struct ImageShape {
+  int width = 0;   // pixels
+  int height = 0;  // pixels
+  int depth =
+      CV_8U;  // the file's own samples, as kAsIs reads them: CV_8U, CV_16U, CV_32F
+};
+
+// ReadImage for a file that must have `expected` shape (a sequence's frames
+// and masks: the camera's size, 8-bit): checked from the file's header, so a
+// wrong or huge image is refused with InputError before any pixel is decoded.
+cv::Mat ReadImage(const std::string& path, ReadMode mode, const ImageShape& expected);
+
 // Writes metric depth (CV_32FC1, metres) as a 16-bit PNG in the TUM RGB-D
 // convention: value = round(depth_m * scale). 0 marks invalid: NaN, +-inf,
 // depth <= 0, or depth_m * scale beyond 65535 (13.1 m at the TUM scale 5000;

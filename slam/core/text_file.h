@@ -7,7 +7,12 @@
 
 namespace ptisim::slam {
 
-// The file's whole content.
+// Throws InputError naming `path` when it exists but is not a regular file
+// (after symlinks): a FIFO would block open() forever, a device may never
+// end, a folder or socket cannot be read. A missing path passes: the
+// caller's open reports it.
+void RequireRegularFile(const std::string& path);
+// The file's whole content (a regular file: RequireRegularFile).
 std::string ReadTextFile(const std::string& path);
 // Replaces `path` with `text`, atomically.
 void WriteTextFile(const std::string& path, const std::string& text);

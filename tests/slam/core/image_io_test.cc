@@ -15,6 +15,7 @@
 
 #include "slam/core/error.h"
 #include "slam/core/random.h"
+#include "tests/testing/expect_input_error.h"
 
 namespace ptisim::slam {
 namespace {
@@ -236,6 +237,44 @@ TEST_F(ImageIo, LeavesNoTemporaryFileAndReplacesAtomically) {
   WriteDepthPng16(Path("depth.png"), cv::Mat(5, 5, CV_32FC1, cv::Scalar(2.5)));
   EXPECT_EQ(Files(), (std::vector<std::string>{"depth.exr", "depth.png", "frame.png"}));
   EXPECT_EQ(ReadImage(Path("frame.png")).at<uint8_t>(4, 4), 2);
+}
+
+TEST_F(ImageIo, ExpectedShapeIsCheckedFromTheHeader) {
+  WriteImage(Path("frame.png"), cv::Mat(48, 64, CV_8UC3, cv::Scalar(1, 2, 3)));
+  const cv::Mat gray = ReadImage(Path("frame.png"), ReadMode::kGray8, {64, 48, CV_8U});
+  EXPECT_EQ(gray.type(), CV_8UC1);
+  EXPECT_EQ(gray.size(), cv::Size(64, 48));
+  testing::ExpectInputError(
+      [&] {
+        ReadImage(Path("frame.png"), ReadMode::kGray8, {32, 24, CV_8U});
+      },
+      {Path("frame.png"), "field 'size'", "is 64x48 8-bit", "expected 32x24 8-bit"});
+  WriteImage(Path("deep.png"), cv::Mat(48, 64, CV_16UC1, cv::Scalar(300)));
+  testing::ExpectInputError(
+      [&] {
+        ReadImage(Path("deep.png"), ReadMode::kGray8, {64, 48, CV_8U});
+      },
+      {"is 64x48 16-bit", "expected 64x48 8-bit"});
+  // A PNG whose header claims 20000x20000 grey and whose pixels are missing:
+  // without the header check, 400 MB were allocated before the decode failed.
+  const char kHugeHeader[] =
+      "\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\x4e\x20\0\0\x4e\x20\x08\0\0\0\0\xc6"
+      "\x1b\x19\xe5\0\0\0\x0bIDAT\x78\x9c\x63\x60\x80\0\0\0\x08\0\x01\xb7\x58\x73"
+      "\x95\0\0\0\0IEND\xae\x42\x60\x82";
+  std::ofstream(Path("huge.png"), std::ios::binary)
+      .write(kHugeHeader, sizeof(kHugeHeader) - 1);
+  testing::ExpectInputError(
+      [&] {
+        ReadImage(Path("huge.png"), ReadMode::kGray8, {640, 480, CV_8U});
+      },
+      {"is 20000x20000 8-bit", "expected 640x480 8-bit"});
+}
+
+TEST_F(ImageIo, RefusesFoldersAndDevices) {
+  fs::create_directories(Path("frame.png"));
+  testing::ExpectInputError([&] { ReadImage(Path("frame.png")); },
+                            {Path("frame.png"), "a folder"});
+  testing::ExpectInputError([&] { ReadImage("/dev/zero"); }, {"/dev/zero", "a device"});
 }
 
 }  // namespace
