@@ -1,13 +1,13 @@
 #include "slam/core/sequence.h"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <functional>
+#include <optional>
 #include <sstream>
-
-#include <yaml-cpp/yaml.h>
-#include <opencv2/core.hpp>
 
 #include "slam/core/error.h"
 #include "slam/core/text_file.h"
@@ -34,27 +34,95 @@ std::vector<std::string> Fields(const std::string& line) {
   return out;
 }
 
+// Calls `f(fields, line_no)` for each line of the text file at `path` that
+// is neither blank nor a '#' comment; fields split at commas and blanks.
+void ForEachDataLine(const std::string& path,
+                     const std::function<void(const std::vector<std::string>&, int)>& f) {
+  std::istringstream in(ReadTextFile(path));
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    const std::vector<std::string> fields = Fields(line);
+    if (!fields.empty() && fields[0][0] != '#') f(fields, line_no);
+  }
+}
+
 bool ParseDouble(const std::string& s, double* v) {
   char* end = nullptr;
   *v = std::strtod(s.c_str(), &end);
   return end != s.c_str() && *end == '\0' && std::isfinite(*v);
 }
 
-// Timestamp in seconds as TUM writes it (text) to integer nanoseconds
-// without a round trip through binary floating point for the integer part.
-bool ParseSecondsToNs(const std::string& s, TimestampNs* t_ns) {
-  double v = 0;
-  if (!ParseDouble(s, &v)) return false;
-  const size_t dot = s.find('.');
-  if (dot == std::string::npos || s.find_first_of("eE") != std::string::npos) {
-    *t_ns = SecondsToNs(v);
-    return true;
+bool AllDigits(const std::string& s) {
+  return std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// Decimal seconds "[-]W[.F]" to nanoseconds digit by digit: binary floating
+// point would lose the last nanoseconds of a 19-digit stamp. nullopt when
+// the text is not of that form or the value leaves int64 nanoseconds.
+std::optional<TimestampNs> DecimalSecondsToNs(const std::string& s) {
+  const bool negative = s[0] == '-';
+  const std::string digits = s.substr(negative || s[0] == '+' ? 1 : 0);
+  const size_t dot = digits.find('.');
+  const std::string whole = digits.substr(0, dot);
+  std::string frac = dot == std::string::npos ? "" : digits.substr(dot + 1);
+  if (!AllDigits(whole) || !AllDigits(frac)) return std::nullopt;
+  frac.resize(9, '0');  // truncates below the nanosecond
+  int64_t w = 0;        // ".5" has no whole part
+  const auto [end, ec] = std::from_chars(whole.data(), whole.data() + whole.size(), w);
+  int64_t ns = 0;
+  if ((!whole.empty() && (ec != std::errc() || end != whole.data() + whole.size())) ||
+      __builtin_mul_overflow(w, kNsPerSecond, &ns) ||
+      __builtin_add_overflow(ns, std::stoll(frac), &ns)) {
+    return std::nullopt;
   }
-  const long long whole = std::atoll(s.substr(0, dot).c_str());
-  std::string frac = s.substr(dot + 1);
-  frac.resize(9, '0');
-  *t_ns = whole * kNsPerSecond + (s[0] == '-' ? -1 : 1) * std::atoll(frac.c_str());
-  return true;
+  return negative ? -ns : ns;
+}
+
+// A timestamp in seconds (TUM's files) as integer nanoseconds; InputError at
+// `file`:`line` when it is not a number or leaves the int64 range (+-292 years).
+TimestampNs ParseSecondsToNs(const std::string& s, const std::string& file, int line) {
+  double v = 0;
+  if (!ParseDouble(s, &v)) Fail(file, line, "timestamp", "'" + s + "' is not a number");
+  const bool decimal = s.find_first_of("eExXnN") == std::string::npos;
+  const std::optional<TimestampNs> t_ns = decimal ? DecimalSecondsToNs(s)
+                                          : std::abs(v * 1e9) < 0x1p63
+                                              ? std::optional(SecondsToNs(v))
+                                              : std::nullopt;
+  if (!t_ns) {
+    Fail(file, line, "timestamp",
+         "'" + s + "' s is outside the int64 nanosecond range (+-9.2e9 s)");
+  }
+  return *t_ns;
+}
+
+// A timestamp in integer nanoseconds (EuRoC's files); InputError at
+// `file`:`line` unless it is an integer that fits int64.
+TimestampNs ParseNs(const std::string& s, const std::string& file, int line) {
+  TimestampNs t_ns = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), t_ns);
+  if (ec == std::errc::result_out_of_range) {
+    Fail(file, line, "timestamp",
+         "'" + s + "' ns does not fit int64 nanoseconds (at most 19 digits)");
+  }
+  if (ec != std::errc() || end != s.data() + s.size()) {
+    Fail(file, line, "timestamp", "'" + s + "' is not an integer number of nanoseconds");
+  }
+  return t_ns;
+}
+
+// A pose from text fields: translation t[0..2], quaternion x y z w at q[0..3].
+Rigid3d ParsePose(const std::vector<std::string>& t, const std::vector<std::string>& q,
+                  const std::string& file, int line) {
+  double v[7];
+  for (int k = 0; k < 7; ++k) {
+    const std::string& text = k < 3 ? t[k] : q[k - 3];
+    if (!ParseDouble(text, &v[k]))
+      Fail(file, line, "", "value " + text + " is not a number");
+  }
+  const Eigen::Quaterniond rotation(v[6], v[3], v[4], v[5]);
+  if (rotation.norm() < 1e-6) Fail(file, line, "", "zero quaternion");
+  return Rigid3d(rotation.normalized(), Eigen::Vector3d(v[0], v[1], v[2]));
 }
 
 }  // namespace
@@ -84,137 +152,31 @@ void WriteTumTrajectory(const std::string& path, const std::vector<StampedPose>&
 }
 
 std::vector<StampedPose> ReadTumTrajectory(const std::string& path) {
-  std::istringstream in(ReadTextFile(path));
   std::vector<StampedPose> poses;
-  int line_no = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_no;
-    const std::vector<std::string> f = Fields(line);
-    if (f.empty() || f[0][0] == '#') continue;
+  ForEachDataLine(path, [&](const std::vector<std::string>& f, int line_no) {
     if (f.size() != 8)
       Fail(path, line_no, "", "expected 8 values: t tx ty tz qx qy qz qw");
-    StampedPose p;
-    double v[7];
-    if (!ParseSecondsToNs(f[0], &p.t_ns))
-      Fail(path, line_no, "timestamp", "not a number");
-    for (int k = 0; k < 7; ++k) {
-      if (!ParseDouble(f[k + 1], &v[k]))
-        Fail(path, line_no, "", "value " + f[k + 1] + " is not a number");
-    }
-    const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
-    if (q.norm() < 1e-6) Fail(path, line_no, "", "zero quaternion");
-    p.world_from_cam = Rigid3d(q.normalized(), Eigen::Vector3d(v[0], v[1], v[2]));
-    poses.push_back(p);
-  }
+    const TimestampNs t_ns = ParseSecondsToNs(f[0], path, line_no);
+    poses.push_back(
+        {t_ns, ParsePose({f[1], f[2], f[3]}, {f[4], f[5], f[6], f[7]}, path, line_no)});
+  });
   return poses;
 }
 
-void WriteOrbSlamCameraYaml(const std::string& path, const Camera& c, double fps) {
-  char buf[1024];
-  std::snprintf(
-      buf, sizeof(buf),
-      "%%YAML:1.0\n"
-      "# Camera intrinsics written by PTI-Sim: pinhole with OpenCV radial-tangential\n"
-      "# distortion, pixel (0, 0) at the centre of the top-left pixel; numbers\n"
-      "# have 17 significant digits so that they read back bit for bit.\n"
-      "Camera.type: \"PinHole\"\n"
-      "Camera.fx: %.17g\nCamera.fy: %.17g\nCamera.cx: %.17g\nCamera.cy: %.17g\n"
-      "Camera.k1: %.17g\nCamera.k2: %.17g\nCamera.p1: %.17g\nCamera.p2: "
-      "%.17g\nCamera.k3: "
-      "%.17g\n"
-      "Camera.width: %d\nCamera.height: %d\nCamera.fps: %.6f\nCamera.RGB: 1\n",
-      c.fx, c.fy, c.cx, c.cy, c.k1, c.k2, c.p1, c.p2, c.k3, c.width, c.height, fps);
-  WriteTextFile(path, buf);
-}
-
-Camera ReadOrbSlamCameraYaml(const std::string& path, double* fps) {
-  if (!fs::exists(path)) Fail(path, 0, "", "cannot open file");
-  cv::FileStorage fsettings;
-  try {
-    fsettings.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    Fail(path, 0, "", std::string("cannot parse: ") + e.what());
-  }
-  if (!fsettings.isOpened()) Fail(path, 0, "", "cannot parse camera settings");
-  // ORB-SLAM3 names the first camera Camera1.*; ORB-SLAM2 uses Camera.*.
-  const std::string prefix = fsettings["Camera1.fx"].isNone() ? "Camera." : "Camera1.";
-  const auto number = [&](const std::string& name, bool required, double fallback) {
-    const cv::FileNode n = fsettings[prefix + name];
-    if (n.isNone()) {
-      if (required) Fail(path, 0, prefix + name, "required field is missing");
-      return fallback;
+std::vector<StampedPose> ReadEurocGroundTruth(const std::string& path,
+                                              const Rigid3d& body_from_cam) {
+  std::vector<StampedPose> poses;
+  ForEachDataLine(path, [&](const std::vector<std::string>& f, int line_no) {
+    if (f.size() < 8) {
+      Fail(path, line_no, "",
+           "expected at least 8 values: timestamp_ns, p_x p_y p_z, q_w q_x q_y q_z");
     }
-    if (!n.isReal() && !n.isInt()) Fail(path, 0, prefix + name, "expected a number");
-    return static_cast<double>(n);
-  };
-  Camera c;
-  c.fx = number("fx", true, 0);
-  c.fy = number("fy", true, 0);
-  c.cx = number("cx", true, 0);
-  c.cy = number("cy", true, 0);
-  c.k1 = number("k1", false, 0);
-  c.k2 = number("k2", false, 0);
-  c.p1 = number("p1", false, 0);
-  c.p2 = number("p2", false, 0);
-  c.k3 = number("k3", false, 0);
-  c.width = static_cast<int>(number("width", false, 2 * c.cx + 1));
-  c.height = static_cast<int>(number("height", false, 2 * c.cy + 1));
-  if (fps) *fps = number("fps", false, 0.0);
-  if (!c.Check()) Fail(path, 0, prefix + "fx", "invalid intrinsics");
-  return c;
-}
-
-void WriteEurocSensorYaml(const std::string& path, const Camera& c, double fps) {
-  char buf[1024];
-  std::snprintf(
-      buf, sizeof(buf),
-      "%%YAML:1.0\n"
-      "# Written by PTI-Sim. The body frame is the camera: T_BS is identity.\n"
-      "sensor_type: camera\ncomment: PTI-Sim rendered camera\n"
-      "T_BS:\n  cols: 4\n  rows: 4\n  data: [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0,\n"
-      "         0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]\n"
-      "rate_hz: %.6f\nresolution: [%d, %d]\ncamera_model: pinhole\n"
-      "intrinsics: [%.17g, %.17g, %.17g, %.17g]\ndistortion_model: radial-tangential\n"
-      "distortion_coefficients: [%.17g, %.17g, %.17g, %.17g]\n",
-      fps, c.width, c.height, c.fx, c.fy, c.cx, c.cy, c.k1, c.k2, c.p1, c.p2);
-  WriteTextFile(path, buf);
-}
-
-Camera ReadEurocSensorYaml(const std::string& path, double* fps) {
-  std::string text = ReadTextFile(path);
-  // yaml-cpp does not accept OpenCV's "%YAML:1.0" directive.
-  if (text.rfind("%YAML", 0) == 0) text = text.substr(text.find('\n') + 1);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    Fail(path, e.mark.line + 2, "", "YAML syntax error: " + e.msg);
-  }
-  const auto numbers = [&](const char* key, size_t n) {
-    const YAML::Node node = root[key];
-    if (!node || !node.IsSequence() || node.size() < n)
-      Fail(path, 0, key, "expected a list of numbers");
-    std::vector<double> v;
-    for (size_t i = 0; i < n; ++i) v.push_back(node[i].as<double>());
-    return v;
-  };
-  Camera c;
-  const std::vector<double> k = numbers("intrinsics", 4);
-  c.fx = k[0];
-  c.fy = k[1];
-  c.cx = k[2];
-  c.cy = k[3];
-  const std::vector<double> d = numbers("distortion_coefficients", 4);
-  c.k1 = d[0];
-  c.k2 = d[1];
-  c.p1 = d[2];
-  c.p2 = d[3];
-  const std::vector<double> r = numbers("resolution", 2);
-  c.width = static_cast<int>(r[0]);
-  c.height = static_cast<int>(r[1]);
-  if (fps) *fps = root["rate_hz"] ? root["rate_hz"].as<double>() : 0.0;
-  if (!c.Check()) Fail(path, 0, "intrinsics", "invalid intrinsics");
-  return c;
+    const TimestampNs t_ns = ParseNs(f[0], path, line_no);
+    const Rigid3d world_from_body =
+        ParsePose({f[1], f[2], f[3]}, {f[5], f[6], f[7], f[4]}, path, line_no);
+    poses.push_back({t_ns, world_from_body * body_from_cam});
+  });
+  return poses;
 }
 
 namespace {
@@ -225,50 +187,59 @@ void AttachSegmentation(const fs::path& root, SequenceFrame* frame) {
   if (fs::exists(seg)) frame->segmentation_path = seg.string();
 }
 
-// Reads TUM's rgb.txt: "t rgb/t.png" lines.
-void ReadTumFrames(const fs::path& root, Sequence* seq) {
-  const std::string index = (root / "rgb.txt").string();
-  std::istringstream in(ReadTextFile(index));
-  int line_no = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_no;
-    const std::vector<std::string> f = Fields(line);
-    if (f.empty() || f[0][0] == '#') continue;
-    SequenceFrame frame;
-    if (f.size() < 2 || !ParseSecondsToNs(f[0], &frame.t_ns)) {
-      Fail(index, line_no, "", "expected 'timestamp path'");
+// How a frame index gives its lines: "t path" with t in seconds (TUM's
+// rgb.txt) or "t_ns,filename" (EuRoC's data.csv).
+struct IndexFormat {
+  std::string path;       // the index file
+  fs::path image_folder;  // image paths are relative to it
+  TimestampNs (*parse_time)(const std::string&, const std::string&, int);
+  const char* line_form;  // for messages
+};
+
+// Reads a frame index; timestamps must increase strictly, line by line.
+void ReadFrameIndex(const IndexFormat& format, const fs::path& root, Sequence* seq) {
+  int previous_line = 0;
+  ForEachDataLine(format.path, [&](const std::vector<std::string>& f, int line_no) {
+    if (f.size() < 2) {
+      Fail(format.path, line_no, "", std::string("expected ") + format.line_form);
     }
-    frame.image_path = (root / f[1]).string();
+    SequenceFrame frame;
+    frame.t_ns = format.parse_time(f[0], format.path, line_no);
+    if (!seq->frames.empty() && frame.t_ns <= seq->frames.back().t_ns) {
+      Fail(format.path, line_no, "timestamp",
+           "'" + f[0] + "' is not after the previous frame's (line " +
+               std::to_string(previous_line) +
+               "); frames must be in strictly increasing time");
+    }
+    previous_line = line_no;
+    frame.image_path = (format.image_folder / f[1]).string();
     AttachSegmentation(root, &frame);
     seq->frames.push_back(frame);
-  }
+  });
+}
+
+// TUM: rgb.txt and groundtruth.txt in the root.
+void ReadTumFrames(const fs::path& root, Sequence* seq) {
+  ReadFrameIndex(
+      {(root / "rgb.txt").string(), root, ParseSecondsToNs, "'timestamp path'"}, root,
+      seq);
   seq->layout = "tum";
   if (fs::exists(root / "groundtruth.txt"))
     seq->groundtruth_path = (root / "groundtruth.txt").string();
 }
 
-// Reads EuRoC's mav0/cam0/data.csv: "t_ns,filename" lines.
+// EuRoC: mav0/cam0/data.csv, images in mav0/cam0/data, the body's ground truth
+// in mav0/state_groundtruth_estimate0/data.csv.
 void ReadEurocFrames(const fs::path& root, Sequence* seq) {
   const fs::path cam = root / "mav0" / "cam0";
-  const std::string index = (cam / "data.csv").string();
-  std::istringstream in(ReadTextFile(index));
-  int line_no = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_no;
-    const std::vector<std::string> f = Fields(line);
-    if (f.empty() || f[0][0] == '#') continue;
-    SequenceFrame frame;
-    char* end = nullptr;
-    frame.t_ns = std::strtoll(f[0].c_str(), &end, 10);
-    if (f.size() < 2 || *end != '\0')
-      Fail(index, line_no, "", "expected 'timestamp_ns,filename'");
-    frame.image_path = (cam / "data" / f[1]).string();
-    AttachSegmentation(root, &frame);
-    seq->frames.push_back(frame);
-  }
+  ReadFrameIndex(
+      {(cam / "data.csv").string(), cam / "data", ParseNs, "'timestamp_ns,filename'"},
+      root, seq);
   seq->layout = "euroc";
   const fs::path gt = root / "mav0" / "state_groundtruth_estimate0" / "data.csv";
   if (fs::exists(gt)) seq->groundtruth_path = gt.string();
+  if (fs::exists(cam / "sensor.yaml"))
+    seq->body_from_cam = ReadEurocBodyFromCam((cam / "sensor.yaml").string());
 }
 
 }  // namespace
@@ -305,6 +276,13 @@ Sequence OpenSequence(const std::string& root_text,
   }
   if (fs::exists(root / "survey.csv")) seq.survey_path = (root / "survey.csv").string();
   return seq;
+}
+
+std::vector<StampedPose> ReadSequenceGroundTruth(const Sequence& sequence) {
+  if (sequence.groundtruth_path.empty()) return {};
+  return sequence.layout == "euroc"
+             ? ReadEurocGroundTruth(sequence.groundtruth_path, sequence.body_from_cam)
+             : ReadTumTrajectory(sequence.groundtruth_path);
 }
 
 }  // namespace ptisim::slam

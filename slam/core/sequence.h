@@ -1,8 +1,9 @@
 #pragma once
 // Image sequences on disk, as SLAM reads them and the simulator writes them:
 // TUM RGB-D layout (rgb.txt, groundtruth.txt) and EuRoC/ASL layout
-// (mav0/cam0/data.csv), camera intrinsics in the ORB-SLAM2/3 settings YAML or
-// EuRoC's sensor.yaml. Lives in slam/core so both sides share one definition
+// (mav0/cam0/data.csv, state_groundtruth_estimate0/data.csv), camera
+// intrinsics in the ORB-SLAM2/3 settings YAML or EuRoC's sensor.yaml
+// (camera_yaml.h). Lives in slam/core so both sides share one definition
 // of every format without slam/ linking sim/.
 
 #include <optional>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "slam/core/camera.h"
+#include "slam/core/camera_yaml.h"
 #include "slam/core/time.h"
 #include "slam/core/transform.h"
 
@@ -23,8 +25,6 @@ struct StampedPose {
 
 // A timestamp as TUM files write it: seconds with 9 decimals, exact to the ns.
 std::string FormatTumTimestamp(TimestampNs t_ns);
-// A timestamp as TUM files write it: seconds with 9 decimals, exact to the ns.
-std::string FormatTumTimestamp(TimestampNs t_ns);
 // One TUM trajectory line: "t tx ty tz qx qy qz qw", t in seconds (9 decimals).
 std::string FormatTumPose(const StampedPose& pose);
 // Writes a TUM trajectory file (a '#' header line, then one line per pose),
@@ -32,20 +32,15 @@ std::string FormatTumPose(const StampedPose& pose);
 void WriteTumTrajectory(const std::string& path, const std::vector<StampedPose>& poses,
                         const std::string& header = "timestamp tx ty tz qx qy qz qw");
 // Reads a TUM trajectory (comments '#', blank lines skipped; commas or
-// spaces). Throws InputError naming file and line for malformed lines.
+// spaces). Throws InputError naming file and line for malformed lines and
+// timestamps outside int64 nanoseconds.
 std::vector<StampedPose> ReadTumTrajectory(const std::string& path);
-
-// Writes camera intrinsics in the ORB-SLAM2/3 settings layout ("%YAML:1.0",
-// Camera.fx ...), readable by their mono_tum / mono_euroc examples.
-void WriteOrbSlamCameraYaml(const std::string& path, const Camera& camera, double fps);
-// Reads the ORB-SLAM2/3 settings layout (Camera.fx ... or Camera1.fx ...).
-// Width and height come from Camera.width/height when present.
-Camera ReadOrbSlamCameraYaml(const std::string& path, double* fps = nullptr);
-// Writes EuRoC's cam0/sensor.yaml (pinhole, radial-tangential, T_BS identity).
-void WriteEurocSensorYaml(const std::string& path, const Camera& camera, double fps);
-// Reads EuRoC's cam0/sensor.yaml (intrinsics, distortion_coefficients,
-// resolution, rate_hz).
-Camera ReadEurocSensorYaml(const std::string& path, double* fps = nullptr);
+// Reads EuRoC's ground truth (state_groundtruth_estimate0/data.csv:
+// "t_ns, p_x, p_y, p_z, q_w, q_x, q_y, q_z, ..." per line, comments '#') as
+// world_from_cam = world_from_body * body_from_cam. Throws InputError naming
+// file and line for malformed lines.
+std::vector<StampedPose> ReadEurocGroundTruth(const std::string& path,
+                                              const Rigid3d& body_from_cam = Rigid3d());
 
 // One frame of a sequence.
 struct SequenceFrame {
@@ -62,13 +57,21 @@ struct Sequence {
   double fps = 0.0;  // from the settings file, or the frame spacing
   std::vector<SequenceFrame> frames;
   std::string groundtruth_path;  // "" when the sequence has none (never read by SLAM)
+  Rigid3d body_from_cam;         // EuRoC's T_BS (cam0/sensor.yaml); else identity
   std::string survey_path;       // PTI-Sim survey.csv, "" when absent
 };
 
 // Opens a TUM (rgb.txt) or EuRoC (mav0/cam0/data.csv) folder. Camera from
 // camera.yaml (ORB-SLAM layout) in the root, else EuRoC's sensor.yaml, else
-// `fallback_camera_yaml` when given. Throws InputError naming the file.
+// `fallback_camera_yaml` when given. Throws InputError naming the file (and
+// line) for a malformed index, timestamps that do not increase strictly, a
+// camera model other than pinhole with radial-tangential distortion, or a
+// file that is not a regular file (a FIFO would block).
 Sequence OpenSequence(const std::string& root,
                       const std::string& fallback_camera_yaml = "");
+
+// The sequence's ground truth as camera poses: TUM's groundtruth.txt, or
+// EuRoC's body poses moved to the camera by body_from_cam; empty when none.
+std::vector<StampedPose> ReadSequenceGroundTruth(const Sequence& sequence);
 
 }  // namespace ptisim::slam

@@ -1,0 +1,275 @@
+#include "slam/core/camera_yaml.h"
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <sstream>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+#include <opencv2/core.hpp>
+
+#include "slam/core/error.h"
+#include "slam/core/text_file.h"
+
+namespace ptisim::slam {
+namespace {
+
+[[noreturn]] void FailAt(const std::string& file, int line, const std::string& field,
+                         const std::string& what) {
+  throw InputError(InputLocation{file, line, 0, field}, what);
+}
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+const char kModelHelp[] =
+    "; PTI-SLAM implements pinhole cameras with radial-tangential distortion only";
+
+// A width or height: an integer in [1, kMaxCameraSidePx].
+int CheckSide(double v, const std::function<void(const std::string&)>& fail) {
+  if (!(v >= 1 && v <= kMaxCameraSidePx && v == std::floor(v))) {
+    fail("must be an integer in [1, " + std::to_string(kMaxCameraSidePx) + "] pixels");
+  }
+  return static_cast<int>(v);
+}
+
+// 1-based line of the first line of `text` that starts (after blanks) with
+// `key` and a colon; 0 when none. cv::FileStorage gives no line numbers.
+int LineOfKey(const std::string& text, const std::string& key) {
+  std::istringstream in(text);
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    const size_t first = line.find_first_not_of(" \t");
+    if (first != std::string::npos && line.compare(first, key.size(), key) == 0 &&
+        line.find_first_not_of(" \t", first + key.size()) == line.find(':', first)) {
+      return line_no;
+    }
+  }
+  return 0;
+}
+
+// ORB-SLAM3 names the model in Camera.type; ORB-SLAM2 files have none (pinhole).
+void CheckOrbSlamModel(const cv::FileStorage& settings, const std::string& text,
+                       const std::string& path) {
+  const cv::FileNode type = settings["Camera.type"];
+  if (type.isNone()) return;
+  const std::string name = type.isString() ? type.string() : "";
+  if (Lower(name) != "pinhole") {
+    FailAt(path, LineOfKey(text, "Camera.type"), "Camera.type",
+           "camera model '" + name + "' is not implemented" + kModelHelp +
+               " (Camera.type: \"PinHole\")");
+  }
+}
+
+}  // namespace
+
+void WriteOrbSlamCameraYaml(const std::string& path, const Camera& c, double fps) {
+  char buf[1024];
+  std::snprintf(
+      buf, sizeof(buf),
+      "%%YAML:1.0\n"
+      "# Camera intrinsics written by PTI-Sim: pinhole with OpenCV radial-tangential\n"
+      "# distortion, pixel (0, 0) at the centre of the top-left pixel; numbers\n"
+      "# have 17 significant digits so that they read back bit for bit.\n"
+      "Camera.type: \"PinHole\"\n"
+      "Camera.fx: %.17g\nCamera.fy: %.17g\nCamera.cx: %.17g\nCamera.cy: %.17g\n"
+      "Camera.k1: %.17g\nCamera.k2: %.17g\nCamera.p1: %.17g\nCamera.p2: "
+      "%.17g\nCamera.k3: "
+      "%.17g\n"
+      "Camera.width: %d\nCamera.height: %d\nCamera.fps: %.6f\nCamera.RGB: 1\n",
+      c.fx, c.fy, c.cx, c.cy, c.k1, c.k2, c.p1, c.p2, c.k3, c.width, c.height, fps);
+  WriteTextFile(path, buf);
+}
+
+Camera ReadOrbSlamCameraYaml(const std::string& path, double* fps) {
+  const std::string text = ReadTextFile(path);  // refuses FIFOs, devices, folders
+  cv::FileStorage settings;
+  try {
+    settings.open(path, cv::FileStorage::READ);
+  } catch (const cv::Exception& e) {
+    FailAt(path, 0, "", std::string("cannot parse: ") + e.what());
+  }
+  if (!settings.isOpened()) FailAt(path, 0, "", "cannot parse camera settings");
+  CheckOrbSlamModel(settings, text, path);
+  // ORB-SLAM3 names the first camera Camera1.*; ORB-SLAM2 uses Camera.*.
+  const std::string prefix = settings["Camera1.fx"].isNone() ? "Camera." : "Camera1.";
+  const auto failer = [&](const std::string& name) {
+    return [&path, &text, key = prefix + name](const std::string& what) {
+      FailAt(path, LineOfKey(text, key), key, what);
+    };
+  };
+  const auto number = [&](const std::string& name, bool required, double fallback) {
+    const cv::FileNode n = settings[prefix + name];
+    if (n.isNone()) {
+      if (required) failer(name)("required field is missing");
+      return fallback;
+    }
+    if (!n.isReal() && !n.isInt()) failer(name)("expected a number");
+    const double v = static_cast<double>(n);
+    if (!std::isfinite(v)) failer(name)("must be finite");
+    return v;
+  };
+  Camera c;
+  c.fx = number("fx", true, 0);
+  c.fy = number("fy", true, 0);
+  c.cx = number("cx", true, 0);
+  c.cy = number("cy", true, 0);
+  c.k1 = number("k1", false, 0);
+  c.k2 = number("k2", false, 0);
+  c.p1 = number("p1", false, 0);
+  c.p2 = number("p2", false, 0);
+  c.k3 = number("k3", false, 0);
+  // Without a size, the principal point is taken as the image centre.
+  c.width = CheckSide(number("width", false, std::floor(2 * c.cx + 1)), failer("width"));
+  c.height =
+      CheckSide(number("height", false, std::floor(2 * c.cy + 1)), failer("height"));
+  const double rate = number("fps", false, 0.0);
+  if (rate < 0) failer("fps")("must not be negative");
+  if (fps) *fps = rate;
+  if (!c.Check()) failer("fx")("invalid intrinsics");
+  return c;
+}
+
+void WriteEurocSensorYaml(const std::string& path, const Camera& c, double fps) {
+  char buf[1024];
+  std::snprintf(
+      buf, sizeof(buf),
+      "%%YAML:1.0\n"
+      "# Written by PTI-Sim. The body frame is the camera: T_BS is identity.\n"
+      "sensor_type: camera\ncomment: PTI-Sim rendered camera\n"
+      "T_BS:\n  cols: 4\n  rows: 4\n  data: [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0,\n"
+      "         0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]\n"
+      "rate_hz: %.6f\nresolution: [%d, %d]\ncamera_model: pinhole\n"
+      "intrinsics: [%.17g, %.17g, %.17g, %.17g]\ndistortion_model: radial-tangential\n"
+      "distortion_coefficients: [%.17g, %.17g, %.17g, %.17g]\n",
+      fps, c.width, c.height, c.fx, c.fy, c.cx, c.cy, c.k1, c.k2, c.p1, c.p2);
+  WriteTextFile(path, buf);
+}
+
+namespace {
+
+// EuRoC's sensor.yaml, parsed, with what messages need to name a line.
+class SensorYaml {
+ public:
+  explicit SensorYaml(const std::string& path) : path_(path) {
+    std::string text = ReadTextFile(path);
+    // yaml-cpp does not accept OpenCV's "%YAML:1.0" directive.
+    if (text.rfind("%YAML", 0) == 0) {
+      text = text.substr(text.find('\n') + 1);
+      line_offset_ = 2;
+    }
+    try {
+      root_ = YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+      FailAt(path_, e.mark.line + line_offset_, "", "YAML syntax error: " + e.msg);
+    }
+    if (root_ && !root_.IsMap()) Fail(root_, "", "expected a map of settings");
+  }
+
+  const YAML::Node& root() const { return root_; }
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key,
+                         const std::string& what) const {
+    const int line = node && node.Mark().line >= 0 ? node.Mark().line + line_offset_ : 0;
+    FailAt(path_, line, key, what);
+  }
+
+  // The finite number at `node` (named `key`).
+  double Number(const YAML::Node& node, const std::string& key) const {
+    double v = 0;
+    try {
+      v = node.as<double>();
+    } catch (const YAML::Exception&) {
+      Fail(node, key, "expected a number");
+    }
+    if (!std::isfinite(v)) Fail(node, key, "must be finite");
+    return v;
+  }
+
+  // The first `n` numbers of the list `key` (it must have at least n).
+  std::vector<double> Numbers(const std::string& key, size_t n) const {
+    const YAML::Node node = root_[key];
+    if (!node || !node.IsSequence() || node.size() < n) {
+      Fail(node ? node : root_, key,
+           "expected a list of " + std::to_string(n) + " numbers");
+    }
+    std::vector<double> v;
+    for (size_t i = 0; i < n; ++i) v.push_back(Number(node[i], key));
+    return v;
+  }
+
+  // Refuses `key` unless it is absent or one of `accepted` (case-insensitive).
+  void CheckName(const std::string& key, const std::vector<std::string>& accepted) const {
+    const YAML::Node node = root_[key];
+    if (!node) return;
+    const std::string name = node.IsScalar() ? node.Scalar() : "";
+    for (const std::string& a : accepted) {
+      if (Lower(name) == a) return;
+    }
+    Fail(node, key, "'" + name + "' is not implemented" + kModelHelp);
+  }
+
+ private:
+  std::string path_;
+  YAML::Node root_;
+  int line_offset_ = 1;  // yaml-cpp counts lines from 0
+};
+
+}  // namespace
+
+Camera ReadEurocSensorYaml(const std::string& path, double* fps) {
+  const SensorYaml yaml(path);
+  yaml.CheckName("camera_model", {"pinhole"});
+  yaml.CheckName("distortion_model", {"radial-tangential", "radtan"});
+  Camera c;
+  const std::vector<double> k = yaml.Numbers("intrinsics", 4);
+  c.fx = k[0];
+  c.fy = k[1];
+  c.cx = k[2];
+  c.cy = k[3];
+  const std::vector<double> d = yaml.Numbers("distortion_coefficients", 4);
+  c.k1 = d[0];
+  c.k2 = d[1];
+  c.p1 = d[2];
+  c.p2 = d[3];
+  const YAML::Node resolution = yaml.root()["resolution"];
+  const std::vector<double> r = yaml.Numbers("resolution", 2);
+  const auto side_fail = [&](const std::string& what) {
+    yaml.Fail(resolution, "resolution", what);
+  };
+  c.width = CheckSide(r[0], side_fail);
+  c.height = CheckSide(r[1], side_fail);
+  const YAML::Node rate = yaml.root()["rate_hz"];
+  const double rate_hz = rate ? yaml.Number(rate, "rate_hz") : 0.0;
+  if (rate_hz < 0) yaml.Fail(rate, "rate_hz", "must not be negative");
+  if (fps) *fps = rate_hz;
+  if (!c.Check())
+    yaml.Fail(yaml.root()["intrinsics"], "intrinsics", "invalid intrinsics");
+  return c;
+}
+
+Rigid3d ReadEurocBodyFromCam(const std::string& path) {
+  const SensorYaml yaml(path);
+  const YAML::Node t_bs = yaml.root()["T_BS"];
+  if (!t_bs) return Rigid3d();
+  const YAML::Node data = t_bs.IsMap() ? t_bs["data"] : YAML::Node();
+  if (!data || !data.IsSequence() || data.size() != 16) {
+    yaml.Fail(t_bs, "T_BS.data", "expected a 4x4 matrix: 16 numbers, row by row");
+  }
+  Eigen::Matrix4d m;
+  for (int i = 0; i < 16; ++i) m(i / 4, i % 4) = yaml.Number(data[i], "T_BS.data");
+  const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
+  // A rigid transform: orthonormal rotation (EuRoC prints 16 digits), last row 0 0 0 1.
+  if (!(r.transpose() * r).isIdentity(1e-6) || r.determinant() < 0 ||
+      (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9) {
+    yaml.Fail(data, "T_BS.data", "not a rigid transform (rotation and translation)");
+  }
+  return Rigid3d(r, m.topRightCorner<3, 1>());
+}
+
+}  // namespace ptisim::slam
