@@ -45,9 +45,7 @@ void Run(const SlamCliOptions& o) {
   if (has_masks) segmenter = std::make_shared<SequenceMaskSegmenter>(sequence);
   // Evaluation only: the truth never reaches the SLAM.
   SemanticTruth truth;
-  if (!sequence.groundtruth_path.empty() && sequence.layout == "tum") {
-    truth.poses = slam::ReadTumTrajectory(sequence.groundtruth_path);
-  }
+  truth.poses = slam::ReadSequenceGroundTruth(sequence);
   const std::string objects_path = sequence.root + "/objects.csv";
   if (std::filesystem::exists(objects_path)) {
     truth.insulators = slam::ParseTruthObjects(slam::ReadTextFile(objects_path),
@@ -67,9 +65,12 @@ void Run(const SlamCliOptions& o) {
   const size_t count = o.slam.frames > 0
                            ? std::min<size_t>(o.slam.frames, sequence.frames.size())
                            : sequence.frames.size();
+  // Every frame must be the camera's size in 8 bits: checked from the header,
+  // before a wrong or huge image is decoded.
+  const slam::ImageShape shape{sequence.camera.width, sequence.camera.height, CV_8U};
   for (size_t k = 0; k < count; ++k) {
     const slam::SequenceFrame& frame = sequence.frames[k];
-    const cv::Mat gray = slam::ReadImage(frame.image_path, slam::ReadMode::kGray8);
+    const cv::Mat gray = slam::ReadImage(frame.image_path, slam::ReadMode::kGray8, shape);
     if (!clock.Admit(frame.t_ns)) continue;
     const slam::Stopwatch track_clock;
     system.Track(gray, frame.t_ns);

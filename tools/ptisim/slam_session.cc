@@ -92,12 +92,9 @@ cv::Mat SequenceMaskSegmenter::Segment(const slam::SegmentationInput& input) {
   const auto it = paths_.find(input.t_ns);
   if (it == paths_.end()) return cv::Mat::zeros(input.gray.size(), CV_8UC1);
   try {
-    cv::Mat mask = slam::ReadImage(it->second, slam::ReadMode::kGray8);
-    if (mask.size() != input.gray.size()) {
-      throw slam::InputError(slam::InputLocation{it->second, 0, 0, "size"},
-                             "the mask is not the size of its image");
-    }
-    return mask;
+    // The size is checked from the header, before a wrong mask is decoded.
+    return slam::ReadImage(it->second, slam::ReadMode::kGray8,
+                           slam::ImageShape{input.gray.cols, input.gray.rows, CV_8U});
   } catch (const slam::InputError& e) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (error_.empty()) error_ = e.what();
