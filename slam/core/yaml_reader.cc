@@ -242,6 +242,11 @@ std::vector<double> YamlMap::Numbers(const std::string& key) const {
         !std::isfinite(v)) {
       Fail(key, "expected a list of numbers, e.g. [1, 2, 3]");
     }
+    if (std::abs(v) > kMaxListNumber) {
+      Fail(key, "value " + FormatNumber(v) + " is outside [-" +
+                    FormatNumber(kMaxListNumber) + ", " + FormatNumber(kMaxListNumber) +
+                    "]");
+    }
     out.push_back(v);
   }
   return out;

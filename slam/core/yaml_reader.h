@@ -57,6 +57,10 @@ class YamlMap {
   // One of `choices`; the error lists them.
   std::string Choice(const std::string& key, const std::string& fallback,
                      const std::vector<std::string>& choices) const;
+  // Lists of numbers (Vector3, Numbers): every item finite and of magnitude
+  // at most kMaxListNumber (positions within 1000 km of the origin; beyond,
+  // single-precision rays lose the scene).
+  static constexpr double kMaxListNumber = 1e6;
   Eigen::Vector3d Vector3(const std::string& key) const;
   Eigen::Vector3d Vector3(const std::string& key, const Eigen::Vector3d& fallback) const;
   std::vector<double> Numbers(const std::string& key) const;

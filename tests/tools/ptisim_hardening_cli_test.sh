@@ -108,6 +108,15 @@ for bad in "--radius 0" "--radius nan" "--radius 1e300" "--height inf" "--target
   # shellcheck disable=SC2086
   check "views $bad is refused" run 2 views --size 64x48 $bad --out "$tmp/o3"
 done
+for bad in "--camera 1e300,0,0,0,0,0" "--camera 3,0,1.5,1e9,0,0" "--from 1e300,0,0 --look-at 0,0,1"; do
+  # shellcheck disable=SC2086
+  check "snapshot $bad is refused" run 2 snapshot --size 64x48 $bad --out "$tmp/o3"
+  check "... naming the bound" contains "must lie in"
+done
+check "--sun 1e300 45 is refused" run 2 snapshot --size 64x48 --camera 3,0,1.5,180,-10,0 --sun "1e300 45" --out "$tmp/o3"
+check "a plan centre at 1e300 m is refused" \
+  run 2 render "${tiny[@]}" --set "plan.centre=[1e300,0]" --out "$tmp/o3"
+check "... naming the field" contains "field 'centre'"
 check "--survey-sigma nan is refused" run 2 render "${tiny[@]}" --survey-sigma nan --out "$tmp/o3"
 check "--seed -1 is refused" run 2 render "${tiny[@]}" --seed -1 --out "$tmp/o3"
 check "--seed 2^64 is refused" run 2 render "${tiny[@]}" --seed 18446744073709551616 --out "$tmp/o3"

@@ -75,7 +75,7 @@ void ParseSize(const std::string& text, const std::string& option, int* width,
 }
 
 std::vector<double> ParseNumbers(const std::string& text, const std::string& option,
-                                 size_t n) {
+                                 size_t n, double max_abs) {
   std::string s = text;
   for (char& c : s) {
     if (c == ',') c = ' ';
@@ -88,6 +88,13 @@ std::vector<double> ParseNumbers(const std::string& text, const std::string& opt
     throw slam::InputError(
         slam::InputLocation{option, 0, 0, ""},
         "expected " + std::to_string(n) + " numbers, got '" + text + "'");
+  }
+  for (double v : values) {
+    if (!(std::abs(v) <= max_abs)) {
+      throw slam::InputError(slam::InputLocation{option, 0, 0, ""},
+                             "each number must lie in [" + Fmt("%g", -max_abs) + ", " +
+                                 Fmt("%g", max_abs) + "], got '" + text + "'");
+    }
   }
   return values;
 }

@@ -32,9 +32,13 @@ extern const CLI::Validator kSeedCheck;
 // Parses "WxH" (e.g. 640x480); throws InputError naming `option`.
 void ParseSize(const std::string& text, const std::string& option, int* width,
                int* height);
-// Parses N whitespace- or comma-separated numbers; throws naming `option`.
+// The largest magnitude ParseNumbers accepts by default: positions within
+// 100 km of the tower (beyond, float rays lose the scene), angles in degrees.
+inline constexpr double kMaxCoordinate = 1e5;
+// Parses N whitespace- or comma-separated numbers, each of magnitude at most
+// `max_abs`; throws naming `option`.
 std::vector<double> ParseNumbers(const std::string& text, const std::string& option,
-                                 size_t n);
+                                 size_t n, double max_abs = kMaxCoordinate);
 // `value` through a printf `format` with one double ("%.2f").
 std::string Fmt(const char* format, double value);
 // Parses all --set options.

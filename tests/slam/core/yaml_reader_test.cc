@@ -86,6 +86,13 @@ TEST(YamlMap, LoadRefusesEmptyAndNonRegularFiles) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(YamlMap, ListNumbersAreBounded) {
+  // plan.centre: [1e300, 0] aborted inside Embree (a ray from infinity).
+  const YamlMap root = YamlMap::Parse("a: [1e300, 0, 0]\nb: [1e6, -1e6]\n", "l.yaml");
+  testing::ExpectInputError([&] { root.Vector3("a"); }, {"l.yaml:1", "'a'", "outside"});
+  EXPECT_EQ(root.Numbers("b"), (std::vector<double>{1e6, -1e6}));
+}
+
 TEST(CheckOverridePrefixes, RefusesKeysNoLoaderReads) {
   const std::vector<std::string> prefixes = {"scene.", "plan."};
   EXPECT_NO_THROW(CheckOverridePrefixes(
