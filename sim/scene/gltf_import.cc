@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 
+#include "sim/scene/gltf_checks.h"
 #include "sim/scene/gltf_common.h"
 #include "slam/core/check.h"
 
@@ -42,6 +43,17 @@ std::optional<ObjectClass> ClassFromName(std::string name) {
   return std::nullopt;
 }
 
+// The little-endian uint32 at byte `at` of a GLB (0 past its end).
+uint64_t GlbU32(const std::vector<unsigned char>& bytes, uint64_t at) {
+  uint32_t v = 0;  // GLB is little-endian, like every target we build for
+  if (at + 4 <= bytes.size()) std::memcpy(&v, bytes.data() + at, 4);
+  return v;
+}
+
+bool IsGlb(const std::vector<unsigned char>& bytes) {
+  return bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+}
+
 // Bytes of a .gltf/.glb file. GLB chunk lengths are checked here because
 // tinygltf 2.7 reads up to 8 bytes past a BIN chunk whose length lies.
 std::vector<unsigned char> ReadGltfBytes(const std::string& path) {
@@ -54,12 +66,8 @@ std::vector<unsigned char> ReadGltfBytes(const std::string& path) {
   if (bytes.size() >= std::numeric_limits<uint32_t>::max()) {
     Fail(path, "", "file is 4 GiB or larger, which glTF does not allow");
   }
-  if (bytes.size() < 4 || std::memcmp(bytes.data(), "glTF", 4) != 0) return bytes;
-  auto u32 = [&](uint64_t at) {
-    uint32_t v = 0;  // GLB is little-endian, like every target we build for
-    if (at + 4 <= bytes.size()) std::memcpy(&v, bytes.data() + at, 4);
-    return uint64_t{v};
-  };
+  if (!IsGlb(bytes)) return bytes;
+  const auto u32 = [&](uint64_t at) { return GlbU32(bytes, at); };
   const uint64_t size = bytes.size(), length = u32(8), json_end = 20 + u32(12);
   if (size < 20 || u32(4) != 2) Fail(path, "", "not a glTF 2.0 binary; re-export it");
   if (length > size || json_end > length ||
@@ -67,6 +75,24 @@ std::vector<unsigned char> ReadGltfBytes(const std::string& path) {
     Fail(path, "",
          "truncated GLB: chunk lengths exceed the file size (" + std::to_string(size) +
              " bytes); re-export the file");
+  }
+  return bytes;
+}
+
+// The JSON text of a file ReadGltfBytes returned: all of a .gltf, the JSON
+// chunk of a .glb (at byte 20, its length at byte 12).
+std::pair<const char*, size_t> JsonText(const std::vector<unsigned char>& bytes) {
+  const char* text = reinterpret_cast<const char*>(bytes.data());
+  return IsGlb(bytes) ? std::pair(text + 20, static_cast<size_t>(GlbU32(bytes, 12)))
+                      : std::pair(text, bytes.size());
+}
+
+// Estimated memory of the textures already in the scene, bytes.
+uint64_t SceneTextureBytes(const Scene& scene) {
+  uint64_t bytes = 0;
+  for (const Texture& t : scene.textures) {
+    bytes += t.srgb.size();
+    for (const Texture::Level& level : t.mips) bytes += level.srgb.size();
   }
   return bytes;
 }
@@ -81,6 +107,7 @@ class Importer {
     material_of_.assign(model_.materials.size(), -1);
     texture_of_.assign(model_.images.size(), -1);
     visited_.assign(model_.nodes.size(), false);
+    triangles_ = scene_->TriangleCount();
     // New ids go after both the scene's ids and the file's own ptisim ids.
     next_instance_ = scene_->MaxInstanceId() + 1;
     extras_instance_.resize(model_.nodes.size());
@@ -89,9 +116,10 @@ class Importer {
       if (!extras.Has(kInstanceKey)) continue;
       const tinygltf::Value& v = extras.Get(kInstanceKey);
       const double id = v.IsNumber() ? v.GetNumberAsDouble() : -1.0;
-      if (!(id >= 0.0 && id < 4294967295.5 && id == std::floor(id))) {
+      if (!(id >= 0.0 && id <= kMaxInstanceId && id == std::floor(id))) {
         Fail("nodes[" + std::to_string(i) + "].extras." + kInstanceKey,
-             "must be an integer in [0, 2^32)");
+             "must be an integer in [0, " + std::to_string(kMaxInstanceId) +
+                 "]: instance masks are 16-bit");
       }
       extras_instance_[i] = static_cast<uint32_t>(id);
       next_instance_ = std::max(next_instance_, *extras_instance_[i] + 1);
@@ -130,21 +158,24 @@ class Importer {
     const std::vector<unsigned char> bytes = ReadGltfBytes(path_);
     std::string base_dir = std::filesystem::path(path_).parent_path().string();
     if (base_dir.empty()) base_dir = ".";
+    const auto [json, json_size] = JsonText(bytes);
+    gltf::CheckJsonDepth(json, json_size, path_);
+    gltf::CheckUris(json, json_size, base_dir, path_);
     tinygltf::TinyGLTF loader;
+    gltf::LoadGuard guard(&loader, base_dir, SceneTextureBytes(*scene_));
     std::string err, warn;
     bool ok = false;
     try {  // tinygltf 2.7 can throw std::out_of_range on empty buffers
       const auto size = static_cast<unsigned int>(bytes.size());
-      ok = (size >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0)
+      ok = IsGlb(bytes)
                ? loader.LoadBinaryFromMemory(&model_, &err, &warn, bytes.data(), size,
                                              base_dir)
-               : loader.LoadASCIIFromString(&model_, &err, &warn,
-                                            reinterpret_cast<const char*>(bytes.data()),
-                                            size, base_dir);
+               : loader.LoadASCIIFromString(&model_, &err, &warn, json, size, base_dir);
     } catch (const std::exception& e) {
       ok = false;
       err = e.what();
     }
+    if (!guard.refusal().empty()) Fail(guard.refused_field(), guard.refusal());
     while (!err.empty() && std::isspace(static_cast<unsigned char>(err.back()))) {
       err.pop_back();
     }
@@ -244,6 +275,11 @@ class Importer {
       }
     } else if (auto c = ClassFromName(name)) {
       object_class = *c;
+    }
+    if (!extras_instance_[index] && next_instance_ > kMaxInstanceId) {
+      Fail(field, "the scene needs more than " + std::to_string(kMaxInstanceId) +
+                      " instance ids, which 16-bit instance masks cannot hold; merge "
+                      "meshes or import fewer models");
     }
     const uint32_t instance =
         extras_instance_[index] ? *extras_instance_[index] : next_instance_++;
@@ -367,6 +403,14 @@ class Importer {
     if (prim.indices != -1) indices = ReadIndices(prim.indices, field + ".indices", n);
     if (indices.size() % 3 != 0) {
       Fail(field + ".indices", "triangle list length is not a multiple of 3");
+    }
+    // Checked before the triangles (and MakeFlat's copies) are made; what is
+    // read so far is no larger than the file's buffers.
+    triangles_ += indices.size() / 3;
+    if (triangles_ > kMaxSceneTriangles) {
+      Fail(field, "the scene would have " + std::to_string(triangles_) +
+                      " triangles; at most " + std::to_string(kMaxSceneTriangles) +
+                      " are allowed (simplify the model)");
     }
     // A mirroring transform turns counter-clockwise faces clockwise (glTF 2.0,
     // "Meshes"); swapping two corners keeps them counter-clockwise outside.
@@ -509,6 +553,7 @@ class Importer {
   std::vector<std::optional<uint32_t>> extras_instance_;  // per glTF node
   int default_material_ = -1;  // scene index of glTF's default material
   uint32_t next_instance_ = 1;
+  size_t triangles_ = 0;  // in the scene, counting the primitives imported so far
 };
 
 }  // namespace

@@ -1,6 +1,6 @@
 #pragma once
 // glTF 2.0 import and export of the Scene. tinygltf stays in
-// gltf_export.cc and gltf_import.cc.
+// gltf_export.cc, gltf_import.cc and gltf_checks.cc.
 //
 // ExportGlb writes one node and one mesh per Scene::Mesh under a root node
 // that rotates ENU z-up into glTF y-up and carries the extras marker
@@ -39,7 +39,9 @@ void ExportGlb(const Scene& scene, const std::string& path);
 
 // Appends the meshes, materials and textures of the .gltf or .glb at `path`
 // to `scene`; each primitive of a glTF mesh becomes one Mesh. Throws
-// slam::InputError naming the file and the offending field on bad input.
+// slam::InputError naming the file and the offending field on bad input,
+// and on input past the limits (gltf_checks.h, scene.h): JSON nesting, URIs
+// outside the file's folder, texture sizes, instance ids, triangles.
 // Flat normals (unshared vertices) are computed when NORMAL is absent, except
 // for nodes written by ExportGlb, whose meshes had no normals to begin with.
 void ImportGltf(const std::string& path, const GltfImportOptions& options, Scene* scene);

@@ -3,6 +3,7 @@
 // ground truth needs. Procedural generators (tower_builder.h) and glTF import
 // (gltf_io.h) produce it; the renderer and the exporters consume it.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -22,6 +23,12 @@ enum class ObjectClass : uint8_t {
   kBackground = 6,
 };
 constexpr int kNumObjectClasses = 7;
+
+// Largest instance id: instance masks are 16-bit (CV_16UC1); 0 is the sky.
+constexpr uint32_t kMaxInstanceId = 65535;
+// Most triangles a scene may have: the memory bound the builders and glTF
+// import check before they add geometry.
+constexpr size_t kMaxSceneTriangles = 10'000'000;
 
 // Lower-case name ("insulator", "tower", ...).
 const char* ObjectClassName(ObjectClass c);
