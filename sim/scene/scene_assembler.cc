@@ -102,6 +102,12 @@ MeshBuilder SceneAssembler::NewMesh(const std::string& name, uint32_t instance,
   return MeshBuilder(&mesh, TileMetres(material));
 }
 
+size_t SceneAssembler::TriangleCount() const {
+  size_t n = scene_->TriangleCount();
+  for (const Mesh& m : pending_) n += m.triangles.size();
+  return n;
+}
+
 void SceneAssembler::Finish() {
   for (Mesh& m : pending_) {
     if (!m.triangles.empty()) scene_->meshes.push_back(std::move(m));

@@ -8,6 +8,7 @@
 
 #include "sim/scene/mesh_builder.h"
 #include "sim/scene/scene.h"
+#include "slam/core/check.h"
 #include "slam/core/random.h"
 
 namespace ptisim::sim {
@@ -22,14 +23,20 @@ class SceneAssembler {
   int MaterialIndex(const std::string& name);
   // Physical size of one texture repeat of that material, metres.
   float TileMetres(const std::string& name) const;
-  // A fresh instance id.
-  uint32_t NewInstance() { return next_instance_++; }
+  // A fresh instance id. The list limits of scene_spec.h keep the
+  // procedural parts far below kMaxInstanceId.
+  uint32_t NewInstance() {
+    PTISIM_CHECK(next_instance_ <= kMaxInstanceId);
+    return next_instance_++;
+  }
   // Adds an empty mesh and returns a builder for it, textured at the
   // material's tile size. Builders stay valid until Finish().
   MeshBuilder NewMesh(const std::string& name, uint32_t instance,
                       ObjectClass object_class, const std::string& material);
   // Moves the non-empty meshes into the scene.
   void Finish();
+  // Triangles in the scene and in the meshes not yet moved there.
+  size_t TriangleCount() const;
   slam::Rng& rng() { return rng_; }
   Scene* scene() { return scene_; }
 
@@ -47,6 +54,8 @@ class SceneAssembler {
 
 // Parts, each in its own file.
 void AddTower(const struct SceneSpec& spec, SceneAssembler* assembler);
+// The stands; InputError when they would pass kMaxSceneTriangles.
+void AddStands(const struct SceneSpec& spec, SceneAssembler* assembler);
 void AddGround(const struct SceneSpec& spec, SceneAssembler* assembler);
 void AddBackground(const struct SceneSpec& spec, SceneAssembler* assembler);
 

@@ -44,6 +44,7 @@ Scene BuildScene(const SceneSpec& spec, uint64_t seed) {
   scene.anchor = spec.anchor;
   SceneAssembler assembler(&scene, seed);
   AddTower(spec, &assembler);
+  AddStands(spec, &assembler);
   AddGround(spec, &assembler);
   AddBackground(spec, &assembler);
   assembler.Finish();

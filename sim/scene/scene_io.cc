@@ -10,6 +10,16 @@ namespace {
 
 using slam::YamlMap;
 
+// The list `key` of `map`, refused when it has more than `max` entries.
+std::vector<YamlMap> BoundedList(const YamlMap& map, const std::string& key, size_t max) {
+  std::vector<YamlMap> list = map.MapList(key);
+  if (list.size() > max) {
+    map.Fail(key, std::to_string(list.size()) + " entries; at most " +
+                      std::to_string(max) + " are allowed");
+  }
+  return list;
+}
+
 InsulatorSpec ReadInsulator(const YamlMap& m, InsulatorSpec s) {
   s.discs = m.Int("discs", s.discs, 1, 40);
   s.disc_diameter_m = m.Number("disc_diameter_m", s.disc_diameter_m, 0.05, 1.0);
@@ -33,7 +43,7 @@ TowerSpec ReadTower(const YamlMap& m) {
   t.thickness_m = m.Number("thickness_m", t.thickness_m, 0.001, 0.05);
   t.peak_height_m = m.Number("peak_height_m", t.body_height_m, 0.0, 150.0);
   t.peak_string = m.Bool("peak_string", t.peak_string);
-  for (const YamlMap& a : m.MapList("crossarms")) {
+  for (const YamlMap& a : BoundedList(m, "crossarms", kMaxCrossarms)) {
     CrossarmSpec c;
     c.height_m = a.Number("height_m", 0.1, 150.0);
     if (c.height_m > t.body_height_m)
@@ -72,7 +82,7 @@ SceneSpec ParseSceneSpec(const std::string& text, const std::string& name,
 
   s.tower = ReadTower(root.Map("tower"));
 
-  for (const YamlMap& m : root.MapList("stands")) {
+  for (const YamlMap& m : BoundedList(root, "stands", kMaxStands)) {
     StandSpec st;
     st.name = m.String("name");
     st.base = m.Vector3("base", st.base);
@@ -121,7 +131,7 @@ SceneSpec ParseSceneSpec(const std::string& text, const std::string& name,
   }
   b.Finish();
 
-  for (const YamlMap& m : root.MapList("models")) {
+  for (const YamlMap& m : BoundedList(root, "models", kMaxModels)) {
     ModelSpec model;
     model.path = m.String("path");
     model.position = m.Vector3("position", model.position);

@@ -90,6 +90,11 @@ struct ModelSpec {
   std::string object_class = "background";  // class when the file names none
 };
 
+// Most entries a scene file may list in each list, checked when it is read.
+constexpr size_t kMaxCrossarms = 16;  // tower.crossarms
+constexpr size_t kMaxStands = 1000;   // stands
+constexpr size_t kMaxModels = 256;    // models
+
 struct SceneSpec {
   std::string name = "scene";
   std::string file;  // where it was read from, for messages and relative paths

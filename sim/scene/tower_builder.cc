@@ -9,6 +9,7 @@
 #include "sim/scene/mesh_builder.h"
 #include "sim/scene/scene_assembler.h"
 #include "sim/scene/scene_spec.h"
+#include "slam/core/error.h"
 
 namespace ptisim::sim {
 namespace {
@@ -275,7 +276,25 @@ void AddTower(const SceneSpec& spec, SceneAssembler* a) {
     AddConductor(shield, StringEnd{Vec3f(0, 0, t.peak_height_m), Vec3f(0, 0, -1)}, index,
                  a);
   }
-  for (const StandSpec& st : spec.stands) AddStand(st, t.insulator, a);
+}
+
+void AddStands(const SceneSpec& spec, SceneAssembler* a) {
+  if (spec.stands.empty()) return;
+  // Stands differ in placement only: the first one's triangles, times their
+  // number, is what they all need. Refused before the others are built.
+  const size_t before = a->TriangleCount();
+  AddStand(spec.stands[0], spec.tower.insulator, a);
+  const size_t per_stand = a->TriangleCount() - before;
+  if (before + per_stand * spec.stands.size() > kMaxSceneTriangles) {
+    throw slam::InputError(
+        slam::InputLocation{spec.file, 0, 0, "stands"},
+        std::to_string(spec.stands.size()) + " stands of " + std::to_string(per_stand) +
+            " triangles each would take the scene past " +
+            std::to_string(kMaxSceneTriangles) + " triangles; use fewer stands or discs");
+  }
+  for (size_t i = 1; i < spec.stands.size(); ++i) {
+    AddStand(spec.stands[i], spec.tower.insulator, a);
+  }
 }
 
 }  // namespace ptisim::sim

@@ -73,6 +73,45 @@ TEST(SceneSpec, OverridesApplyAndAreChecked) {
       {"tower.panels"});
 }
 
+// `n` copies of `item` as a YAML flow list.
+std::string FlowList(int n, const std::string& item) {
+  std::string list = "[";
+  for (int i = 0; i < n; ++i) list += (i ? ", " : "") + item;
+  return list + "]";
+}
+
+TEST(SceneSpec, ListsAreBoundedWhenRead) {
+  const std::string stands =
+      std::string(kMinimal) + "stands: " + FlowList(1001, "{name: s}");
+  ExpectInputError([&] { ParseSceneSpec(stands, "s.yaml"); },
+                   {"s.yaml:6", "field 'stands'", "1001 entries; at most 1000"});
+  const std::string arms = "tower:\n  body_height_m: 2.0\n  crossarms: " +
+                           FlowList(17, "{height_m: 1.8, span_m: 0.9}") + "\n";
+  ExpectInputError([&] { ParseSceneSpec(arms, "a.yaml"); },
+                   {"a.yaml:3", "tower.crossarms", "at most 16"});
+  const std::string models =
+      std::string(kMinimal) + "models: " + FlowList(257, "{path: m.glb}");
+  ExpectInputError([&] { ParseSceneSpec(models, "m.yaml"); },
+                   {"field 'models'", "257 entries; at most 256"});
+  EXPECT_EQ(
+      ParseSceneSpec(std::string(kMinimal) + "stands: " + FlowList(1000, "{name: s}"),
+                     "s.yaml")
+          .stands.size(),
+      1000u);
+}
+
+TEST(SceneBuilder, StandsBeyondTheTriangleBudgetAreRefusedBeforeTheyAreBuilt) {
+  // 1000 stands of 40 discs: some 45 million triangles (GiBs) before.
+  SceneSpec spec = ParseSceneSpec(kMinimal, "many.yaml");
+  spec.tower.insulator.discs = 40;
+  spec.stands.resize(1000);
+  ExpectInputError(
+      [&] { BuildScene(spec, 1); },
+      {"many.yaml", "field 'stands'", "1000 stands of", "past 10000000 triangles"});
+  spec.stands.resize(10);
+  EXPECT_GT(BuildScene(spec, 1).TriangleCount(), 10u * 10'000);
+}
+
 TEST(SceneFiles, AllBuiltInScenesParseAndBuild) {
   for (const char* path : {"scenes/miniature_t_tower.yaml", "scenes/tower_35kv_t.yaml",
                            "scenes/double_circuit.yaml"}) {
