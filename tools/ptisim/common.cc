@@ -33,6 +33,10 @@ std::string DefaultScenePath() {
 
 void ParseSize(const std::string& text, const std::string& option, int* width,
                int* height) {
+  // Render buffers and the images written from them: about 111 bytes a pixel
+  // measured (peak RSS of `ptisim render --frames 3`, 1024x1024 against
+  // 2048x2048). The budget keeps a frame's buffers within 4 GiB.
+  constexpr double kBytesPerPixel = 112.0, kMaxBytes = 4.0 * (1 << 30);
   int w = 0, h = 0;
   char x = 0, extra = 0;
   if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 ||
@@ -40,6 +44,16 @@ void ParseSize(const std::string& text, const std::string& option, int* width,
     throw slam::InputError(
         slam::InputLocation{option, 0, 0, ""},
         "expected WIDTHxHEIGHT between 16 and 16384, e.g. 640x480, got '" + text + "'");
+  }
+  const double bytes = kBytesPerPixel * w * h;
+  if (bytes > kMaxBytes) {
+    throw slam::InputError(slam::InputLocation{option, 0, 0, ""},
+                           text + " would need about " + Fmt("%.1f", bytes / (1 << 30)) +
+                               " GiB of render buffers (" + Fmt("%.0f", kBytesPerPixel) +
+                               " bytes a pixel); the limit is " +
+                               Fmt("%.0f", kMaxBytes / (1 << 30)) + " GiB, " +
+                               Fmt("%.0f", kMaxBytes / kBytesPerPixel) +
+                               " pixels (7680x4320 fits)");
   }
   *width = w;
   *height = h;
