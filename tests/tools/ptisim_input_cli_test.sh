@@ -17,12 +17,14 @@ check "render TUM" run 0 render "${flight[@]}" --frames 6 --format tum --out "$t
 check "render EuRoC" run 0 render "${flight[@]}" --frames 40 --format euroc --out "$tmp/euroc"
 frame2=$(sed -n 4p "$tmp/tum/rgb.txt" | cut -d' ' -f2)  # the second frame's image
 
+# has TEXT: the output contains TEXT, taken literally (contains takes a regex).
+has() { contains "$(printf '%s' "$1" | sed 's/[][\.*^$]/\\&/g')"; }
 # slam_refused NAME FOLDER MESSAGE...: exit 2, every MESSAGE in the output, no output folder.
 slam_refused() {
   local name="$1" folder="$2"; shift 2
   rm -rf "$tmp/refused"
   check "$name exits 2" run 2 slam --sequence "$folder" --out "$tmp/refused"
-  for m in "$@"; do check "$name names '$m'" contains "$m"; done
+  for m in "$@"; do check "$name names '$m'" has "$m"; done
   check "$name wrote nothing" test ! -e "$tmp/refused"
 }
 # variant NAME LAYOUT: a fresh copy of the sequence in $tmp/NAME.
@@ -82,5 +84,52 @@ check "EuRoC report has a verdict" grep -q '"success"' "$tmp/slam_euroc/report.j
 variant bad_gt euroc
 sed -i '3s/,[^,]*,/,oops,/' "$tmp/bad_gt/mav0/state_groundtruth_estimate0/data.csv"
 slam_refused "malformed EuRoC ground truth" "$tmp/bad_gt" "state_groundtruth_estimate0/data.csv:3" "oops"
+
+# glTF models in a scene: nesting that overflowed tinygltf's stack, URIs out
+# of the model's folder, a FIFO buffer, huge textures, ids past 16 bits.
+mkdir -p "$tmp/models/m"
+printf '\0\0\0\0\0\0\0\0\0\0\0\0\0\0\x80\x3f\0\0\0\0\0\0\0\0\0\0\0\0\0\0\x80\x3f\0\0\0\0' >"$tmp/models/m/tri.bin"
+gltf() {  # gltf NAME BUFFER_URI NODE_EXTRAS [IMAGES]: m/NAME.gltf drawing one triangle
+  printf '{"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0, "extras": %s}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
+  "bufferViews": [{"buffer": 0, "byteLength": 36}], "buffers": [{"uri": "%s", "byteLength": 36}]%s}' \
+    "$3" "$2" "${4:+, \"images\": $4}" >"$tmp/models/m/$1.gltf"
+  printf 'name: m\ntower:\n  body_height_m: 2.0\n  crossarms:\n    - {height_m: 1.8, span_m: 0.9}\nmodels:\n  - {path: m/%s.gltf}\n' \
+    "$1" >"$tmp/models/$1.yaml"
+}
+# export_refused NAME MESSAGE...: export-gltf of the scene NAME.yaml exits 2 naming the model and MESSAGEs.
+export_refused() {
+  local name="$1"; shift
+  check "$name exits 2" run 2 export-gltf --scene "$tmp/models/$name.yaml" --out "$tmp/models/$name.glb"
+  for m in "$name.gltf" "$@"; do check "$name names '$m'" has "$m"; done
+  check "$name wrote nothing" test ! -e "$tmp/models/$name.glb"
+}
+gltf good tri.bin '{}'
+check "a model next to its buffer imports" run 0 export-gltf --scene "$tmp/models/good.yaml" --out "$tmp/models/good.glb"
+gltf deep tri.bin "$(printf '[%.0s' $(seq 30000))$(printf ']%.0s' $(seq 30000))"
+export_refused deep "nest deeper than 256 levels"
+gltf escape ../../../../../../../../etc/passwd '{}'
+export_refused escape "buffers[0].uri" "outside the model's folder"
+gltf absolute "$tmp/models/m/tri.bin" '{}'
+export_refused absolute "buffers[0].uri" "absolute path"
+mkfifo "$tmp/models/m/fifo.bin"
+gltf fifo fifo.bin '{}'
+export_refused fifo "buffers[0].uri" "fifo.bin: is a FIFO"
+cp "$tmp/huge/$frame2" "$tmp/models/m/huge.png"
+gltf texture tri.bin '{}' '[{"uri": "huge.png"}]'
+export_refused texture "images[0]" "20000x20000 pixels" "at most 8192"
+gltf ids tri.bin '{"ptisim_instance": 70000}'
+export_refused ids "nodes[0].extras.ptisim_instance" "65535"
+
+# Counts and sizes beyond what the outputs hold or memory allows.
+awk 'BEGIN { print "name: crowd\ntower:\n  body_height_m: 2.0\nstands:";
+             for (i = 0; i < 600000; i++) print "  - {name: s}" }' >"$tmp/crowd.yaml"
+check "600,000 stands exit 2" run 2 export-gltf --scene "$tmp/crowd.yaml" --out "$tmp/crowd.glb"
+check "600,000 stands named with the limit" has "crowd.yaml:5: field 'stands': 600000 entries; at most 1000"
+check "16384x16384 exits 2" run 2 snapshot --from "3 0 1.5" --look-at "0 0 1" --size 16384x16384 --out "$tmp/big"
+check "16384x16384 names --size and the need" has "--size: 16384x16384 would need about 28.0 GiB"
+check "16384x16384 names the limit" contains "the limit is 4 GiB"
+check "16384x16384 wrote nothing" test ! -e "$tmp/big"
 
 finish
