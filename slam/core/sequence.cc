@@ -198,7 +198,7 @@ struct IndexFormat {
 
 // Reads a frame index; timestamps must increase strictly, line by line.
 void ReadFrameIndex(const IndexFormat& format, const fs::path& root, Sequence* seq) {
-  int previous_line = 0;
+  seq->index_path = format.path;
   ForEachDataLine(format.path, [&](const std::vector<std::string>& f, int line_no) {
     if (f.size() < 2) {
       Fail(format.path, line_no, "", std::string("expected ") + format.line_form);
@@ -208,10 +208,10 @@ void ReadFrameIndex(const IndexFormat& format, const fs::path& root, Sequence* s
     if (!seq->frames.empty() && frame.t_ns <= seq->frames.back().t_ns) {
       Fail(format.path, line_no, "timestamp",
            "'" + f[0] + "' is not after the previous frame's (line " +
-               std::to_string(previous_line) +
+               std::to_string(seq->frames.back().index_line) +
                "); frames must be in strictly increasing time");
     }
-    previous_line = line_no;
+    frame.index_line = line_no;
     frame.image_path = (format.image_folder / f[1]).string();
     AttachSegmentation(root, &frame);
     seq->frames.push_back(frame);

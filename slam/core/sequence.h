@@ -47,12 +47,14 @@ struct SequenceFrame {
   TimestampNs t_ns = 0;
   std::string image_path;         // absolute or relative to the working folder
   std::string segmentation_path;  // PTI-Sim's segmentation/<t_ns>.png, "" when none
+  int index_line = 0;             // 1-based line of the index file that lists it
 };
 
 // A sequence folder opened for reading.
 struct Sequence {
-  std::string root;    // the folder
-  std::string layout;  // "tum" or "euroc"
+  std::string root;        // the folder
+  std::string layout;      // "tum" or "euroc"
+  std::string index_path;  // rgb.txt or mav0/cam0/data.csv
   Camera camera;
   double fps = 0.0;  // from the settings file, or the frame spacing
   std::vector<SequenceFrame> frames;

@@ -23,6 +23,18 @@
 namespace ptisim::tools {
 namespace {
 
+// The frame's image as SLAM reads it, of the camera's `shape`; a refusal
+// names the index line listing the frame, then the image's own error.
+cv::Mat ReadFrame(const slam::Sequence& sequence, const slam::SequenceFrame& frame,
+                  const slam::ImageShape& shape) {
+  try {
+    return slam::ReadImage(frame.image_path, slam::ReadMode::kGray8, shape);
+  } catch (const slam::InputError& e) {
+    throw slam::InputError(
+        slam::InputLocation{sequence.index_path, frame.index_line, 0, "frame"}, e.what());
+  }
+}
+
 struct SlamCliOptions {
   std::string sequence;
   std::vector<std::string> sets;
@@ -70,7 +82,7 @@ void Run(const SlamCliOptions& o) {
   const slam::ImageShape shape{sequence.camera.width, sequence.camera.height, CV_8U};
   for (size_t k = 0; k < count; ++k) {
     const slam::SequenceFrame& frame = sequence.frames[k];
-    const cv::Mat gray = slam::ReadImage(frame.image_path, slam::ReadMode::kGray8, shape);
+    const cv::Mat gray = ReadFrame(sequence, frame, shape);
     if (!clock.Admit(frame.t_ns)) continue;
     const slam::Stopwatch track_clock;
     system.Track(gray, frame.t_ns);

@@ -86,6 +86,8 @@ TEST(Sequence, OpensTumAndEurocFolders) {
   EXPECT_EQ(a.layout, "tum");
   ASSERT_EQ(a.frames.size(), 2u);
   EXPECT_EQ(a.frames[1].t_ns, 50'000'000);
+  EXPECT_EQ(a.frames[1].index_line, 3);
+  EXPECT_EQ(a.index_path, tum + "/rgb.txt");
   EXPECT_EQ(a.camera.width, 64);
 
   const std::string euroc = TempDir("eurocseq");
