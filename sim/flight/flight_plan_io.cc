@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "sim/flight/flight_plan.h"
+#include "slam/core/text_file.h"
 
 namespace ptisim::sim {
 namespace {
@@ -247,14 +248,8 @@ FlightPlan ParseFlightPlan(const std::string& text, const std::string& name,
 
 FlightPlan LoadFlightPlan(const std::string& path,
                           const std::vector<slam::YamlOverride>& overrides) {
-  std::ifstream in(path);
-  if (!in) {
-    throw slam::InputError(slam::InputLocation{path, 0, 0, ""},
-                           "cannot open flight plan file");
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseFlightPlan(text.str(), path, overrides);
+  // ReadTextFile refuses FIFOs (open() would block) and folders.
+  return ParseFlightPlan(slam::ReadTextFile(path), path, overrides);
 }
 
 }  // namespace ptisim::sim

@@ -14,6 +14,7 @@
 #include "slam/core/error.h"
 #include "slam/core/hamming.h"
 #include "slam/core/random.h"
+#include "slam/core/text_file.h"
 
 namespace ptisim::slam {
 namespace {
@@ -673,6 +674,7 @@ void Vocabulary::Save(const std::string& path) const {
 }
 
 Vocabulary Vocabulary::Load(const std::string& path) {
+  RequireRegularFile(path);  // a FIFO would block open() forever
   std::ifstream file(path, std::ios::binary | std::ios::ate);
   if (!file) Fail(path, "", "cannot open file");
   std::string data(static_cast<size_t>(std::max<std::streamoff>(0, file.tellg())), '\0');

@@ -129,8 +129,11 @@ Rigid3d ParsePose(const std::vector<std::string>& t, const std::vector<std::stri
 
 std::string FormatTumTimestamp(TimestampNs t_ns) {
   char buf[64];
-  const long long whole = t_ns / kNsPerSecond, frac = t_ns % kNsPerSecond;
-  std::snprintf(buf, sizeof(buf), "%lld.%09lld", whole, frac < 0 ? -frac : frac);
+  // Sign and magnitude apart: -0.5 s has a whole part of 0 ("-0.500000000").
+  const unsigned long long magnitude =
+      t_ns < 0 ? 0ull - static_cast<unsigned long long>(t_ns) : t_ns;
+  std::snprintf(buf, sizeof(buf), "%s%llu.%09llu", t_ns < 0 ? "-" : "",
+                magnitude / kNsPerSecond, magnitude % kNsPerSecond);
   return buf;
 }
 

@@ -92,6 +92,11 @@ mkfifo "$tmp/fifo.yaml"
 check "a FIFO as --config is refused at once" timeout 20 bash -c \
   "'$ptisim' slam --sequence '$tmp/seq' --config '$tmp/fifo.yaml' --out '$tmp/o2' >'$tmp/out' 2>&1; [ \$? -eq 2 ]"
 check "... naming it" contains "not a regular file"
+check "a FIFO as --plan is refused at once" timeout 20 bash -c \
+  "'$ptisim' render ${tiny[*]} --plan '$tmp/fifo.yaml' --out '$tmp/o2' >'$tmp/out' 2>&1; [ \$? -eq 2 ]"
+check "a FIFO as --vocabulary is refused at once" timeout 20 bash -c \
+  "'$ptisim' slam --sequence '$tmp/seq' --vocabulary '$tmp/fifo.yaml' --out '$tmp/o2' >'$tmp/out' 2>&1; [ \$? -eq 2 ]"
+check "... naming it" contains "FIFO"
 printf 'profile: normal\nprofile: against_sun\n' >"$tmp/twice.yaml"
 check "a field given twice is refused" run 2 render "${tiny[@]}" --lighting "$tmp/twice.yaml" --out "$tmp/o2"
 check "... naming both lines" contains "twice.yaml:2:1: field 'profile': field given twice (first on line 1)"

@@ -46,6 +46,13 @@ TEST(Sequence, TumTrajectoryRoundTripKeepsNanoseconds) {
   }
 }
 
+TEST(Sequence, TumTimestampsKeepTheirSign) {
+  EXPECT_EQ(FormatTumTimestamp(1'500'000'000), "1.500000000");
+  EXPECT_EQ(FormatTumTimestamp(-500'000'000), "-0.500000000");  // was "0.500000000"
+  EXPECT_EQ(FormatTumTimestamp(-1'000'000'001), "-1.000000001");
+  EXPECT_EQ(FormatTumTimestamp(INT64_MIN), "-9223372036.854775808");
+}
+
 TEST(Sequence, MalformedTrajectoryNamesLine) {
   const std::string dir = TempDir("bad");
   std::ofstream(dir + "/gt.txt") << "# header\n0.0 1 2 3 0 0 0 1\n0.05 1 2 x 0 0 0 1\n";
