@@ -8,6 +8,7 @@
 #include "sim/dataset/objects_csv.h"
 #include "slam/core/error.h"
 #include "slam/core/image_io.h"
+#include "slam/core/json_text.h"
 #include "slam/core/random.h"
 #include "slam/core/text_file.h"
 
@@ -128,7 +129,7 @@ void SequenceWriter::Commit(const Scene& scene, const std::string& manifest_json
   manifest["scene"] = scene.name;
   manifest["configuration"] =
       nlohmann::json::parse(manifest_json.empty() ? "{}" : manifest_json);
-  slam::WriteTextFile(dir_.Path("manifest.json"), manifest.dump(2) + "\n");
+  slam::WriteTextFile(dir_.Path("manifest.json"), slam::JsonText(manifest));
   dir_.Commit();
 }
 

@@ -55,9 +55,10 @@ YAML::Node ParseDocument(const std::string& text, const std::string& name) {
   }
 }
 
-// Throws for the first mapping that holds a key twice (yaml-cpp keeps both
-// and answers lookups with the first, so the second would be ignored).
-void RejectDuplicateKeys(const YAML::Node& root, const std::string& name) {
+// Throws for the first mapping whose key is not a plain name (`[a]: 1`), or
+// that holds a key twice (yaml-cpp keeps both and answers lookups with the
+// first, so the second would be ignored).
+void CheckKeys(const YAML::Node& root, const std::string& name) {
   std::vector<YAML::Node> pending{root};  // iterative: documents may nest deeply
   while (!pending.empty()) {
     const YAML::Node node = pending.back();
@@ -70,9 +71,12 @@ void RejectDuplicateKeys(const YAML::Node& root, const std::string& name) {
     std::map<std::string, int> lines;
     for (const auto& kv : node) {
       pending.push_back(kv.second);
-      if (!kv.first.IsScalar()) continue;
-      const std::string key = kv.first.Scalar();
       const int line = kv.first.Mark().line + 1;
+      if (!kv.first.IsScalar()) {
+        throw InputError(InputLocation{name, line, kv.first.Mark().column + 1, ""},
+                         "a field name must be plain text, not a list or a mapping");
+      }
+      const std::string key = kv.first.Scalar();
       const auto [it, fresh] = lines.emplace(key, line);
       if (!fresh) {
         throw InputError(InputLocation{name, line, kv.first.Mark().column + 1, key},
@@ -143,7 +147,7 @@ YamlMap YamlMap::FromRoot(YAML::Node root, const std::string& name,
     throw InputError(InputLocation{name, root.Mark().line + 1, 0, ""},
                      "expected a mapping of fields at the top level");
   }
-  RejectDuplicateKeys(root, name);
+  CheckKeys(root, name);
   for (const YamlOverride& o : overrides) {
     if (o.key.rfind(override_prefix, 0) != 0) continue;
     ApplyOverride(root, {o.key.substr(override_prefix.size()), o.value}, name);

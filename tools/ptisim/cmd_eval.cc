@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "slam/core/error.h"
+#include "slam/core/json_text.h"
 #include "slam/core/output_dir.h"
 #include "slam/core/sequence.h"
 #include "slam/core/text_file.h"
@@ -80,7 +81,7 @@ void Run(const EvalOptions& o) {
     report["rpe"][o.align] = slam::ToJson(rpe);
   }
   if (!o.json.empty()) {
-    slam::WriteTextFile(o.json, report.dump(2) + "\n");
+    slam::WriteTextFile(o.json, slam::JsonText(report));
     std::printf("wrote %s\n", o.json.c_str());
   }
 }

@@ -22,6 +22,7 @@
 #include "sim/segmenter/segmenter.h"
 #include "slam/core/error.h"
 #include "slam/core/image_io.h"
+#include "slam/core/json_text.h"
 #include "tools/ptisim/common.h"
 #include "tools/ptisim/simulation.h"
 
@@ -136,7 +137,8 @@ void Run(RenderOptions o) {
     cv::hconcat(thumbs, sheet);
     slam::WriteImage(writer.staging() + "/contact_sheet.png", sheet);
   }
-  writer.Commit(simulation.scene(), Configuration(o, simulation.scene(), frames).dump());
+  writer.Commit(simulation.scene(),
+                slam::JsonText(Configuration(o, simulation.scene(), frames), -1));
   std::printf(
       "wrote %s: %d frames %dx%d (%s) in %.1f s, %.1f frames/s including writing\n",
       o.out.c_str(), frames, width, height, o.format.c_str(), render_s,

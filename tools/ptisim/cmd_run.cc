@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sim/dataset/objects_csv.h"
+#include "slam/core/json_text.h"
 #include "slam/core/output_dir.h"
 #include "slam/core/text_file.h"
 #include "slam/eval/trajectory_error.h"
@@ -180,7 +181,7 @@ void Run(RunCliOptions o) {
   report["timing"]["wall_s"] = wall_s;
   report["timing"]["render_ms"] = TimingJson(render_frame_ms);
   report["timing"]["peak_rss_mib"] = PeakRssMib();
-  slam::WriteTextFile(out.Path("report.json"), report.dump(2) + "\n");
+  slam::WriteTextFile(out.Path("report.json"), slam::JsonText(report));
   WriteRunReport(out.staging(), report, PlotInputs(system, truth, std::move(light)));
   out.Commit();
   PrintSlamSummary(report, report.value("ate_table", ""));

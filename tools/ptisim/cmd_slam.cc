@@ -10,6 +10,7 @@
 #include "sim/lighting/lighting_record.h"
 #include "slam/core/error.h"
 #include "slam/core/image_io.h"
+#include "slam/core/json_text.h"
 #include "slam/core/output_dir.h"
 #include "slam/core/sequence.h"
 #include "slam/core/text_file.h"
@@ -109,7 +110,7 @@ void Run(const SlamCliOptions& o) {
   WriteSemanticResults(system, out.staging(), survey, evaluate ? &truth : nullptr,
                        &report);
   AddFailureLight(light, &report);  // which light broke a failed run
-  slam::WriteTextFile(out.Path("report.json"), report.dump(2) + "\n");
+  slam::WriteTextFile(out.Path("report.json"), slam::JsonText(report));
   WriteRunReport(out.staging(), report, PlotInputs(system, truth, std::move(light)));
   out.Commit();
   PrintSlamSummary(report, report.value("ate_table", ""));

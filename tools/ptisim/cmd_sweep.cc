@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "slam/core/error.h"
+#include "slam/core/json_text.h"
 #include "slam/core/output_dir.h"
 #include "slam/core/text_file.h"
 #include "tools/ptisim/common.h"
@@ -198,7 +199,7 @@ std::vector<size_t> PrepareFolder(const SweepCliOptions& o,
   fs::create_directories(o.out + "/runs");
   fs::create_directories(o.out + "/logs");
   slam::WriteOutputMarker(o.out);
-  slam::WriteTextFile(manifest_path, manifest.dump(2) + "\n");
+  slam::WriteTextFile(manifest_path, slam::JsonText(manifest));
   std::string lines;
   for (const std::string& c : commands) lines += c + "\n";
   slam::WriteTextFile(o.out + "/jobs.txt", lines);
@@ -266,7 +267,7 @@ std::string MergeAndWrite(const std::vector<std::string>& dirs, const std::strin
     fs::create_directories(out);
     slam::WriteTextFile(out + "/results.csv", ResultsCsv(input.results));
     slam::WriteTextFile(out + "/summary.md", summary);
-    slam::WriteTextFile(out + "/summary.json", SummaryJson(input, cells).dump(2) + "\n");
+    slam::WriteTextFile(out + "/summary.json", slam::JsonText(SummaryJson(input, cells)));
     WriteSweepReport(out, input, cells, summary);
   }
   std::printf("%s", summary.c_str());

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "slam/core/json_text.h"
 #include "slam/core/text_file.h"
 #include "slam/eval/report.h"
 #include "slam/eval/success_rule.h"
@@ -133,7 +134,7 @@ nlohmann::json WriteSlamResults(const slam::System& system, const std::string& d
     report["ate_table"] =
         ate.ok() ? slam::FormatAteTable(ate) : "ATE: " + ate.failure + "\n";
   }
-  slam::WriteTextFile(dir + "/report.json", report.dump(2) + "\n");
+  slam::WriteTextFile(dir + "/report.json", slam::JsonText(report));
   return report;
 }
 

@@ -67,6 +67,15 @@ TEST(YamlMap, AKeyGivenTwiceNamesBothLines) {
   EXPECT_NO_THROW(YamlMap::Parse("a: {x: 1}\nb: {x: 1}\n", "ok.yaml"));
 }
 
+TEST(YamlMap, AFieldNameMustBePlainText) {
+  // Found by fuzzing: Finish() converted `[a]` to text and threw yaml-cpp's
+  // own exception (exit 1 instead of 2).
+  for (const char* text : {"[a]: 1\n", "top:\n  {x: 1}: 2\n", "? [a, b]\n: 3\n"}) {
+    testing::ExpectInputError([&] { YamlMap::Parse(text, "k.yaml"); },
+                              {"k.yaml:", "field name must be plain text"});
+  }
+}
+
 TEST(YamlMap, LoadRefusesEmptyAndNonRegularFiles) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /
                                     ("ptisim_yaml_test_" + std::to_string(::getpid()));
