@@ -10,6 +10,11 @@ option(PTISIM_WERROR "Treat compiler warnings as errors" OFF)
 option(PTISIM_SANITIZE "Build with sanitizers: ON = AddressSanitizer + UBSan, thread = ThreadSanitizer" OFF)
 option(PTISIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PTISIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# libFuzzer targets of every parser (tests/fuzz, run by tools/fuzz): the
+# libraries get coverage instrumentation (-fsanitize=fuzzer-no-link), the
+# targets libFuzzer's main. Clang only; with the ASan + UBSan build, whose
+# runtime also gives the instrumented unit tests their coverage hooks.
+option(PTISIM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang, with PTISIM_SANITIZE=ON)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -30,6 +35,16 @@ endif()
 set(PTISIM_CPU_BASELINE "x86-64-v2" CACHE STRING "-march for x86-64 builds (empty: none)")
 if(PTISIM_CPU_BASELINE AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_compile_options(-march=${PTISIM_CPU_BASELINE})
+endif()
+
+if(PTISIM_FUZZ)
+  string(TOLOWER "${PTISIM_SANITIZE}" ptisim_sanitize)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PTISIM_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  if(NOT PTISIM_SANITIZE OR ptisim_sanitize STREQUAL "thread")
+    message(FATAL_ERROR "PTISIM_FUZZ needs PTISIM_SANITIZE=ON (AddressSanitizer + UBSan)")
+  endif()
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/tools/cmake)

@@ -5,3 +5,6 @@ ptisim_add_library(ptisim_testing
 add_subdirectory(slam)
 add_subdirectory(sim)
 add_subdirectory(tools)
+if(PTISIM_FUZZ)
+  add_subdirectory(fuzz)
+endif()

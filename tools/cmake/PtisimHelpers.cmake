@@ -33,6 +33,12 @@ function(ptisim_apply_flags target)
     set(ubsan -fsanitize=undefined -fno-sanitize=null,alignment,vptr)
     target_compile_options(${target} PRIVATE -fsanitize=address ${ubsan} -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address ${ubsan})
+    # PTISIM_FUZZ (clang): coverage feedback for libFuzzer from every library.
+    # Programs without libFuzzer's main (the unit tests) link as before: the
+    # ASan runtime defines the coverage hooks.
+    if(PTISIM_FUZZ)
+      target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+    endif()
   endif()
 endfunction()
 
@@ -98,4 +104,16 @@ function(ptisim_add_benchmark name)
   add_executable(${name} ${ARG_SRCS})
   target_link_libraries(${name} PRIVATE ${ARG_LINK} benchmark::benchmark)
   ptisim_apply_flags(${name})
+endfunction()
+
+# ptisim_add_fuzz_target(NAME SRCS a_fuzz.cc LINK libs...)
+# A libFuzzer program (PTISIM_FUZZ only): SRCS define
+# ptisim::fuzz::FuzzOneInput; tests/fuzz/fuzz_entry.cc is libFuzzer's entry
+# point around it. Run through tools/fuzz, not ctest.
+function(ptisim_add_fuzz_target name)
+  cmake_parse_arguments(ARG "" "" "SRCS;LINK" ${ARGN})
+  add_executable(${name} ${ARG_SRCS} ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_entry.cc)
+  target_link_libraries(${name} PRIVATE ${ARG_LINK} ptisim_fuzz_util)
+  ptisim_apply_flags(${name})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endfunction()
