@@ -9,6 +9,7 @@
 
 #include "slam/core/random.h"
 #include "slam/core/transform.h"
+#include "tests/testing/random_draws.h"
 
 namespace ptisim::testing {
 
@@ -49,8 +50,8 @@ inline Points ToSlam(const Points& enu, const std::vector<int>& order,
   const slam::Sim3d slam_from_enu = enu_from_slam.Inverse();
   Points out;
   for (int index : order) {
-    const Eigen::Vector3d noise(rng.Normal(0, noise_m), rng.Normal(0, noise_m),
-                                rng.Normal(0, noise_m));
+    const Eigen::Vector3d noise =
+        DrawLastFirst<3>([&] { return rng.Normal(0, noise_m); });
     out.push_back(slam_from_enu * (enu[index] + noise));
   }
   return out;

@@ -13,6 +13,7 @@
 #include "slam/core/random.h"
 #include "slam/core/transform.h"
 #include "slam/geometry/triangulation.h"
+#include "tests/testing/random_draws.h"
 
 namespace ptisim::slam::testing {
 
@@ -37,9 +38,10 @@ inline Rigid3d MotionFromCenter(const Eigen::Vector3d& center2_cam1, double angl
 
 // Ray of a uniform random pixel of image 1 (normalised plane, z = 1).
 inline Eigen::Vector3d RandomRay(const Camera& camera, Rng* rng) {
-  const Eigen::Vector2d pixel(rng->Uniform(0.0, camera.width - 1.0),
-                              rng->Uniform(0.0, camera.height - 1.0));
-  return UnprojectPinhole(camera, pixel);
+  // y first, as gcc drew the arguments (tests/testing/random_draws.h).
+  const double y = rng->Uniform(0.0, camera.height - 1.0);
+  const double x = rng->Uniform(0.0, camera.width - 1.0);
+  return UnprojectPinhole(camera, Eigen::Vector2d(x, y));
 }
 
 // Projects points kept while they fall inside both images, until `num_points`.
@@ -73,7 +75,9 @@ inline TwoViewScene MakeCloudScene(const Rigid3d& cam2_from_cam1, int num_points
       cam2_from_cam1, num_points,
       // Explicit return type: an Eigen expression would outlive its operands.
       [&](Rng* r) -> Eigen::Vector3d {
-        return r->Uniform(min_depth, max_depth) * RandomRay(camera, r);
+        // The ray first, as gcc evaluated the operands (random_draws.h).
+        const Eigen::Vector3d ray = RandomRay(camera, r);
+        return r->Uniform(min_depth, max_depth) * ray;
       },
       rng);
 }
@@ -97,10 +101,9 @@ inline TwoViewScene MakePlaneScene(const Rigid3d& cam2_from_cam1, int num_points
 // Adds Gaussian noise of `sigma_px` to every pixel.
 inline void AddPixelNoise(double sigma_px, Rng* rng, TwoViewScene* scene) {
   for (size_t i = 0; i < scene->pixels1.size(); ++i) {
-    scene->pixels1[i] +=
-        Eigen::Vector2d(rng->Normal(0, sigma_px), rng->Normal(0, sigma_px));
-    scene->pixels2[i] +=
-        Eigen::Vector2d(rng->Normal(0, sigma_px), rng->Normal(0, sigma_px));
+    const auto noise = [&] { return rng->Normal(0, sigma_px); };
+    scene->pixels1[i] += ptisim::testing::DrawLastFirst<2>(noise);
+    scene->pixels2[i] += ptisim::testing::DrawLastFirst<2>(noise);
   }
 }
 
@@ -108,8 +111,10 @@ inline void AddPixelNoise(double sigma_px, Rng* rng, TwoViewScene* scene) {
 inline void AddOutliers(double fraction, Rng* rng, TwoViewScene* scene) {
   for (size_t i = 0; i < scene->pixels2.size(); ++i) {
     if (rng->Uniform() >= fraction) continue;
-    scene->pixels2[i] = Eigen::Vector2d(rng->Uniform(0.0, scene->camera.width - 1.0),
-                                        rng->Uniform(0.0, scene->camera.height - 1.0));
+    // y first, as gcc drew the arguments (tests/testing/random_draws.h).
+    const double y = rng->Uniform(0.0, scene->camera.height - 1.0);
+    const double x = rng->Uniform(0.0, scene->camera.width - 1.0);
+    scene->pixels2[i] = Eigen::Vector2d(x, y);
     scene->outlier[i] = true;
   }
 }

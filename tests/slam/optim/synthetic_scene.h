@@ -12,6 +12,7 @@
 #include "slam/core/camera.h"
 #include "slam/core/random.h"
 #include "slam/core/transform.h"
+#include "tests/testing/random_draws.h"
 
 namespace ptisim::slam::testing {
 
@@ -57,9 +58,9 @@ inline SyntheticScene MakeSyntheticScene(const SyntheticSceneOptions& o) {
     scene.cam_from_world.push_back(LookAt(eye, Eigen::Vector3d::Zero()).Inverse());
   }
   for (int p = 0; p < o.num_points; ++p) {
-    scene.points_world.emplace_back(rng.Uniform(-1, 1) * o.half_extent_m,
-                                    rng.Uniform(-1, 1) * o.half_extent_m,
-                                    rng.Uniform(-1, 1) * o.half_extent_m);
+    scene.points_world.push_back(
+        ptisim::testing::DrawLastFirst<3>([&] { return rng.Uniform(-1, 1); }) *
+        o.half_extent_m);
   }
   for (int p = 0; p < o.num_points; ++p) {
     for (int c = 0; c < o.num_cameras; ++c) {
@@ -72,8 +73,8 @@ inline SyntheticScene MakeSyntheticScene(const SyntheticSceneOptions& o) {
       obs.octave = static_cast<int>(rng.UniformInt(0, o.max_octave));
       obs.inv_sigma2 = 1.0 / OctaveSigma2(obs.octave);
       const double sigma_px = o.noise_px * std::pow(1.2, obs.octave);
-      obs.pixel =
-          *pixel + Eigen::Vector2d(rng.Normal(0, sigma_px), rng.Normal(0, sigma_px));
+      obs.pixel = *pixel + ptisim::testing::DrawLastFirst<2>(
+                               [&] { return rng.Normal(0, sigma_px); });
       scene.observations.push_back(obs);
     }
   }
@@ -83,7 +84,7 @@ inline SyntheticScene MakeSyntheticScene(const SyntheticSceneOptions& o) {
 // A random rotation of `angle_rad` about a random axis.
 inline Eigen::Quaterniond RandomRotation(double angle_rad, Rng* rng) {
   const Eigen::Vector3d axis =
-      Eigen::Vector3d(rng->Normal(), rng->Normal(), rng->Normal()).normalized();
+      ptisim::testing::DrawLastFirst<3>([&] { return rng->Normal(); }).normalized();
   return Eigen::Quaterniond(Eigen::AngleAxisd(angle_rad, axis));
 }
 
@@ -91,7 +92,7 @@ inline Eigen::Quaterniond RandomRotation(double angle_rad, Rng* rng) {
 // both in random directions.
 inline Rigid3d Perturb(const Rigid3d& pose, double angle_rad, double offset_m, Rng* rng) {
   const Eigen::Vector3d dir =
-      Eigen::Vector3d(rng->Normal(), rng->Normal(), rng->Normal()).normalized();
+      ptisim::testing::DrawLastFirst<3>([&] { return rng->Normal(); }).normalized();
   return Rigid3d(RandomRotation(angle_rad, rng) * pose.rotation,
                  pose.translation + offset_m * dir);
 }
