@@ -11,9 +11,10 @@ option(PTISIM_SANITIZE "Build with sanitizers: ON = AddressSanitizer + UBSan, th
 option(PTISIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PTISIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 # libFuzzer targets of every parser (tests/fuzz, run by tools/fuzz): the
-# libraries get coverage instrumentation (-fsanitize=fuzzer-no-link), the
-# targets libFuzzer's main. Clang only; with the ASan + UBSan build, whose
-# runtime also gives the instrumented unit tests their coverage hooks.
+# libraries holding parsers get coverage instrumentation
+# (-fsanitize=fuzzer-no-link), the targets libFuzzer's main. Clang only; with
+# the ASan + UBSan build, whose runtime also gives the unit tests linking
+# those libraries the coverage hooks.
 option(PTISIM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang, with PTISIM_SANITIZE=ON)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)

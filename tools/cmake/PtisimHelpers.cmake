@@ -33,12 +33,6 @@ function(ptisim_apply_flags target)
     set(ubsan -fsanitize=undefined -fno-sanitize=null,alignment,vptr)
     target_compile_options(${target} PRIVATE -fsanitize=address ${ubsan} -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address ${ubsan})
-    # PTISIM_FUZZ (clang): coverage feedback for libFuzzer from every library.
-    # Programs without libFuzzer's main (the unit tests) link as before: the
-    # ASan runtime defines the coverage hooks.
-    if(PTISIM_FUZZ)
-      target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
-    endif()
   endif()
 endfunction()
 
@@ -109,11 +103,13 @@ endfunction()
 # ptisim_add_fuzz_target(NAME SRCS a_fuzz.cc LINK libs...)
 # A libFuzzer program (PTISIM_FUZZ only): SRCS define
 # ptisim::fuzz::FuzzOneInput; tests/fuzz/fuzz_entry.cc is libFuzzer's entry
-# point around it. Run through tools/fuzz, not ctest.
+# point around it. Run through tools/fuzz, not ctest. The libraries that
+# hold parsers get coverage instrumentation in tests/fuzz/CMakeLists.txt.
 function(ptisim_add_fuzz_target name)
   cmake_parse_arguments(ARG "" "" "SRCS;LINK" ${ARGN})
   add_executable(${name} ${ARG_SRCS} ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_entry.cc)
   target_link_libraries(${name} PRIVATE ${ARG_LINK} ptisim_fuzz_util)
   ptisim_apply_flags(${name})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endfunction()

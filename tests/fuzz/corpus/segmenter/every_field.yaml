@@ -1,0 +1,24 @@
+profile: segnet-paper
+miss_max_probability: 0.3
+miss_half_area_px: 150
+miss_area_slope: 2
+miss_half_depth_m: 12
+miss_depth_slope: 4
+glint_hole_probability: 0.2
+glint_hole_grow_px: 2
+void_fraction: 0.05
+void_scale_px: 5
+edge_bias_px: 0.5
+edge_noise_px: 1
+edge_scale_px: 6
+fill_gaps_px: 0
+false_blobs_per_kpx:
+  tower: 0.1
+  conductor: 0.2
+  fitting: 1.0
+  ground: 0.01
+  background: 0.02
+false_blob_radius_px: 4
+false_blob_lifetime_frames: 20
+coherence_frames: 20
+latency_frames: 0
