@@ -10,6 +10,12 @@ void ReadOrb(const YamlMap& m, OrbExtractor::Options* o) {
   o->fast_threshold = m.Int("fast_threshold", o->fast_threshold, 1, 100);
   o->min_fast_threshold =
       m.Int("min_fast_threshold", o->min_fast_threshold, 1, o->fast_threshold);
+  // The range above holds a given min_fast_threshold only; the default (7)
+  // must not exceed a lower fast_threshold either (found by fuzzing).
+  if (o->min_fast_threshold > o->fast_threshold) {
+    m.Fail("fast_threshold", "must be at least min_fast_threshold (" +
+                                 std::to_string(o->min_fast_threshold) + ")");
+  }
   o->cell_size_px = m.Int("cell_size_px", o->cell_size_px, 8, 200);
   m.Finish();
 }
@@ -24,6 +30,10 @@ void ReadTracking(const YamlMap& m, Tracker::Options* o) {
   o->min_inliers = m.Int("min_inliers", o->min_inliers, 5, 1000);
   o->min_inliers_after_reloc =
       m.Int("min_inliers_after_reloc", o->min_inliers_after_reloc, o->min_inliers, 1000);
+  if (o->min_inliers_after_reloc < o->min_inliers) {  // the default, below a given min
+    m.Fail("min_inliers", "must be at most min_inliers_after_reloc (" +
+                              std::to_string(o->min_inliers_after_reloc) + ")");
+  }
   o->keyframe_max_frames = m.Int("keyframe_max_frames", o->keyframe_max_frames, 1, 1000);
   o->keyframe_min_frames = m.Int("keyframe_min_frames", o->keyframe_min_frames, 0, 1000);
   o->keyframe_ratio = m.Number("keyframe_ratio", o->keyframe_ratio, 0.1, 1.0);

@@ -67,6 +67,11 @@ check "slam --set scene.x is refused too" \
 check "a misspelt field under a known prefix is refused" \
   run 2 render "${tiny[@]}" --set plan.radius=3 --out "$tmp/o1"
 check "... naming it" contains "'radius'"
+check "a fast_threshold below the default min_fast_threshold is refused" \
+  run 2 slam --sequence "$tmp/seq" --set slam.orb.fast_threshold=2 --out "$tmp/o1"
+check "... naming it" contains "'orb.fast_threshold'"
+check "a min_inliers above the default min_inliers_after_reloc is refused" \
+  run 2 slam --sequence "$tmp/seq" --set slam.tracking.min_inliers=60 --out "$tmp/o1"
 check "nothing written by any of them" test ! -e "$tmp/o1"
 check "sweep --set without slam. is refused" \
   run 2 sweep --set semantic.window=6,10 --emit-jobs "$tmp/jobs.txt" --out "$tmp/sw"
