@@ -149,6 +149,7 @@ std::string Report(uint64_t seed, const std::string& set, double ate_m) {
                         {"plan", "flightplans/circumvolant.yaml"},
                         {"lighting", "scenes/lighting/normal.yaml"},
                         {"set", nlohmann::json::array({set})}};
+  r["tracking"] = {{"frames", 1200}, {"tracked_frames", 1190}};
   r["success"] = {{"success", true}};
   r["ate"] = {{"sim3", {{"rmse_m", ate_m}}}};
   r["objects"] = {{"truth_visible", 3},   {"mapped_visible", 3},

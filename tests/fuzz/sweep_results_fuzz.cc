@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "slam/core/json_text.h"
 #include "tests/fuzz/fuzz_util.h"
 #include "tools/ptisim/run_report.h"
 #include "tools/ptisim/sweep.h"
@@ -24,7 +25,7 @@ void FuzzOneInput(std::string_view input) {
   const std::string summary = tools::FormatSummary(merged, cells);
   tools::ResultsCsv(merged.results);
   // As the merge writes summary.json.
-  tools::SummaryJson(merged, cells).dump(2);
+  slam::JsonText(tools::SummaryJson(merged, cells));
   const std::string out = ScratchDir() + "/merged";
   std::filesystem::create_directories(out);
   tools::WriteSweepReport(out, merged, cells, summary);

@@ -259,6 +259,13 @@ TEST_F(MergeTest, ReportsThatAreNotRunReportsAreListedNotCounted) {
   const MergeInput input = ReadResults({dir_});
   ASSERT_EQ(input.results.size(), 1u);
   ASSERT_EQ(input.problems.size(), 3u);
+  // A run folder's configuration is read for its cell: its fields' types
+  // are checked too (fuzzing: a list as the seed threw nlohmann's type_error).
+  nlohmann::json odd_seed = nlohmann::json::parse(Report(true, 0.01, 100, true));
+  odd_seed["configuration"]["seed"] = {"x"};
+  WriteReport("job_0002", odd_seed.dump());
+  testing::ExpectInputError([&] { ReadResults({dir_ + "/runs/job_0002"}); },
+                            {"configuration.seed is not a whole number"});
   EXPECT_NE(input.problems[0].find("job_0001: "), std::string::npos);
   EXPECT_NE(input.problems[0].find("not a ptisim run report (not a JSON object)"),
             std::string::npos);

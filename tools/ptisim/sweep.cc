@@ -131,6 +131,19 @@ std::string ReportFault(const nlohmann::json& report) {
   if (!report.is_object()) return "not a JSON object";
   if (!report.contains("configuration") || !report["configuration"].is_object())
     return "no configuration object";
+  // The fields RunFolderResult reads, of the types it reads them as.
+  const nlohmann::json& c = report["configuration"];
+  if (c.contains("seed") && !c["seed"].is_number_unsigned())
+    return "configuration.seed is not a whole number";
+  for (const char* key : {"plan", "lighting"}) {
+    if (c.contains(key) && !c[key].is_string())
+      return std::string("configuration.") + key + " is not text";
+  }
+  if (c.contains("set") &&
+      (!c["set"].is_array() ||
+       !std::all_of(c["set"].begin(), c["set"].end(),
+                    [](const nlohmann::json& s) { return s.is_string(); })))
+    return "configuration.set is not a list of KEY=VALUE texts";
   if (!report.contains("tracking") || !report["tracking"].is_object() ||
       !report["tracking"].contains("frames") ||
       !report["tracking"]["frames"].is_number_integer())
