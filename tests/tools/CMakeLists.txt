@@ -7,22 +7,14 @@ ptisim_add_test(tools_lighting_analysis_test SRCS lighting_analysis_test.cc LINK
 # they took 80 s of CI's time, and the libraries they drive are covered by
 # the unit tests there (tools/test).
 if(NOT PTISIM_SANITIZE)
-  add_test(NAME tools_ptisim_cli_test
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ptisim_cli_test.sh $<TARGET_FILE:ptisim>
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  add_test(NAME tools_ptisim_slam_cli_test
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ptisim_slam_cli_test.sh $<TARGET_FILE:ptisim>
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # tools_NAME runs NAME.sh against the Release ptisim, from the repository root.
+  foreach(script ptisim_cli_test ptisim_slam_cli_test ptisim_hardening_cli_test
+          ptisim_input_cli_test ptisim_sweep_cli_test)
+    add_test(NAME tools_${script}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh $<TARGET_FILE:ptisim>
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endforeach()
   set_tests_properties(tools_ptisim_slam_cli_test PROPERTIES LABELS "integration;heavy")
-  add_test(NAME tools_ptisim_hardening_cli_test
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ptisim_hardening_cli_test.sh $<TARGET_FILE:ptisim>
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  add_test(NAME tools_ptisim_input_cli_test
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ptisim_input_cli_test.sh $<TARGET_FILE:ptisim>
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  add_test(NAME tools_ptisim_sweep_cli_test
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ptisim_sweep_cli_test.sh $<TARGET_FILE:ptisim>
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
 ptisim_add_test(tools_young_map_collapse_test SRCS young_map_collapse_test.cc
   LINK ptisim_tool_common LABELS integration heavy)
