@@ -157,6 +157,25 @@ std::optional<ImageHeader> ReadImageHeader(const unsigned char* b, size_t size) 
   return std::nullopt;
 }
 
+std::string PngChunkRefusal(const unsigned char* b, size_t size) {
+  if (size < 8 || std::memcmp(b, "\x89PNG\r\n\x1a\n", 8) != 0) return "";
+  // A chunk: length (4 bytes, big-endian), type (4), data, CRC (4).
+  for (size_t at = 8; at + 8 <= size;) {
+    const uint64_t length = uint64_t{b[at]} << 24 | uint64_t{b[at + 1]} << 16 |
+                            uint64_t{b[at + 2]} << 8 | b[at + 3];
+    const std::string type(reinterpret_cast<const char*>(b + at + 4), 4);
+    const size_t left = size - at - 8;  // after the length and type
+    if (length + 4 > left) {
+      return "PNG chunk '" + type + "' at byte " + std::to_string(at) + " claims " +
+             std::to_string(length) + " bytes of data and a CRC, but only " +
+             std::to_string(left) + " bytes follow: the image is truncated or corrupt";
+    }
+    if (type == "IEND") return "";
+    at += 12 + length;
+  }
+  return "the PNG ends before its IEND chunk: the image is truncated";
+}
+
 std::string TextureRefusal(const std::optional<ImageHeader>& header,
                            uint64_t* texture_bytes) {
   if (!header) return "not a PNG or JPEG image (glTF 2.0 allows only those)";
@@ -210,8 +229,11 @@ bool LoadGuard::LoadImage(tinygltf::Image* image, int index, std::string* err,
                           const unsigned char* bytes, int size, void* user) {
   auto* guard = static_cast<LoadGuard*>(user);
   // The size comes from the header, before stb_image allocates the pixels.
-  const std::string refusal = TextureRefusal(
-      ReadImageHeader(bytes, static_cast<size_t>(size)), &guard->texture_bytes_);
+  std::string refusal = PngChunkRefusal(bytes, static_cast<size_t>(size));
+  if (refusal.empty()) {
+    refusal = TextureRefusal(ReadImageHeader(bytes, static_cast<size_t>(size)),
+                             &guard->texture_bytes_);
+  }
   if (refusal.empty()) {
     return tinygltf::LoadImageData(image, index, err, warn, req_width, req_height, bytes,
                                    size, nullptr);

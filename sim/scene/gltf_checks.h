@@ -51,6 +51,11 @@ struct ImageHeader {
 // The header of a PNG or JPEG file in memory; nullopt for anything else
 // (glTF 2.0 images are PNG or JPEG) or a header cut short.
 std::optional<ImageHeader> ReadImageHeader(const unsigned char* bytes, size_t size);
+// Why a PNG's chunks do not fit its bytes ("" when they do, and for anything
+// not PNG): every chunk's length must lie within the file, up to an IEND.
+// stb_image (tinygltf's decoder) reserves an IDAT chunk's stated length
+// before reading it, so a 4 KB file claiming a 1.8 GB chunk would take that.
+std::string PngChunkRefusal(const unsigned char* bytes, size_t size);
 // Memory a texture of that header takes once imported, bytes: tinygltf's
 // RGBA copy plus the scene's sRGB texture and its mip chain.
 uint64_t TextureBytes(const ImageHeader& header);

@@ -201,6 +201,33 @@ TEST_F(GltfChecks, A20000PixelTextureIsRefusedFromItsHeader) {
                    {"field 'images[0]'", "20000x20000 pixels", "at most 8192"});
 }
 
+TEST_F(GltfChecks, APngChunkLongerThanTheFileIsRefusedBeforeDecoding) {
+  // The fuzzer's finding: a 4.4 KB GLB whose 8x8 PNG has an IDAT chunk
+  // claiming 1.85 GB made stb_image reserve that much before reading it.
+  slam::WriteImage(Path("model/tex.png"), cv::Mat(8, 8, CV_8UC1, cv::Scalar(7)));
+  std::ifstream in(Path("model/tex.png"), std::ios::binary);
+  std::vector<unsigned char> png{std::istreambuf_iterator<char>(in), {}};
+  EXPECT_EQ(gltf::PngChunkRefusal(png.data(), png.size()), "");
+  const std::string text(png.begin(), png.end());
+  ASSERT_NE(text.find("IDAT"), std::string::npos);
+  const size_t idat = text.find("IDAT") - 4;                // the chunk's length field
+  const unsigned char claim[4] = {0x6E, 0x74, 0x22, 0x18};  // 1,853,104,664
+  std::memcpy(png.data() + idat, claim, 4);
+  const std::string refusal = gltf::PngChunkRefusal(png.data(), png.size());
+  EXPECT_NE(refusal.find("PNG chunk 'IDAT' at byte " + std::to_string(idat) +
+                         " claims 1853104664 bytes"),
+            std::string::npos)
+      << refusal;
+  // Cut anywhere inside a chunk, the image is refused too.
+  std::vector<unsigned char> cut(png.begin(), png.begin() + 40);
+  EXPECT_NE(gltf::PngChunkRefusal(cut.data(), cut.size()), "");
+  // Through the importer: the field and the reason, no allocation.
+  Write("model/tex.png", std::string(png.begin(), png.end()));
+  WriteTriangleBin("model/tri.bin");
+  ExpectInputError([&] { Import(WriteModel("tri.bin", R"([{"uri": "tex.png"}])")); },
+                   {"field 'images[0]'", "truncated or corrupt"});
+}
+
 TEST_F(GltfChecks, InstanceIdsMustFitSixteenBits) {
   WriteTriangleBin("model/tri.bin");
   EXPECT_EQ(Import(WriteModel("tri.bin", "", R"({"ptisim_instance": 65535})"))
