@@ -2,7 +2,7 @@
 ptisim_add_library(ptisim_tool_common
   SRCS ptisim/common.cc ptisim/semantic_results.cc ptisim/simulation.cc ptisim/slam_results.cc
        ptisim/slam_session.cc ptisim/sweep.cc ptisim/chart.cc ptisim/run_report.cc
-       ptisim/lighting_analysis.cc
+       ptisim/lighting_analysis.cc ptisim/campaign.cc
   PUBLIC_LINK sim_dataset sim_flight sim_lighting sim_segmenter sim_render sim_scene slam_eval
               slam_pipeline slam_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(ptisim_tool_common PRIVATE PTISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,4 +1,5 @@
 ptisim_add_test(tools_sweep_test SRCS sweep_test.cc LINK ptisim_tool_common)
+ptisim_add_test(tools_campaign_test SRCS campaign_test.cc LINK ptisim_tool_common)
 ptisim_add_test(tools_run_report_test SRCS run_report_test.cc LINK ptisim_tool_common)
 ptisim_add_test(tools_simulation_test SRCS simulation_test.cc LINK ptisim_tool_common)
 ptisim_add_test(tools_lighting_analysis_test SRCS lighting_analysis_test.cc LINK ptisim_tool_common)

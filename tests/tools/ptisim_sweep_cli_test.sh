@@ -11,7 +11,7 @@ source "$(dirname "$0")/cli_test_lib.sh"
 
 tiny=(--frames 60 --size 320x240)
 
-for cmd in sweep stress merge bench; do
+for cmd in sweep stress campaign merge bench; do
   check "help $cmd" run 0 "$cmd" --help
 done
 
@@ -74,6 +74,34 @@ check "stress runs" run 0 stress --scenarios normal,rapid_rotation --runs 1 "${t
 check "stress prints the Table 7 layout" contains "Table 7 layout"
 check "stress shows the paper's rapid rotation cell" contains "6/10, 0.2802 m"
 check "stress wrote its plot" test -s "$tmp/stress/stress_ate.png" -a -s "$tmp/stress/report.md"
+
+# Campaign: scenarios drawn at random, every one checked as a run before
+# anything is written.
+check "campaign refuses to fix a drawn key" run 2 campaign --set plan.radius_m=3 --out "$tmp/cbad1"
+check "the drawn key is named" contains "plan.radius_m=3"
+check "campaign refuses an unknown family" run 2 campaign --family giant --out "$tmp/cbad2"
+check "campaign takes no --size (it draws it)" run 2 campaign --size 320x240 --out "$tmp/cbad3"
+check "nothing written on bad campaign input" test ! -e "$tmp/cbad1" -a ! -e "$tmp/cbad2" -a ! -e "$tmp/cbad3"
+check "12 miniature scenarios are valid runs" run 0 campaign --count 12 --campaign-seed 3 --out "$tmp/cmini" --emit-jobs "$tmp/cmini.txt"
+check "12 job lines" test "$(wc -l <"$tmp/cmini.txt")" -eq 12
+check "the scenario is on the line" grep -q -- "--set plan.radius_m=.*--set plan.direction=.*--seed" "$tmp/cmini.txt"
+check "8 full-size scenarios are valid runs" run 0 campaign --family full-size --count 8 --campaign-seed 3 --out "$tmp/cfull" --emit-jobs "$tmp/cfull.txt"
+check "full-size flies both towers" test "$(grep -c tower_35kv_t "$tmp/cfull.txt")" -gt 0 -a "$(grep -c double_circuit "$tmp/cfull.txt")" -gt 0
+check "the same campaign seed draws the same jobs" run 0 campaign --count 12 --campaign-seed 3 --out "$tmp/cmini2" --emit-jobs "$tmp/cmini2.txt"
+sed "s#cmini2#cmini#g" "$tmp/cmini2.txt" >"$tmp/cmini2.renamed"
+check "identical job lines" same "$tmp/cmini.txt" "$tmp/cmini2.renamed"
+check "another campaign seed" run 0 campaign --count 12 --campaign-seed 4 --out "$tmp/cmini4" --emit-jobs "$tmp/cmini4.txt"
+sed "s#cmini4#cmini#g" "$tmp/cmini4.txt" >"$tmp/cmini4.renamed"
+check "other job lines" test "$(comm -12 <(sort "$tmp/cmini.txt") <(sort "$tmp/cmini4.renamed") | wc -l)" -eq 0
+check "campaign runs" run 0 campaign --count 2 --campaign-seed 3 --frames 40 --jobs 2 --out "$tmp/camp"
+check "campaign prints the distribution" contains "Campaign: 2 scenarios merged"
+check "campaign names the worst with their command lines" contains "/runs/job_0001 >"
+check "campaign wrote its report, plot and JSON" test -s "$tmp/camp/report.md" -a -s "$tmp/camp/campaign_ate_coverage.png" -a -s "$tmp/camp/results.csv"
+check "summary.json has the campaign" grep -q '"campaign"' "$tmp/camp/summary.json"
+check "campaign resumes" run 0 campaign --count 2 --campaign-seed 3 --frames 40 --out "$tmp/camp" --resume
+check "resume ran no job" contains "0 to run, 2 done before"
+check "merge of a campaign" run 0 merge "$tmp/camp"
+check "merge prints the distribution" contains "Campaign: 2 scenarios merged"
 
 # Bench: a run plus the Table 8 layout.
 check "bench runs" run 0 bench "${tiny[@]}" --out "$tmp/bench"

@@ -19,6 +19,7 @@
 #include "slam/core/json_text.h"
 #include "slam/core/output_dir.h"
 #include "slam/core/text_file.h"
+#include "tools/ptisim/campaign.h"
 #include "tools/ptisim/common.h"
 #include "tools/ptisim/run_report.h"
 #include "tools/ptisim/sweep.h"
@@ -30,13 +31,17 @@ namespace fs = std::filesystem;
 namespace {
 
 struct SweepCliOptions {
-  std::string kind = "sweep";     // or "stress"
+  std::string kind = "sweep";     // "stress" or "campaign"
   std::vector<std::string> sets;  // key=LIST (one value: fixed, more: swept)
   std::string lighting, plan;     // lists
   std::string scenarios = "normal,rapid_rotation,light_change";  // stress
   std::string seeds = "1";
   bool seeds_given = false;  // --seeds was on the command line
   int runs = 10;             // stress: seeds 1..runs unless --seeds
+  // campaign: how many scenarios, drawn under which seed, of which towers.
+  int count = 50;
+  uint64_t campaign_seed = 1;
+  std::string family = "miniature";
   int jobs = 1;
   std::string emit_jobs;
   std::string out;
@@ -63,7 +68,29 @@ std::vector<std::string> FixedArgs(const SweepCliOptions& o) {
   return args;
 }
 
+// A campaign's jobs: its drawn scenarios, each with the --set values every
+// job shares (one value each; a drawn key cannot be fixed).
+std::vector<SweepJob> PlanCampaign(const SweepCliOptions& o) {
+  std::vector<std::string> fixed = FixedArgs(o);
+  for (const std::string& set : o.sets) {
+    const SweepAxis axis = SetAxis(set);
+    if (axis.values.size() != 1 || IsDrawnKey(axis.name)) {
+      throw slam::InputError(
+          slam::InputLocation{"--set", 0, 0, ""},
+          "'" + set +
+              "': a campaign draws its scenarios; --set takes one value, and not for "
+              "plan.radius_m, altitude_m, gimbal, start_angle_deg, direction or "
+              "lighting.sun (see ptisim campaign --help)");
+    }
+    fixed.insert(fixed.end(), axis.values[0].args.begin(), axis.values[0].args.end());
+  }
+  return CampaignJobs(DrawScenarios(ParseCampaignFamily(o.family),
+                                    static_cast<size_t>(o.count), o.campaign_seed),
+                      fixed);
+}
+
 std::vector<SweepJob> Plan(const SweepCliOptions& o) {
+  if (o.kind == "campaign") return PlanCampaign(o);
   std::vector<SweepAxis> axes;
   std::vector<std::string> fixed = FixedArgs(o);
   for (const std::string& set : o.sets) {
@@ -329,14 +356,21 @@ void RunSweep(const SweepCliOptions& o) {
               out.c_str());
 }
 
+// The options of sweep, stress and campaign; a campaign draws the plan's
+// orbit, the lighting, the scene and the image size, so it takes none of them.
 void AddSweepOptions(CLI::App* cmd, SweepCliOptions* o) {
+  const bool campaign = o->kind == "campaign";
   cmd->add_option(
       "--set", o->sets,
-      "KEY=LIST: a `ptisim run` --set key swept over a comma list with ranges "
-      "lo..hi[..step] (one value: set in every job); repeatable");
-  cmd->add_option("--plan", o->plan, "flight plans, comma list (names or files)");
-  cmd->add_option("--lighting", o->lighting,
-                  "lighting scenarios, comma list (names in scenes/lighting or files)");
+      campaign ? "KEY=VALUE: a `ptisim run` --set option of every job (not a key "
+                 "the campaign draws); repeatable"
+               : "KEY=LIST: a `ptisim run` --set key swept over a comma list with "
+                 "ranges lo..hi[..step] (one value: set in every job); repeatable");
+  if (!campaign) {
+    cmd->add_option("--plan", o->plan, "flight plans, comma list (names or files)");
+    cmd->add_option("--lighting", o->lighting,
+                    "lighting scenarios, comma list (names in scenes/lighting or files)");
+  }
   cmd->add_option("--jobs", o->jobs,
                   "jobs at a time on this machine (each uses 2 threads)")
       ->check(CLI::Range(1, 256))
@@ -345,14 +379,15 @@ void AddSweepOptions(CLI::App* cmd, SweepCliOptions* o) {
       "--emit-jobs", o->emit_jobs,
       "write one command per job to FILE (for GNU parallel) and FILE.sbatch (a "
       "Slurm array) instead of running them");
-  cmd->add_option("--out", o->out, "sweep folder")->required();
+  cmd->add_option("--out", o->out, campaign ? "campaign folder" : "sweep folder")
+      ->required();
   cmd->add_flag("--force", o->force, "replace an existing sweep folder or jobs file");
   cmd->add_flag("--resume", o->resume,
                 "continue the same sweep in --out: run only the jobs without a report");
-  cmd->add_option("--scene", o->scene, "scene YAML of every job");
+  if (!campaign) cmd->add_option("--scene", o->scene, "scene YAML of every job");
   cmd->add_option("--mode", o->mode, "lockstep or realtime, every job");
   cmd->add_option("--config", o->config, "SLAM settings YAML of every job");
-  cmd->add_option("--size", o->size, "image size WxH of every job");
+  if (!campaign) cmd->add_option("--size", o->size, "image size WxH of every job");
   cmd->add_option("--segmenter", o->segmenter, "simulated segmenter of every job");
   cmd->add_option("--frames", o->frames, "only the first K frames of every job (0: all)")
       ->check(CLI::NonNegativeNumber);
@@ -387,6 +422,29 @@ void AddSweepCommands(CLI::App* app) {
   t->add_option("--seeds", stress->seeds, "seeds instead of --runs (list, ranges)")
       ->each([stress](const std::string&) { stress->seeds_given = true; });
   t->callback([stress] { RunSweep(*stress); });
+
+  auto campaign = std::make_shared<SweepCliOptions>();
+  campaign->kind = "campaign";
+  CLI::App* c = app->add_subcommand(
+      "campaign",
+      "Run `ptisim run` on scenarios drawn at random (orbit, gimbal target, sun, "
+      "lighting profile, image size, world seed; docs/campaign.md); print their "
+      "distribution and the worst five");
+  AddSweepOptions(c, campaign.get());
+  c->add_option("--count", campaign->count, "scenarios to draw")
+      ->check(CLI::Range(1, static_cast<int>(kMaxSweepJobs)))
+      ->capture_default_str();
+  c->add_option("--campaign-seed", campaign->campaign_seed,
+                "the seed the scenarios are drawn with (the same seed, the same "
+                "scenarios)")
+      ->check(kSeedCheck)
+      ->capture_default_str();
+  c->add_option("--family", campaign->family,
+                "miniature (the rooftop T tower) or full-size (tower_35kv_t and "
+                "double_circuit)")
+      ->check(CLI::IsMember({"miniature", "full-size"}))
+      ->capture_default_str();
+  c->callback([campaign] { RunSweep(*campaign); });
 
   auto dirs = std::make_shared<std::vector<std::string>>();
   auto out = std::make_shared<std::string>();

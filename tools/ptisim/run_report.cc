@@ -184,7 +184,21 @@ void WriteSweepReport(const std::string& dir, const MergeInput& input,
                       const std::vector<CellSummary>& cells, const std::string& summary) {
   std::string md =
       std::string("# PTI-Sim ") + input.kind + " report\n\n" + summary + "\n";
-  if (input.kind == "stress") {
+  if (input.kind == "campaign") {
+    // Every scenario as a point: how much of the flight it covers, how well.
+    Chart chart("ATE RMSE against coverage, one point per scenario",
+                "coverage (frames with a pose / all), %", "ATE RMSE, cm");
+    chart.YFromZero();
+    std::vector<cv::Point2d> points;
+    for (const JobResult& r : input.results) {
+      const auto coverage = ReportNumber(r.report, "tracking.coverage");
+      const auto ate = ReportNumber(r.report, "ate.sim3.rmse_m");
+      if (coverage && ate) points.push_back({100.0 * *coverage, 100.0 * *ate});
+    }
+    chart.Points(points, SeriesColour(0), "scenario", 5);
+    slam::WriteImage(dir + "/campaign_ate_coverage.png", chart.Render());
+    md += "![ATE against coverage](campaign_ate_coverage.png)\n";
+  } else if (input.kind == "stress") {
     // ATE of every run, one column per scenario.
     std::map<std::string, int> column;
     for (const CellSummary& c : cells)

@@ -86,15 +86,30 @@ nlohmann::json WriteSlamResults(const slam::System& system, const std::string& d
   system.WriteMapPly(dir + "/map_points.ply");
 
   const slam::SystemStats stats = system.Stats();
+  // Initialisation: the first frame tracked, counted from the first frame given.
+  int init_frames = -1;
+  double init_t_s = -1.0;
+  const std::vector<slam::FrameRecord>& records = system.frames();
+  for (size_t i = 0; i < records.size(); ++i) {
+    if (records[i].state != slam::TrackingState::kOk) continue;
+    init_frames = static_cast<int>(i);
+    init_t_s = slam::NsToSeconds(records[i].t_ns - records.front().t_ns);
+    break;
+  }
   nlohmann::json report;
   report["configuration"] = std::move(configuration);
-  report["tracking"] = {{"frames", stats.frames},
-                        {"tracked_frames", static_cast<int>(frames.size())},
-                        {"lost_frames", stats.lost_frames},
-                        {"relocalisations", stats.relocalisations},
-                        {"resets", stats.resets},
-                        {"keyframes", stats.keyframes},
-                        {"map_points", stats.points}};
+  report["tracking"] = {
+      {"frames", stats.frames},
+      {"tracked_frames", static_cast<int>(frames.size())},
+      {"coverage",
+       stats.frames > 0 ? static_cast<double>(frames.size()) / stats.frames : 0.0},
+      {"init_frames", init_frames},  // -1: never
+      {"init_t_s", init_frames < 0 ? nlohmann::json() : nlohmann::json(init_t_s)},
+      {"lost_frames", stats.lost_frames},
+      {"relocalisations", stats.relocalisations},
+      {"resets", stats.resets},
+      {"keyframes", stats.keyframes},
+      {"map_points", stats.points}};
   report["mapping"] = {{"scale_anchored_bas", stats.scale_anchored_bas}};
   report["loops"] = {{"closed", stats.loops_closed},
                      {"closures", nlohmann::json::array()}};

@@ -12,6 +12,7 @@
 #include "slam/core/text_file.h"
 #include "slam/eval/paper_reference.h"
 #include "slam/eval/trajectory_error.h"
+#include "tools/ptisim/campaign.h"
 #include "tools/ptisim/lighting_analysis.h"
 
 namespace ptisim::tools {
@@ -79,18 +80,6 @@ double Median(const std::vector<double>& values) {
 
 double Mean(const std::vector<double>& values) {
   return values.empty() ? -1.0 : slam::Summarize(values).mean;
-}
-
-// A number at a dotted path of `j`, if there.
-std::optional<double> At(const nlohmann::json& j, const std::string& path) {
-  const nlohmann::json* node = &j;
-  for (const std::string& key : SplitOn(path, ".")) {
-    if (!node->is_object() || !node->contains(key)) return std::nullopt;
-    node = &(*node)[key];
-  }
-  if (node->is_number()) return node->get<double>();
-  if (node->is_boolean()) return node->get<bool>() ? 1.0 : 0.0;
-  return std::nullopt;
 }
 
 std::string Fixed(double value, int digits, double scale = 1.0) {
@@ -198,6 +187,17 @@ void RejectOverlappingFolders(const std::vector<std::string>& dirs) {
 }
 
 }  // namespace
+
+std::optional<double> ReportNumber(const nlohmann::json& j, const std::string& path) {
+  const nlohmann::json* node = &j;
+  for (const std::string& key : SplitOn(path, ".")) {
+    if (!node->is_object() || !node->contains(key)) return std::nullopt;
+    node = &(*node)[key];
+  }
+  if (node->is_number()) return node->get<double>();
+  if (node->is_boolean()) return node->get<bool>() ? 1.0 : 0.0;
+  return std::nullopt;
+}
 
 std::vector<std::string> ExpandList(const std::string& text, const std::string& option) {
   std::vector<std::string> values;
@@ -437,6 +437,7 @@ MergeInput ReadResults(const std::vector<std::string>& dirs) {
           r.name = j.at("name").get<std::string>();
           r.cell = j.at("cell").get<std::string>();
           r.seed = j.at("seed").get<uint64_t>();
+          r.command = j.value("command", std::string());
           for (const nlohmann::json& p : j.at("point"))
             r.point.push_back({p.at(0).get<std::string>(), p.at(1).get<std::string>()});
         } catch (const nlohmann::json::exception& e) {
@@ -483,31 +484,36 @@ std::vector<CellSummary> SummarizeCells(const std::vector<JobResult>& results) {
     for (const JobResult* r : members[c.cell]) {
       const nlohmann::json& j = r->report;
       ++c.runs;
-      if (At(j, "success.success").value_or(0.0) > 0.5) {
+      if (ReportNumber(j, "success.success").value_or(0.0) > 0.5) {
         ++c.slam_success;
-        if (auto v = At(j, "ate.sim3.rmse_m")) ate.push_back(*v);
+        if (auto v = ReportNumber(j, "ate.sim3.rmse_m")) ate.push_back(*v);
       } else {
         c.failed_seeds.push_back(r->seed);
       }
-      const auto visible = At(j, "objects.truth_visible");
-      const auto mapped = At(j, "objects.mapped_visible");
-      const int dups = static_cast<int>(At(j, "objects.duplicates").value_or(0));
-      const int ghosts = static_cast<int>(At(j, "objects.ghosts").value_or(0));
+      const auto visible = ReportNumber(j, "objects.truth_visible");
+      const auto mapped = ReportNumber(j, "objects.mapped_visible");
+      const int dups =
+          static_cast<int>(ReportNumber(j, "objects.duplicates").value_or(0));
+      const int ghosts = static_cast<int>(ReportNumber(j, "objects.ghosts").value_or(0));
       c.duplicates += dups;
       c.ghosts += ghosts;
       if (visible && mapped && *mapped >= *visible && dups == 0 && ghosts == 0)
         ++c.all_mapped;
-      if (At(j, "geo.association_correct").value_or(0.0) > 0.5) ++c.association_right;
-      if (auto v = At(j, "objects.rmse_m")) object.push_back(*v);
-      if (auto v = At(j, "geo.rmse_m")) {
+      if (ReportNumber(j, "geo.association_correct").value_or(0.0) > 0.5)
+        ++c.association_right;
+      if (auto v = ReportNumber(j, "objects.rmse_m")) object.push_back(*v);
+      if (auto v = ReportNumber(j, "geo.rmse_m")) {
         geo.push_back(*v);
-        c.geo_max_m = std::max(c.geo_max_m, At(j, "geo.max_m").value_or(*v));
+        c.geo_max_m = std::max(c.geo_max_m, ReportNumber(j, "geo.max_m").value_or(*v));
       }
-      if (auto v = At(j, "timing.semantic_batch_ms.median")) batch.push_back(*v);
-      if (auto v = At(j, "timing.depth_ms.median")) depth.push_back(*v);
-      if (auto v = At(j, "timing.positioning_ms.median")) positioning.push_back(*v);
-      if (auto v = At(j, "objects.points_per_batch.median_points")) points.push_back(*v);
-      if (auto v = At(j, "objects.batch_period_s")) period.push_back(*v);
+      if (auto v = ReportNumber(j, "timing.semantic_batch_ms.median"))
+        batch.push_back(*v);
+      if (auto v = ReportNumber(j, "timing.depth_ms.median")) depth.push_back(*v);
+      if (auto v = ReportNumber(j, "timing.positioning_ms.median"))
+        positioning.push_back(*v);
+      if (auto v = ReportNumber(j, "objects.points_per_batch.median_points"))
+        points.push_back(*v);
+      if (auto v = ReportNumber(j, "objects.batch_period_s")) period.push_back(*v);
     }
     c.ate_rmse_m = Mean(ate);
     c.object_rmse_m = Mean(object);
@@ -631,7 +637,9 @@ std::string FailureList(const std::vector<JobResult>& results) {
 std::string FormatSummary(const MergeInput& input,
                           const std::vector<CellSummary>& cells) {
   std::string text;
-  if (input.kind == "stress") {
+  if (input.kind == "campaign") {
+    text += FormatCampaign(input);
+  } else if (input.kind == "stress") {
     text +=
         "Table 7 layout (success by the Section 4.6.1 rule: not lost without "
         "recovery, ATE RMSE within the scene-scaled limit; ATE mean over the "
@@ -717,6 +725,9 @@ std::string ResultsCsv(const std::vector<JobResult>& results) {
       {"batch_period_s", "objects.batch_period_s"},
       {"track_ms", "timing.track_ms.median"},
       {"wall_s", "timing.wall_s"},
+      {"coverage", "tracking.coverage"},
+      {"init_t_s", "tracking.init_t_s"},
+      {"resets", "tracking.resets"},
   };
   std::string text = "job,cell,seed";
   for (const auto& [name, path] : columns) text += "," + name;
@@ -724,7 +735,7 @@ std::string ResultsCsv(const std::vector<JobResult>& results) {
   for (const JobResult& r : results) {
     text += r.name + ",\"" + r.cell + "\"," + std::to_string(r.seed);
     for (const auto& [name, path] : columns) {
-      const std::optional<double> v = At(r.report, path);
+      const std::optional<double> v = ReportNumber(r.report, path);
       text += "," + (v ? NumberText(*v) : std::string());
     }
     text += "\n";
@@ -771,10 +782,12 @@ nlohmann::json SummaryJson(const MergeInput& input,
                         {"failure_t_s", success->value("failure_t_s", nlohmann::json())},
                         {"light", success->value("light", nlohmann::json())}});
   }
-  return {{"kind", input.kind},
-          {"cells", list},
-          {"failures", failures},
-          {"problems", input.problems}};
+  nlohmann::json summary = {{"kind", input.kind},
+                            {"cells", list},
+                            {"failures", failures},
+                            {"problems", input.problems}};
+  if (input.kind == "campaign") summary["campaign"] = CampaignJson(input);
+  return summary;
 }
 
 }  // namespace ptisim::tools

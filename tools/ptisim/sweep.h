@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -89,13 +90,18 @@ struct JobResult {
   std::string name, cell;
   std::vector<std::pair<std::string, std::string>> point;
   uint64_t seed = 1;
+  std::string command;    // its command line (sweep.json), "" for a run folder
   nlohmann::json report;  // its report.json
 };
+
+// The number (a boolean as 0 or 1) at a dotted path of a report,
+// "ate.sim3.rmse_m"; nullopt when absent or of another type.
+std::optional<double> ReportNumber(const nlohmann::json& report, const std::string& path);
 
 struct MergeInput {
   std::vector<JobResult> results;
   std::vector<std::string> problems;  // "job_0003: no report.json (not run or failed)"
-  std::string kind = "sweep";         // "sweep" or "stress"
+  std::string kind = "sweep";         // "sweep", "stress" or "campaign"
 };
 
 // Reads the jobs of sweep folders (sweep.json) or single `ptisim run`
