@@ -10,7 +10,7 @@ ptisim_add_test(tools_lighting_analysis_test SRCS lighting_analysis_test.cc LINK
 if(NOT PTISIM_SANITIZE)
   # tools_NAME runs NAME.sh against the Release ptisim, from the repository root.
   foreach(script ptisim_cli_test ptisim_slam_cli_test ptisim_hardening_cli_test
-          ptisim_input_cli_test ptisim_sweep_cli_test)
+          ptisim_input_cli_test ptisim_sweep_cli_test readme_tour_test)
     add_test(NAME tools_${script}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh $<TARGET_FILE:ptisim>
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
