@@ -95,6 +95,12 @@ Camera ReadOrbSlamCameraYaml(const std::string& path, double* fps) {
     FailAt(path, 0, "", std::string("cannot parse: ") + e.what());
   }
   if (!settings.isOpened()) FailAt(path, 0, "", "cannot parse camera settings");
+  // FileStorage asserts (cv::Exception) when a field is looked up in a list
+  // or a scalar: the fuzzer's "[640, 480]:" at the top level.
+  if (!settings.root().isMap()) {
+    FailAt(path, 0, "",
+           "the top level must be a mapping of Camera.* fields (ORB-SLAM2/3 settings)");
+  }
   CheckOrbSlamModel(settings, text, path);
   // ORB-SLAM3 names the first camera Camera1.*; ORB-SLAM2 uses Camera.*.
   const std::string prefix = settings["Camera1.fx"].isNone() ? "Camera." : "Camera1.";

@@ -8,12 +8,14 @@
 #include <string>
 
 #include "slam/core/camera.h"
+#include "slam/core/image_io.h"
 #include "slam/core/transform.h"
 
 namespace ptisim::slam {
 
-// Largest image width or height a settings file may give, pixels.
-constexpr int kMaxCameraSidePx = 16384;
+// Largest image width or height a settings file may give, pixels: what the
+// image reader decodes.
+constexpr int kMaxCameraSidePx = kMaxImageSidePx;
 
 // Writes camera intrinsics in the ORB-SLAM2/3 settings layout ("%YAML:1.0",
 // Camera.fx ...), readable by their mono_tum / mono_euroc examples.

@@ -191,6 +191,13 @@ OIIO::ImageInput::unique_ptr OpenImage(const std::string& path,
                          ShapeText(expected->width, expected->height, expected->depth) +
                          " (the camera's size and bit depth)");
   }
+  if (spec.width > kMaxImageSidePx || spec.height > kMaxImageSidePx) {
+    InputLocation where = At(path);
+    where.field = "size";
+    throw InputError(where, "the image is " + std::to_string(spec.width) + "x" +
+                                std::to_string(spec.height) + " pixels; at most " +
+                                std::to_string(kMaxImageSidePx) + " a side are read");
+  }
   return in;
 }
 

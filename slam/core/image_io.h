@@ -15,6 +15,10 @@
 
 namespace ptisim::slam {
 
+// Largest width or height of an image ReadImage decodes, pixels; the header
+// is read first, so a larger one is refused before its pixels are allocated.
+inline constexpr int kMaxImageSidePx = 16384;
+
 // What ReadImage returns.
 enum class ReadMode {
   kAsIs,   // the file's own depth and channels (alpha dropped): 8U, 16U or 32F, C1 or C3

@@ -268,6 +268,9 @@ TEST_F(ImageIo, ExpectedShapeIsCheckedFromTheHeader) {
         ReadImage(Path("huge.png"), ReadMode::kGray8, {640, 480, CV_8U});
       },
       {"is 20000x20000 8-bit", "expected 640x480 8-bit"});
+  // Without an expected shape (vocabulary training), the side is bounded.
+  testing::ExpectInputError([&] { ReadImage(Path("huge.png")); },
+                            {"field 'size'", "20000x20000 pixels; at most 16384 a side"});
 }
 
 TEST_F(ImageIo, RefusesFoldersAndDevices) {

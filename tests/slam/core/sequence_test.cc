@@ -233,6 +233,11 @@ TEST(Sequence, RefusesMalformedCameraNumbers) {
   EditFile(tum + "/camera.yaml", "Camera.width: 64", "Camera.width: 1e300");
   testing::ExpectInputError([&] { OpenSequence(tum); },
                             {"camera.yaml:15", "Camera.width", "[1, 16384]"});
+  // A list at the top level: cv::FileStorage asserted (the fuzzer's finding).
+  const std::string list = TumFolder("list", "0.0 rgb/a.png\n");
+  slam::WriteTextFile(list + "/camera.yaml", "%YAML:1.0\n[640, 480]:");
+  testing::ExpectInputError([&] { OpenSequence(list); },
+                            {"camera.yaml", "top level must be a mapping"});
 }
 
 TEST(Sequence, ReadsEurocGroundTruthAsCameraPoses) {
