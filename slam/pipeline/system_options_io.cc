@@ -105,8 +105,18 @@ void ReadSemantic(const YamlMap& m, SemanticOptions* o) {
       m.Number("object_depth_sigma_ratio", o->objects.depth_sigma_ratio, 1.0, 1000.0);
   o->geo_source = ParseGeoSource(
       m.Choice("geo_source", GeoSourceName(o->geo_source), {"algorithm1", "object_map"}));
-  o->geo.refit_after = m.Int("geo_refit_after", o->geo.refit_after, 1, 1000);
-  o->geo.refit_best = m.Int("geo_refit_best", o->geo.refit_best, 3, 1000);
+  // The refit takes the best `refit_best` of `refit_after` observations, all
+  // kept in the `max_history` most recent ones.
+  o->geo.refit_after =
+      m.Int("geo_refit_after", o->geo.refit_after, 3, o->geo.max_history);
+  o->geo.refit_best = m.Int("geo_refit_best", o->geo.refit_best, 3, o->geo.refit_after);
+  // As for fast_threshold: the default refit_best (5) must not exceed a lower
+  // refit_after either (found by fuzzing: geo_refit_after 2 passed, then
+  // failed the positioner's Check()).
+  if (o->geo.refit_best > o->geo.refit_after) {
+    m.Fail("geo_refit_after",
+           "must be at least geo_refit_best (" + std::to_string(o->geo.refit_best) + ")");
+  }
   m.Finish();
 }
 

@@ -72,6 +72,11 @@ check "a fast_threshold below the default min_fast_threshold is refused" \
 check "... naming it" contains "'orb.fast_threshold'"
 check "a min_inliers above the default min_inliers_after_reloc is refused" \
   run 2 slam --sequence "$tmp/seq" --set slam.tracking.min_inliers=60 --out "$tmp/o1"
+check "a geo_refit_after below the default geo_refit_best is refused" \
+  run 2 slam --sequence "$tmp/seq" --set slam.semantic.geo_refit_after=2 --out "$tmp/o1"
+check "... naming it" contains "'semantic.geo_refit_after'"
+check "a geo_refit_best above geo_refit_after is refused" \
+  run 2 slam --sequence "$tmp/seq" --set slam.semantic.geo_refit_best=13 --out "$tmp/o1"
 check "nothing written by any of them" test ! -e "$tmp/o1"
 check "sweep --set without slam. is refused" \
   run 2 sweep --set semantic.window=6,10 --emit-jobs "$tmp/jobs.txt" --out "$tmp/sw"
