@@ -122,7 +122,7 @@ void Run(RunCliOptions o) {
   slam::WriteTextFile(out.Path("objects_truth.csv"), objects_csv);
   SemanticTruth truth;
   truth.insulators = slam::ParseTruthObjects(objects_csv, "objects.csv", "insulator");
-  InsulatorVisibility visibility(truth.insulators);
+  InsulatorVisibility visibility(truth.insulators, options.semantic.roi);
 
   auto segmenter = std::make_shared<HandedMaskSegmenter>();
   slam::System system(simulation.camera(), options, vocabulary, segmenter, survey);

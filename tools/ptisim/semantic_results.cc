@@ -422,8 +422,9 @@ std::string FormatFactorTable(const nlohmann::json& factors) {
 
 }  // namespace
 
-InsulatorVisibility::InsulatorVisibility(const std::vector<slam::TruthObject>& insulators)
-    : slot_(1 << 16, -1) {
+InsulatorVisibility::InsulatorVisibility(const std::vector<slam::TruthObject>& insulators,
+                                         const slam::GridRoiOptions& roi)
+    : slot_(1 << 16, -1), roi_(roi) {
   for (const slam::TruthObject& t : insulators) {
     if (t.instance <= 0 || t.instance >= (1 << 16)) continue;
     slot_[t.instance] = static_cast<int>(ids_.size());
@@ -433,23 +434,31 @@ InsulatorVisibility::InsulatorVisibility(const std::vector<slam::TruthObject>& i
 }
 
 void InsulatorVisibility::Add(const cv::Mat& instance) {
-  std::vector<int> pixels(ids_.size(), 0);
+  const int cell = roi_.CellPx(instance.cols);
+  const size_t columns = static_cast<size_t>((instance.cols + cell - 1) / cell);
+  const size_t grid = columns * static_cast<size_t>((instance.rows + cell - 1) / cell);
+  // Per insulator: its box, which grid cells its pixels fall in, how many.
   std::vector<cv::Rect> box(ids_.size());
+  std::vector<uint8_t> in_cell(ids_.size() * grid, 0);
+  std::vector<int> cells(ids_.size(), 0);
   for (int y = 0; y < instance.rows; ++y) {
     const uint16_t* row = instance.ptr<uint16_t>(y);
     for (int x = 0; x < instance.cols; ++x) {
       const int slot = slot_[row[x]];
       if (slot < 0) continue;
-      ++pixels[slot];
       box[slot] |= cv::Rect(x, y, 1, 1);
+      uint8_t& mark = in_cell[static_cast<size_t>(slot) * grid +
+                              static_cast<size_t>(y / cell) * columns +
+                              static_cast<size_t>(x / cell)];
+      cells[slot] += mark == 0;
+      mark = 1;
     }
   }
-  const int min_pixels = instance.rows * instance.cols / 1000;
   for (size_t i = 0; i < ids_.size(); ++i) {
     const cv::Rect& b = box[i];
     const bool inside =
         b.x > 0 && b.y > 0 && b.br().x < instance.cols && b.br().y < instance.rows;
-    if (pixels[i] >= min_pixels && inside) ++frames_[i];
+    if (cells[i] >= roi_.min_cells && inside) ++frames_[i];
   }
 }
 

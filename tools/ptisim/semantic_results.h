@@ -11,7 +11,9 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
 #include <opencv2/core.hpp>
+#include "slam/semantic/grid_roi.h"
 
 #include "slam/core/sequence.h"
 #include "slam/eval/object_error.h"
@@ -29,11 +31,16 @@ struct SemanticTruth {
 };
 
 // Counts, per insulator, the frames that show it whole and large enough to be
-// positioned (at least 0.1 % of the image, its box not touching the border):
-// the objects a flight "sees", which the object map should hold once each.
+// positioned: its box does not touch the image border and its pixels fall in
+// at least `roi.min_cells` cells of the semantic RoI grid (the pipeline's own
+// floor: a smaller RoI is dropped before depth estimation). That floor scales
+// with the image as the grid does, and it counts a full-size tower's strings
+// seen from 10 m, which a fixed share of the image (0.1 % before) did not.
+// The objects a flight "sees", which the object map should hold once each.
 class InsulatorVisibility {
  public:
-  explicit InsulatorVisibility(const std::vector<slam::TruthObject>& insulators);
+  InsulatorVisibility(const std::vector<slam::TruthObject>& insulators,
+                      const slam::GridRoiOptions& roi);
   // Adds a frame's instance layer (CV_16UC1).
   void Add(const cv::Mat& instance);
   // Instances shown in at least `min_frames` frames.
@@ -43,6 +50,7 @@ class InsulatorVisibility {
   std::vector<int> slot_;    // instance id -> index in frames_, -1 for others
   std::vector<int> ids_;     // index -> instance id
   std::vector<int> frames_;  // index -> frames that showed it
+  slam::GridRoiOptions roi_;
 };
 
 // The semantic part of the report (see WriteSemanticResults), without files.

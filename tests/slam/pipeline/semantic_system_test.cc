@@ -41,7 +41,7 @@ const RenderedFlight& Flight() {
     f.survey_csv = sim::SurveyCsv(simulation.scene(), 0.02, o.scene.seed);
     f.truth.insulators = ParseTruthObjects(sim::ObjectsCsv(simulation.scene()),
                                            "objects.csv", "insulator");
-    tools::InsulatorVisibility visibility(f.truth.insulators);
+    tools::InsulatorVisibility visibility(f.truth.insulators, slam::GridRoiOptions{});
     sim::RenderedFrame frame;
     for (int k = 0; k < simulation.FrameCount(); ++k) {
       const tools::SimulatedFrame s = simulation.Render(k, k, &frame);
