@@ -221,7 +221,14 @@ void EvaluateObjectMap(const slam::SemanticSnapshot& s,
   objects["mapped_visible"] = mapped_visible;
   objects["duplicates"] = e.duplicates;
   objects["ghosts"] = e.ghosts;
-  if (e.error.count > 0) objects.update(slam::ToJson(e.error, "m"));
+  if (e.error.count > 0) {
+    // The error's own count (true insulators scored, the closest estimate of
+    // each) goes to "scored": it replaced `count`, the mapped objects, before.
+    nlohmann::json error = slam::ToJson(e.error, "m");
+    error["scored"] = error["count"];
+    error.erase("count");
+    objects.update(error);
+  }
 
   // Per batch: each fused batch observation against its object's truth; the
   // unfiltered centroid beside the filtered one (Table 3), and what the

@@ -95,6 +95,10 @@ TEST(SemanticSystem, MapsEveryVisibleInsulatorOnceAndPlacesTheUav) {
             static_cast<int>(f.truth.visible.size()));
   EXPECT_EQ(objects["duplicates"].get<int>(), 0);
   EXPECT_EQ(objects["ghosts"].get<int>(), 0);
+  // Every mapped object counted (the error statistics' own count once
+  // replaced it), each scored once: no duplicate, no ghost.
+  EXPECT_EQ(objects["count"].get<int>(), objects["mapped_visible"].get<int>());
+  EXPECT_EQ(objects["scored"].get<int>(), objects["mapped_visible"].get<int>());
   ASSERT_TRUE(objects.contains("rmse_m"));
   EXPECT_LT(objects["rmse_m"].get<double>(), 0.10);
   EXPECT_TRUE(report["geo"]["association_correct"].get<bool>());
