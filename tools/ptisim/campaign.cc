@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <functional>
 #include <optional>
 
 #include "sim/lighting/solar_position.h"
@@ -47,12 +46,6 @@ SceneFacts ReadSceneFacts(const std::string& scene) {
   return facts;
 }
 
-std::string Format(const char* format, double value) {
-  char text[64];
-  std::snprintf(text, sizeof(text), format, value);
-  return text;
-}
-
 // `value` with `digits` decimals.
 std::string Digits(double value, int digits) {
   char text[64];
@@ -87,10 +80,9 @@ void DrawSun(const SceneFacts& site, slam::Rng* rng, Scenario* s) {
     s->sun_elevation_deg = sun.elevation_deg;
     return;
   }
-  throw slam::InputError(
-      slam::InputLocation{s->scene, 0, 0, "anchor"},
-      "the sun never stands " + Format("%.0f", kMinSunElevationDeg) + "-" +
-          Format("%.0f", kMaxSunElevationDeg) + " deg high at this site");
+  throw slam::InputError(slam::InputLocation{s->scene, 0, 0, "anchor"},
+                         "the sun never stands " + Digits(kMinSunElevationDeg, 0) + "-" +
+                             Digits(kMaxSunElevationDeg, 0) + " deg high at this site");
 }
 
 // Rounded for the command line: millimetres and tenths of a degree are
@@ -104,10 +96,6 @@ CampaignFamily ParseCampaignFamily(const std::string& text) {
   if (text == "full-size") return CampaignFamily::kFullSize;
   throw slam::InputError(slam::InputLocation{"--family", 0, 0, ""},
                          "expected miniature or full-size, got '" + text + "'");
-}
-
-std::string FamilyName(CampaignFamily family) {
-  return family == CampaignFamily::kMiniature ? "miniature" : "full-size";
 }
 
 CampaignRanges MiniatureRanges() { return {2.2, 4.5, 1.1, 2.6, 1.0, 1.8}; }
@@ -211,20 +199,20 @@ std::vector<SweepJob> CampaignJobs(const std::vector<Scenario>& scenarios,
     std::snprintf(name, sizeof(name), "job_%04zu", jobs.size() + 1);
     job.name = name;
     job.cell = std::string("scenario ") + (name + 4);
-      job.point = {{"scene", s.scene},
-                 {"radius_m", Digits(s.radius_m, 3)},
-                 {"altitude_m", Digits(s.altitude_m, 3)},
-                 {"target_height_m", Digits(s.target_height_m, 3)},
-                 {"start_angle_deg", Digits(s.start_angle_deg, 1)},
-                 {"direction", s.clockwise ? "cw" : "ccw"},
-                 {"lighting", s.lighting},
-                 {"sun", s.date + " " + s.local_time + " UTC" +
-                             (s.utc_offset_h >= 0 ? "+" : "") +
-                             std::to_string(s.utc_offset_h)},
-                 {"sun_azimuth_deg", Digits(s.sun_azimuth_deg, 1)},
-                 {"sun_elevation_deg", Digits(s.sun_elevation_deg, 1)},
-                 {"size", s.size},
-                 {"seed", std::to_string(s.world_seed)}};
+    job.point = {
+        {"scene", s.scene},
+        {"radius_m", Digits(s.radius_m, 3)},
+        {"altitude_m", Digits(s.altitude_m, 3)},
+        {"target_height_m", Digits(s.target_height_m, 3)},
+        {"start_angle_deg", Digits(s.start_angle_deg, 1)},
+        {"direction", s.clockwise ? "cw" : "ccw"},
+        {"lighting", s.lighting},
+        {"sun", s.date + " " + s.local_time + " UTC" + (s.utc_offset_h >= 0 ? "+" : "") +
+                    std::to_string(s.utc_offset_h)},
+        {"sun_azimuth_deg", Digits(s.sun_azimuth_deg, 1)},
+        {"sun_elevation_deg", Digits(s.sun_elevation_deg, 1)},
+        {"size", s.size},
+        {"seed", std::to_string(s.world_seed)}};
     job.seed = s.world_seed;
     job.args = fixed;
     const std::vector<std::string> own = ScenarioArgs(s);
@@ -246,56 +234,45 @@ bool IsDrawnKey(const std::string& key) {
 
 namespace {
 
-// One figure of the distribution: its value in a job's report, and its goal.
+// One figure of the distribution: where a job's report has it, and its goal.
 struct CampaignMetric {
-  std::string name, unit;
-  double scale;  // report units to the table's
-  std::function<std::optional<double>(const nlohmann::json&)> value;
-  std::string goal;                     // "<= 3 cm", "" for none
-  std::function<bool(double)> meets;    // in the table's units
+  enum class Goal { kNone, kAtMost, kAtLeast };
+  const char* name;
+  const char* unit;  // of the table, "" for counts and flags
+  double scale;      // report units to the table's
+  const char* path;  // in report.json
+  Goal goal = Goal::kNone;
+  double limit = 0;             // in the table's units
+  const char* label = nullptr;  // the goal's text when not "<= limit unit"
+
+  bool HasGoal() const { return goal != Goal::kNone; }
+  bool Meets(double v) const { return goal == Goal::kAtMost ? v <= limit : v >= limit; }
+  std::string GoalText() const {
+    if (!HasGoal()) return "-";
+    if (label != nullptr) return label;
+    return (goal == Goal::kAtMost ? "<= " : ">= ") + Digits(limit, 0) + " " + unit;
+  }
+  // The figure in the table's units, if the report has it.
+  std::optional<double> Value(const nlohmann::json& report) const {
+    const std::optional<double> v = ReportNumber(report, path);
+    if (!v) return std::nullopt;
+    return *v * scale;
+  }
 };
 
-std::optional<double> Coverage(const nlohmann::json& r) {
-  const auto frames = ReportNumber(r, "tracking.frames");
-  const auto tracked = ReportNumber(r, "tracking.tracked_frames");
-  if (!frames || !tracked || *frames <= 0) return std::nullopt;
-  return *tracked / *frames;
-}
-
-const std::vector<CampaignMetric>& Metrics() {
-  const auto at = [](const char* path) {
-    return [path](const nlohmann::json& r) { return ReportNumber(r, path); };
-  };
-  static const std::vector<CampaignMetric> metrics = {
-      {"coverage", "%", 100, Coverage, ">= 95 %", [](double v) { return v >= 95.0; }},
-      {"initialised after", "s", 1, at("tracking.init_t_s"), "<= 3 s",
-       [](double v) { return v <= 3.0; }},
-      {"ATE RMSE (Sim(3))", "cm", 100, at("ate.sim3.rmse_m"), "<= 3 cm",
-       [](double v) { return v <= 3.0; }},
-      {"ATE RMSE (Sim(3))", "cm", 100, at("ate.sim3.rmse_m"), "<= 10 cm",
-       [](double v) { return v <= 10.0; }},
-      {"object RMSE", "cm", 100, at("objects.rmse_m"), "<= 5 cm",
-       [](double v) { return v <= 5.0; }},
-      {"geo RMSE", "cm", 100, at("geo.rmse_m"), "<= 10 cm",
-       [](double v) { return v <= 10.0; }},
-      {"geo max", "cm", 100, at("geo.max_m"), "<= 20 cm",
-       [](double v) { return v <= 20.0; }},
-      {"association right", "", 1, at("geo.association_correct"), "right",
-       [](double v) { return v > 0.5; }},
-      {"resets", "", 1, at("tracking.resets"), "", nullptr},
-      {"map merges", "", 1, at("atlas.merges"), "", nullptr},
-  };
-  return metrics;
-}
-
-// The value at fraction q of the sorted values (linear between neighbours).
-double Quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double at = q * static_cast<double>(v.size() - 1);
-  const size_t i = static_cast<size_t>(at);
-  if (i + 1 >= v.size()) return v.back();
-  return v[i] + (at - static_cast<double>(i)) * (v[i + 1] - v[i]);
-}
+using Goal = CampaignMetric::Goal;
+const CampaignMetric kMetrics[] = {
+    {"coverage", "%", 100, "tracking.coverage", Goal::kAtLeast, 95},
+    {"initialised after", "s", 1, "tracking.init_t_s", Goal::kAtMost, 3},
+    {"ATE RMSE (Sim(3))", "cm", 100, "ate.sim3.rmse_m", Goal::kAtMost, 3},
+    {"ATE RMSE (Sim(3))", "cm", 100, "ate.sim3.rmse_m", Goal::kAtMost, 10},
+    {"object RMSE", "cm", 100, "objects.rmse_m", Goal::kAtMost, 5},
+    {"geo RMSE", "cm", 100, "geo.rmse_m", Goal::kAtMost, 10},
+    {"geo max", "cm", 100, "geo.max_m", Goal::kAtMost, 20},
+    {"association right", "", 1, "geo.association_correct", Goal::kAtLeast, 1, "right"},
+    {"resets", "", 1, "tracking.resets"},
+    {"map merges", "", 1, "atlas.merges"},
+};
 
 struct MetricStats {
   size_t n = 0;  // jobs that have the figure
@@ -307,52 +284,67 @@ MetricStats Stats(const CampaignMetric& m, const std::vector<JobResult>& results
   std::vector<double> values;
   MetricStats s;
   for (const JobResult& r : results) {
-    const std::optional<double> v = m.value(r.report);
+    const std::optional<double> v = m.Value(r.report);
     if (!v) continue;
-    values.push_back(*v * m.scale);
-    if (m.meets && m.meets(values.back())) ++s.met;
+    values.push_back(*v);
+    if (m.HasGoal() && m.Meets(*v)) ++s.met;
   }
   s.n = values.size();
   if (values.empty()) return s;
-  s.min = Quantile(values, 0.0);
-  s.q1 = Quantile(values, 0.25);
-  s.median = Quantile(values, 0.5);
-  s.q3 = Quantile(values, 0.75);
-  s.max = Quantile(values, 1.0);
+  std::sort(values.begin(), values.end());
+  // The value at fraction q of the sorted values (linear between neighbours).
+  const auto quantile = [&values](double q) {
+    const double at = q * static_cast<double>(values.size() - 1);
+    const size_t i = static_cast<size_t>(at);
+    if (i + 1 >= values.size()) return values.back();
+    return values[i] + (at - static_cast<double>(i)) * (values[i + 1] - values[i]);
+  };
+  s.min = values.front();
+  s.q1 = quantile(0.25);
+  s.median = quantile(0.5);
+  s.q3 = quantile(0.75);
+  s.max = values.back();
   return s;
 }
 
 // Goals a job misses (a missing figure counts as missed).
 int Misses(const JobResult& r) {
   int misses = 0;
-  for (const CampaignMetric& m : Metrics()) {
-    if (!m.meets) continue;
-    const std::optional<double> v = m.value(r.report);
-    if (!v || !m.meets(*v * m.scale)) ++misses;
+  for (const CampaignMetric& m : kMetrics) {
+    if (!m.HasGoal()) continue;
+    const std::optional<double> v = m.Value(r.report);
+    if (!v || !m.Meets(*v)) ++misses;
   }
   return misses;
 }
 
+// A job in the ranking of the worst.
+struct Ranked {
+  const JobResult* job;
+  int misses;
+  double coverage, ate_m;  // a missing figure ranks worst
+};
+
 // The worst jobs first: most goals missed, then least coverage, then most ATE.
-std::vector<const JobResult*> Worst(const std::vector<JobResult>& results, size_t count) {
-  std::vector<const JobResult*> order;
-  for (const JobResult& r : results) order.push_back(&r);
-  std::stable_sort(order.begin(), order.end(), [](const JobResult* a, const JobResult* b) {
-    const int ma = Misses(*a), mb = Misses(*b);
-    if (ma != mb) return ma > mb;
-    const double ca = Coverage(a->report).value_or(0), cb = Coverage(b->report).value_or(0);
-    if (ca != cb) return ca < cb;
-    return ReportNumber(a->report, "ate.sim3.rmse_m").value_or(1e9) >
-           ReportNumber(b->report, "ate.sim3.rmse_m").value_or(1e9);
+std::vector<Ranked> Worst(const std::vector<JobResult>& results, size_t count) {
+  std::vector<Ranked> order;
+  for (const JobResult& r : results) {
+    order.push_back({&r, Misses(r),
+                     ReportNumber(r.report, "tracking.coverage").value_or(0),
+                     ReportNumber(r.report, "ate.sim3.rmse_m").value_or(1e9)});
+  }
+  std::stable_sort(order.begin(), order.end(), [](const Ranked& a, const Ranked& b) {
+    if (a.misses != b.misses) return a.misses > b.misses;
+    if (a.coverage != b.coverage) return a.coverage < b.coverage;
+    return a.ate_m > b.ate_m;
   });
   if (order.size() > count) order.resize(count);
   return order;
 }
 
+// A figure as the table prints it.
 std::string Cell(double v, const std::string& unit) {
-  if (unit == "%" || unit == "cm") return Format("%.1f", v);
-  if (unit == "s") return Format("%.2f", v);
-  return Format("%.0f", v);
+  return Digits(v, unit == "s" ? 2 : unit.empty() ? 0 : 1);
 }
 
 std::string ScenarioText(const JobResult& r) {
@@ -372,34 +364,36 @@ std::string FormatCampaign(const MergeInput& input) {
                      " scenarios merged (a figure a job lacks counts as a missed goal)\n\n";
   text += "| figure | jobs | min | 25 % | median | 75 % | max | goal | jobs meeting it |\n";
   text += "|---|---|---|---|---|---|---|---|---|\n";
-  for (const CampaignMetric& m : Metrics()) {
+  for (const CampaignMetric& m : kMetrics) {
     const MetricStats s = Stats(m, input.results);
-    text += "| " + m.name + (m.unit.empty() ? "" : ", " + m.unit) + " | " +
-            std::to_string(s.n) + " | ";
+    text += "| " + std::string(m.name) + (*m.unit ? ", " + std::string(m.unit) : "") +
+            " | " + std::to_string(s.n) + " | ";
     if (s.n == 0) {
       text += "- | - | - | - | - | ";
     } else {
       for (double v : {s.min, s.q1, s.median, s.q3, s.max}) text += Cell(v, m.unit) + " | ";
     }
-    text += (m.goal.empty() ? "-" : m.goal) + " | " +
-            (m.meets ? std::to_string(s.met) + " of " + std::to_string(n) : "-") + " |\n";
+    text += m.GoalText() + " | " +
+            (m.HasGoal() ? std::to_string(s.met) + " of " + std::to_string(n) : "-") +
+            " |\n";
   }
   text += "\nThe five worst scenarios (most goals missed, then least coverage):\n\n";
-  for (const JobResult* r : Worst(input.results, 5)) {
-    const auto ate = ReportNumber(r->report, "ate.sim3.rmse_m");
-    const auto coverage = Coverage(r->report);
-    text += "- " + r->name + ": misses " + std::to_string(Misses(*r)) + " goals; coverage " +
-            (coverage ? Format("%.1f %%", 100 * *coverage) : std::string("-")) + ", ATE " +
-            (ate ? Format("%.2f cm", 100 * *ate) : std::string("-")) + "; " + ScenarioText(*r) +
-            "\n";
-    if (!r->command.empty()) text += "  `" + r->command + "`\n";
+  for (const Ranked& w : Worst(input.results, 5)) {
+    const JobResult& r = *w.job;
+    const auto ate = ReportNumber(r.report, "ate.sim3.rmse_m");
+    const auto coverage = ReportNumber(r.report, "tracking.coverage");
+    text += "- " + r.name + ": misses " + std::to_string(w.misses) + " goals; coverage " +
+            (coverage ? Digits(100 * *coverage, 1) + " %" : std::string("-")) + ", ATE " +
+            (ate ? Digits(100 * *ate, 2) + " cm" : std::string("-")) + "; " +
+            ScenarioText(r) + "\n";
+    if (!r.command.empty()) text += "  `" + r.command + "`\n";
   }
   return text;
 }
 
 nlohmann::json CampaignJson(const MergeInput& input) {
   nlohmann::json figures = nlohmann::json::array();
-  for (const CampaignMetric& m : Metrics()) {
+  for (const CampaignMetric& m : kMetrics) {
     const MetricStats s = Stats(m, input.results);
     nlohmann::json f = {{"figure", m.name}, {"unit", m.unit}, {"jobs", s.n}};
     if (s.n > 0) {
@@ -409,15 +403,16 @@ nlohmann::json CampaignJson(const MergeInput& input) {
       f["q3"] = s.q3;
       f["max"] = s.max;
     }
-    if (m.meets) {
-      f["goal"] = m.goal;
+    if (m.HasGoal()) {
+      f["goal"] = m.GoalText();
       f["meeting"] = s.met;
     }
     figures.push_back(f);
   }
   nlohmann::json worst = nlohmann::json::array();
-  for (const JobResult* r : Worst(input.results, 5))
-    worst.push_back({{"name", r->name}, {"misses", Misses(*r)}, {"command", r->command}});
+  for (const Ranked& w : Worst(input.results, 5))
+    worst.push_back(
+        {{"name", w.job->name}, {"misses", w.misses}, {"command", w.job->command}});
   return {{"scenarios", input.results.size()}, {"figures", figures}, {"worst", worst}};
 }
 

@@ -26,7 +26,6 @@ enum class CampaignFamily { kMiniature, kFullSize };
 
 // `--family`: "miniature" or "full-size"; InputError naming --family.
 CampaignFamily ParseCampaignFamily(const std::string& text);
-std::string FamilyName(CampaignFamily family);
 
 // The ranges scenarios are drawn from, each uniformly.
 struct CampaignRanges {

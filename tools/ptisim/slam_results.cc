@@ -87,15 +87,15 @@ nlohmann::json WriteSlamResults(const slam::System& system, const std::string& d
 
   const slam::SystemStats stats = system.Stats();
   // Initialisation: the first frame tracked, counted from the first frame given.
-  int init_frames = -1;
-  double init_t_s = -1.0;
   const std::vector<slam::FrameRecord>& records = system.frames();
-  for (size_t i = 0; i < records.size(); ++i) {
-    if (records[i].state != slam::TrackingState::kOk) continue;
-    init_frames = static_cast<int>(i);
-    init_t_s = slam::NsToSeconds(records[i].t_ns - records.front().t_ns);
-    break;
-  }
+  const auto first_ok = std::find_if(
+      records.begin(), records.end(),
+      [](const slam::FrameRecord& f) { return f.state == slam::TrackingState::kOk; });
+  const int init_frames =
+      first_ok == records.end() ? -1 : static_cast<int>(first_ok - records.begin());
+  nlohmann::json init_t_s;  // null: never
+  if (init_frames >= 0)
+    init_t_s = slam::NsToSeconds(first_ok->t_ns - records.front().t_ns);
   nlohmann::json report;
   report["configuration"] = std::move(configuration);
   report["tracking"] = {
@@ -104,7 +104,7 @@ nlohmann::json WriteSlamResults(const slam::System& system, const std::string& d
       {"coverage",
        stats.frames > 0 ? static_cast<double>(frames.size()) / stats.frames : 0.0},
       {"init_frames", init_frames},  // -1: never
-      {"init_t_s", init_frames < 0 ? nlohmann::json() : nlohmann::json(init_t_s)},
+      {"init_t_s", init_t_s},
       {"lost_frames", stats.lost_frames},
       {"relocalisations", stats.relocalisations},
       {"resets", stats.resets},
@@ -135,12 +135,10 @@ nlohmann::json WriteSlamResults(const slam::System& system, const std::string& d
     const slam::RpeResult rpe =
         slam::ComputeRpe(frames, truth, 1'000'000'000, slam::Alignment::kSim3);
     if (rpe.ok()) report["rpe_1s"] = slam::ToJson(rpe);
+    // From initialisation on.
     std::vector<slam::FrameTracking> tracking;
-    bool initialised = false;
-    for (const slam::FrameRecord& f : system.frames()) {
-      initialised = initialised || f.state == slam::TrackingState::kOk;
-      if (initialised) tracking.push_back({f.t_ns, f.state == slam::TrackingState::kOk});
-    }
+    for (auto f = first_ok; f != records.end(); ++f)
+      tracking.push_back({f->t_ns, f->state == slam::TrackingState::kOk});
     const slam::SuccessRule rule{slam::SuccessRule::Options{}};
     const slam::RunVerdict verdict = rule.Judge(tracking, ate, truth);
     report["success"] = slam::ToJson(verdict);
