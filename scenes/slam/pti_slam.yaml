@@ -10,12 +10,12 @@ orb:
   scale_factor: 1.2
   fast_threshold: 20      # FAST threshold; cells with no corner retry at:
   min_fast_threshold: 7
-  cell_size_px: 30        # grid cell of the uniform distribution
+  cell_size_px: 30        # grid cell of the uniform distribution at 640 px width, grown with wider images
 tracking:
   min_init_matches: 100   # matches to attempt monocular initialisation
   min_init_points: 100    # points the initial map must keep
   init_min_parallax_deg: 2.0  # ORB-SLAM uses 1; 2 avoids a weak first map (tracker.h)
-  projection_radius_px: 15  # constant-velocity search radius at level 0
+  projection_radius_px: 15  # constant-velocity search radius at level 0, at 640 px and 78 deg (grown with the focal length)
   min_inliers: 30         # local-map inliers to stay tracking
   min_inliers_after_reloc: 50
   keyframe_max_frames: 20 # a keyframe at least every this many frames

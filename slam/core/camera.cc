@@ -1,10 +1,20 @@
 #include "slam/core/camera.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/LU>
 
 namespace ptisim::slam {
+
+double FocalScale(const Camera& camera) {
+  static const double kReferenceFx = Camera::FromFov(640, 480, 78.0).fx;
+  return std::round(camera.fx / kReferenceFx * 1e6) / 1e6;
+}
+
+double SearchRadiusScale(const Camera& camera) {
+  return std::max(1.0, FocalScale(camera));
+}
 
 Camera Camera::FromFov(int width, int height, double hfov_deg) {
   Camera c;

@@ -51,4 +51,22 @@ struct Camera {
   Camera Scaled(double factor) const;
 };
 
+// The camera's focal length over the reference camera's, the camera of
+// Section 4.1: 640 px wide with a 78 degree horizontal field of view. Rounded
+// to 1e-6, so that the reference camera's factor is exactly 1.
+double FocalScale(const Camera& camera);
+
+// Pixel thresholds of the front end come in two kinds. Those that gate a
+// reprojection error (chi-square tests, RANSAC and PnP thresholds) bound the
+// keypoints' noise, which is a pixel's: they do not scale. Those that bound
+// where a point is predicted to appear (search windows and radii) are set at
+// the reference camera and bound an angular error plus that noise: they grow
+// with the focal length by this factor, max(1, FocalScale), and never shrink,
+// because below the reference the noise is what they cover. Measured on the
+// default orbit at 800x600, with OrbExtractor's cells grown too: initialised
+// at frame 40 instead of 546. With radii and cells scaled down as well, a 25 s
+// orbit at 320x240 (System.TracksAShortOrbitAndClosesTheLoop) started at
+// frame 67 instead of before 60 and missed its loop.
+double SearchRadiusScale(const Camera& camera);
+
 }  // namespace ptisim::slam

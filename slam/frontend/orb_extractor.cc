@@ -136,7 +136,12 @@ std::vector<cv::KeyPoint> PickRoundRobin(
 bool OrbExtractor::Options::Check() const {
   return num_features > 0 && num_levels >= 1 && scale_factor > 1.0 &&
          fast_threshold > 0 && min_fast_threshold > 0 &&
-         min_fast_threshold <= fast_threshold && cell_size_px >= 8;
+         min_fast_threshold <= fast_threshold && cell_px_at_640 >= 8;
+}
+
+int OrbExtractor::Options::CellPx(int image_width) const {
+  return std::max(cell_px_at_640,
+                  static_cast<int>(std::lround(cell_px_at_640 * image_width / 640.0)));
 }
 
 OrbExtractor::OrbExtractor(const Options& options) : options_(options) {
@@ -167,6 +172,7 @@ OrbFeatures OrbExtractor::Extract(const cv::Mat& gray) const {
                                            0, 2, cv::ORB::FAST_SCORE, kPatchSize);
   OrbFeatures result;
   std::vector<cv::Mat> descriptor_blocks;
+  const int cell_px = options_.CellPx(gray.cols);
   cv::Mat level_image = gray;
   for (int level = 0; level < options_.num_levels; ++level) {
     const double scale = level_scale_[level];
@@ -181,7 +187,7 @@ OrbFeatures OrbExtractor::Extract(const cv::Mat& gray) const {
                          level_image.cols - 2 * kEdgeThreshold,
                          level_image.rows - 2 * kEdgeThreshold);
     std::vector<cv::KeyPoint> keypoints = PickRoundRobin(
-        CornersPerCell(level_image, inner, options_.cell_size_px, options_.fast_threshold,
+        CornersPerCell(level_image, inner, cell_px, options_.fast_threshold,
                        options_.min_fast_threshold),
         features_per_level_[level]);
     for (cv::KeyPoint& kp : keypoints) {

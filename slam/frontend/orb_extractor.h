@@ -27,8 +27,17 @@ class OrbExtractor {
     double scale_factor = 1.2;   // between levels (Section 4.1)
     int fast_threshold = 20;     // initial FAST threshold
     int min_fast_threshold = 7;  // retry threshold in cells with no corner
-    int cell_size_px = 30;       // grid cell edge for uniform distribution
+    // Grid cell edge of the uniform distribution at 640 px image width, grown
+    // with wider images (CellPx) so that they have the same cells, and the
+    // features the same spread: at a fixed 30 px, a 1024x768 frame of the
+    // default orbit had 2.6 times the cells and kept 108 features on the near
+    // ground where 640x480 keeps 406, the points that carry the parallax of
+    // initialisation (48 px cells: 344). Narrower images keep 30 px, as the
+    // search radii keep theirs (SearchRadiusScale).
+    int cell_px_at_640 = 30;
     bool Check() const;
+    // max(cell_px_at_640, round(cell_px_at_640 * image_width / 640)).
+    int CellPx(int image_width) const;
   };
 
   explicit OrbExtractor(const Options& options);

@@ -127,8 +127,8 @@ std::vector<int> OrbMatcher::SearchForInitialization(
     // its own level, which keeps enough matches while parallax builds up.
     const int level = f1.level(i1);
     Best best;
-    for (int i2 : f2.grid.InRadius((*predicted)[static_cast<size_t>(i1)], window_px,
-                                   level, level)) {
+    for (int i2 : f2.grid.InRadius((*predicted)[static_cast<size_t>(i1)],
+                                   radius_scale_ * window_px, level, level)) {
       const int d = DescriptorDistance(f1.descriptors, i1, f2.descriptors, i2);
       if (d > distance21[static_cast<size_t>(i2)]) continue;
       best.Offer(d, i2);
@@ -177,7 +177,8 @@ int OrbMatcher::SearchByProjection(const Map& map, const MatchImage& current,
     const auto pixel = ProjectUndistorted(camera_, current.cam_from_world * p->position);
     if (!pixel || !bounds_.Contains(*pixel)) continue;
     const int level = last_features.level(static_cast<int>(i));
-    const double radius = radius_px * pyramid_.scale[static_cast<size_t>(level)];
+    const double radius =
+        radius_scale_ * radius_px * pyramid_.scale[static_cast<size_t>(level)];
     Best best;
     for (int j : f.grid.InRadius(*pixel, radius, std::max(0, level - 1), level + 1)) {
       if (matches[static_cast<size_t>(j)] != kNoId) continue;
@@ -214,7 +215,7 @@ int OrbMatcher::SearchLocalPoints(Map* map, const MatchImage& current,
     if (view_cos < 0.5) continue;
     ++p->visible;
     const int level = p->PredictLevel(distance, pyramid_);
-    const double radius = radius_factor * (view_cos > 0.998 ? 2.5 : 4.0) *
+    const double radius = radius_scale_ * radius_factor * (view_cos > 0.998 ? 2.5 : 4.0) *
                           pyramid_.scale[static_cast<size_t>(level)];
     Best best;
     for (int j : f.grid.InRadius(*pixel, radius, std::max(0, level - 1), level)) {
@@ -323,7 +324,10 @@ std::vector<std::pair<int, int>> OrbMatcher::SearchForTriangulation(
             const Eigen::Vector2d& x2 = kf2.features.pixels[static_cast<size_t>(i2)];
             const double level_scale =
                 pyramid_.scale[static_cast<size_t>(kf2.features.level(i2))];
-            if (epipole && (x2 - *epipole).squaredNorm() < 100.0 * level_scale) continue;
+            // 10 px at the reference camera (an angle: scaled).
+            if (epipole && (x2 - *epipole).squaredNorm() <
+                               100.0 * radius_scale_ * radius_scale_ * level_scale)
+              continue;
             const double e = line.dot(x2.homogeneous());
             const double distance2 = e * e / std::max(line_norm2, 1e-12);
             if (distance2 >=
@@ -377,7 +381,8 @@ int OrbMatcher::Fuse(Map* map, KeyframeId keyframe_id, const std::vector<PointId
     if (distance < 0.8 * p->min_distance || distance > 1.2 * p->max_distance) continue;
     if (ray.dot(p->normal) < 0.5 * distance) continue;
     const int level = p->PredictLevel(distance, pyramid_);
-    const double radius = radius_px * pyramid_.scale[static_cast<size_t>(level)];
+    const double radius =
+        radius_scale_ * radius_px * pyramid_.scale[static_cast<size_t>(level)];
     Best best;
     for (int j : kf->features.grid.InRadius(*pixel, radius)) {
       const int kp_level = kf->features.level(j);
@@ -425,7 +430,8 @@ int OrbMatcher::SearchBySim3Projection(const Map& map, const Features& features,
     if (distance < 0.8 * p->min_distance || distance > 1.2 * p->max_distance) continue;
     if (ray.dot(p->normal) < 0.5 * distance) continue;
     const int level = p->PredictLevel(distance, pyramid_);
-    const double radius = radius_px * pyramid_.scale[static_cast<size_t>(level)];
+    const double radius =
+        radius_scale_ * radius_px * pyramid_.scale[static_cast<size_t>(level)];
     Best best;
     for (int j : features.grid.InRadius(*pixel, radius)) {
       if ((*matches)[static_cast<size_t>(j)] != kNoId) continue;

@@ -52,17 +52,19 @@ class OrbMatcher {
       : camera_(camera),
         bounds_(ImageBounds::Of(camera)),
         pyramid_(pyramid),
-        options_(options) {}
+        options_(options),
+        radius_scale_(SearchRadiusScale(camera)) {}
 
   // Initialisation: keypoints of `f1` searched at their own level in `f2` within a
-  // `window_px` square around `predicted` (their previous match positions).
-  // Returns per keypoint of f1 the index in f2 or -1; updates `predicted`.
+  // `window_px` (x SearchRadiusScale) square around `predicted` (their previous match
+  // positions). Returns per keypoint of f1 the index in f2 or -1; updates `predicted`.
   std::vector<int> SearchForInitialization(const Features& f1, const Features& f2,
                                            std::vector<Eigen::Vector2d>* predicted,
                                            double window_px) const;
 
   // Tracking: the last frame's matched points projected into `current`
-  // (pose already predicted), searched within radius_px * level scale.
+  // (pose already predicted), searched within radius_px * level scale (all
+  // radii below are at the reference camera, x SearchRadiusScale).
   int SearchByProjection(const Map& map, const MatchImage& current,
                          const Features& last_features,
                          const std::vector<PointId>& last_points,
@@ -115,6 +117,10 @@ class OrbMatcher {
   ImageBounds bounds_;
   ScalePyramid pyramid_;
   Options options_;
+  // Every search window and radius given to a search is at the reference
+  // camera and is multiplied by this (SearchRadiusScale); descriptor and
+  // reprojection gates are not.
+  double radius_scale_;
 };
 
 // Pixel of a camera-frame point through the pinhole part of `camera`

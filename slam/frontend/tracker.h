@@ -61,6 +61,8 @@ class Tracker {
     }();
     PoseOptimizerOptions pose;           // motion-only BA
     int min_init_matches = 100;          // matches to attempt initialisation
+    // Search windows in pixels at the reference focal length, scaled up with
+    // the camera's (SearchRadiusScale in slam/core/camera.h).
     double init_window_px = 100.0;       // search window for initial matches
     int min_init_points = 100;           // points the initial map must have
     double projection_radius_px = 15.0;  // motion-model search radius at level 0

@@ -16,7 +16,7 @@ void ReadOrb(const YamlMap& m, OrbExtractor::Options* o) {
     m.Fail("fast_threshold", "must be at least min_fast_threshold (" +
                                  std::to_string(o->min_fast_threshold) + ")");
   }
-  o->cell_size_px = m.Int("cell_size_px", o->cell_size_px, 8, 200);
+  o->cell_px_at_640 = m.Int("cell_size_px", o->cell_px_at_640, 8, 200);
   m.Finish();
 }
 

@@ -25,6 +25,19 @@ TEST(Camera, FromFovGivesTheFieldOfView) {
   EXPECT_NEAR(right_edge.x(), 639.5, 1e-9);  // 45 deg lands on the outer pixel edge
 }
 
+TEST(Camera, FocalScaleIsOneAtTheReferenceCameraAndFollowsTheFocalLength) {
+  EXPECT_EQ(FocalScale(Camera::FromFov(640, 480, 78.0)),
+            1.0);  // exactly: defaults unchanged
+  EXPECT_EQ(FocalScale(Camera::FromFov(1280, 960, 78.0)), 2.0);
+  EXPECT_EQ(FocalScale(Camera::FromFov(800, 600, 78.0)), 1.25);
+  // A narrower lens at the same width magnifies angles: larger radii.
+  EXPECT_GT(FocalScale(Camera::FromFov(640, 480, 60.0)), 1.3);
+  EXPECT_EQ(FocalScale(Camera::FromFov(320, 240, 78.0)), 0.5);
+  // Search radii grow with the focal length and never shrink below the reference.
+  EXPECT_EQ(SearchRadiusScale(Camera::FromFov(1280, 960, 78.0)), 2.0);
+  EXPECT_EQ(SearchRadiusScale(Camera::FromFov(320, 240, 78.0)), 1.0);
+}
+
 TEST(Camera, ProjectUnprojectRoundTripWithDistortion) {
   const Camera c = DistortedCamera();
   Rng rng(7);

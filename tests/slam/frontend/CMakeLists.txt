@@ -1,1 +1,2 @@
 ptisim_add_test(slam_frontend_orb_extractor_test SRCS orb_extractor_test.cc LINK slam_frontend)
+ptisim_add_test(slam_frontend_orb_matcher_test SRCS orb_matcher_test.cc LINK slam_frontend)

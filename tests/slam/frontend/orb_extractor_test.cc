@@ -4,6 +4,8 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "slam/frontend/orb_matcher.h"
@@ -35,6 +37,41 @@ TEST(OrbExtractor, ExtractsTheRequestedNumberOverAllLevels) {
     EXPECT_NEAR(kp.size, 31.0 * extractor.LevelScale(kp.octave), 1e-3);
   }
   EXPECT_EQ(levels.size(), 8u);
+}
+
+TEST(OrbExtractor, CellsScaleWithTheImageWidth) {
+  const OrbExtractor::Options options;
+  EXPECT_EQ(options.CellPx(640), 30);
+  EXPECT_EQ(options.CellPx(800), 38);
+  EXPECT_EQ(options.CellPx(1024), 48);
+  EXPECT_EQ(options.CellPx(320), 30);  // narrower images keep the 640 px cell
+}
+
+// Two images of the same texture statistics, 640x480 and 1280x960, the
+// right half of each at low contrast. Cells scaled with the width keep the
+// share of features there closer to the 640 px one than fixed 30 px cells do
+// (measured: 0.214 at 640 px; 0.309 at 1280 px, 0.393 with fixed cells; the
+// finer texture relative to the image accounts for the rest).
+TEST(OrbExtractor, SpreadsFeaturesAlikeAtEveryImageSize) {
+  const auto right_share = [](int width, int cell_px_at_640) {
+    cv::Mat image = TexturedImage(width, width * 3 / 4, 4);
+    cv::Mat right = image(cv::Rect(width / 2, 0, width / 2, image.rows));
+    right.convertTo(right, CV_8U, 0.12, 100);
+    OrbExtractor::Options options;
+    options.cell_px_at_640 = cell_px_at_640;
+    const OrbFeatures f = OrbExtractor(options).Extract(image);
+    int count = 0;
+    for (const cv::KeyPoint& kp : f.keypoints) count += kp.pt.x >= width / 2 ? 1 : 0;
+    return static_cast<double>(count) / static_cast<double>(f.keypoints.size());
+  };
+  const double small_share = right_share(640, 30);
+  const double large_share = right_share(1280, 30);
+  const double fixed_share = right_share(1280, 15);  // 30 px cells at 1280 px
+  std::printf("low-contrast share: 640 px %.3f, 1280 px %.3f, 1280 px fixed cells %.3f\n",
+              small_share, large_share, fixed_share);
+  EXPECT_GT(small_share, 0.2);
+  EXPECT_LT(std::abs(large_share - small_share),
+            0.75 * std::abs(fixed_share - small_share));
 }
 
 TEST(OrbMatcher, DescriptorDistanceIsOpenCvsHammingNorm) {
@@ -89,8 +126,8 @@ TEST(OrbExtractor, CellsWithoutStrongCornersKeepTheirBestWeakOne) {
   std::vector<cv::KeyPoint> low;
   cv::FAST(image(inner), low, options.min_fast_threshold, true);
   const auto cell_of = [&](cv::Point2f pt) {
-    return static_cast<int>(pt.y) / options.cell_size_px * 1000 +
-           static_cast<int>(pt.x) / options.cell_size_px;
+    return static_cast<int>(pt.y) / options.CellPx(640) * 1000 +
+           static_cast<int>(pt.x) / options.CellPx(640);
   };
   int weak_picks = 0;
   for (const cv::KeyPoint& kp : features.keypoints) {
