@@ -177,8 +177,7 @@ int OrbMatcher::SearchByProjection(const Map& map, const MatchImage& current,
     const auto pixel = ProjectUndistorted(camera_, current.cam_from_world * p->position);
     if (!pixel || !bounds_.Contains(*pixel)) continue;
     const int level = last_features.level(static_cast<int>(i));
-    const double radius =
-        radius_scale_ * radius_px * pyramid_.scale[static_cast<size_t>(level)];
+    const double radius = SearchRadius(radius_px, level);
     Best best;
     for (int j : f.grid.InRadius(*pixel, radius, std::max(0, level - 1), level + 1)) {
       if (matches[static_cast<size_t>(j)] != kNoId) continue;
@@ -215,8 +214,8 @@ int OrbMatcher::SearchLocalPoints(Map* map, const MatchImage& current,
     if (view_cos < 0.5) continue;
     ++p->visible;
     const int level = p->PredictLevel(distance, pyramid_);
-    const double radius = radius_scale_ * radius_factor * (view_cos > 0.998 ? 2.5 : 4.0) *
-                          pyramid_.scale[static_cast<size_t>(level)];
+    const double radius =
+        SearchRadius(radius_factor * (view_cos > 0.998 ? 2.5 : 4.0), level);
     Best best;
     for (int j : f.grid.InRadius(*pixel, radius, std::max(0, level - 1), level)) {
       if (matches[static_cast<size_t>(j)] != kNoId) continue;
@@ -300,8 +299,11 @@ std::vector<std::pair<int, int>> OrbMatcher::SearchForTriangulation(
     const Keyframe& kf1, const Keyframe& kf2) const {
   const Eigen::Matrix3d f21 =
       FundamentalFromPoses(camera_, kf1.cam_from_world, kf2.cam_from_world);
-  // Epipole of camera 1 in image 2: matches next to it are unreliable.
+  // Epipole of camera 1 in image 2: matches next to it are unreliable. Within
+  // 10 px at the reference camera (an angle: scaled), squared, times the
+  // keypoint's level scale.
   const auto epipole = ProjectUndistorted(camera_, kf2.cam_from_world * kf1.Center());
+  const double epipole_exclusion_px2 = 100.0 * radius_scale_ * radius_scale_;
   std::vector<int> match12(kf1.points.size(), -1);
   std::vector<bool> taken2(kf2.points.size(), false);
   ForEachSharedNode(
@@ -324,9 +326,8 @@ std::vector<std::pair<int, int>> OrbMatcher::SearchForTriangulation(
             const Eigen::Vector2d& x2 = kf2.features.pixels[static_cast<size_t>(i2)];
             const double level_scale =
                 pyramid_.scale[static_cast<size_t>(kf2.features.level(i2))];
-            // 10 px at the reference camera (an angle: scaled).
-            if (epipole && (x2 - *epipole).squaredNorm() <
-                               100.0 * radius_scale_ * radius_scale_ * level_scale)
+            if (epipole &&
+                (x2 - *epipole).squaredNorm() < epipole_exclusion_px2 * level_scale)
               continue;
             const double e = line.dot(x2.homogeneous());
             const double distance2 = e * e / std::max(line_norm2, 1e-12);
@@ -381,8 +382,7 @@ int OrbMatcher::Fuse(Map* map, KeyframeId keyframe_id, const std::vector<PointId
     if (distance < 0.8 * p->min_distance || distance > 1.2 * p->max_distance) continue;
     if (ray.dot(p->normal) < 0.5 * distance) continue;
     const int level = p->PredictLevel(distance, pyramid_);
-    const double radius =
-        radius_scale_ * radius_px * pyramid_.scale[static_cast<size_t>(level)];
+    const double radius = SearchRadius(radius_px, level);
     Best best;
     for (int j : kf->features.grid.InRadius(*pixel, radius)) {
       const int kp_level = kf->features.level(j);
@@ -430,8 +430,7 @@ int OrbMatcher::SearchBySim3Projection(const Map& map, const Features& features,
     if (distance < 0.8 * p->min_distance || distance > 1.2 * p->max_distance) continue;
     if (ray.dot(p->normal) < 0.5 * distance) continue;
     const int level = p->PredictLevel(distance, pyramid_);
-    const double radius =
-        radius_scale_ * radius_px * pyramid_.scale[static_cast<size_t>(level)];
+    const double radius = SearchRadius(radius_px, level);
     Best best;
     for (int j : features.grid.InRadius(*pixel, radius)) {
       if ((*matches)[static_cast<size_t>(j)] != kNoId) continue;

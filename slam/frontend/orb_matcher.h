@@ -117,6 +117,12 @@ class OrbMatcher {
   ImageBounds bounds_;
   ScalePyramid pyramid_;
   Options options_;
+  // A search radius at `level`: `radius_px` at the reference camera, grown
+  // with this camera (radius_scale_) and the level's scale.
+  double SearchRadius(double radius_px, int level) const {
+    return radius_scale_ * radius_px * pyramid_.scale[static_cast<size_t>(level)];
+  }
+
   // Every search window and radius given to a search is at the reference
   // camera and is multiplied by this (SearchRadiusScale); descriptor and
   // reprojection gates are not.
