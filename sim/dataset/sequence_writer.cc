@@ -15,10 +15,11 @@
 namespace fs = std::filesystem;
 
 namespace ptisim::sim {
+
 SequenceWriter::SequenceWriter(const slam::OutputRequest& out, const Options& options,
                                const slam::Camera& camera)
     : options_(options), camera_(camera), dir_(out) {
-  std::vector<std::string> folders = {"masks", "segmentation"};
+  std::vector<std::string> folders = {"masks", "segmentation", "colmap"};
   if (options_.tum) folders.insert(folders.end(), {"rgb", "depth"});
   if (options_.euroc) {
     folders.insert(folders.end(), {"mav0/cam0/data", "mav0/state_groundtruth_estimate0"});
@@ -26,14 +27,31 @@ SequenceWriter::SequenceWriter(const slam::OutputRequest& out, const Options& op
   for (const std::string& f : folders) fs::create_directories(dir_.Path(f));
 }
 
+namespace {
+
+// EuRoC's image name of a frame: its nanosecond timestamp, 19 digits.
+std::string EurocName(slam::TimestampNs t_ns) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%019lld", static_cast<long long>(t_ns));
+  return buf;
+}
+
+// A TUM index file: three comment lines, as TUM's own files have and ORB-SLAM's
+// mono_tum skips, then "t folder/name" per entry.
+std::string TumIndex(const std::string& what, const std::vector<std::string>& lines) {
+  std::string text = "# " + what + "\n# written by PTI-Sim\n# timestamp filename\n";
+  for (const std::string& line : lines) text += line + "\n";
+  return text;
+}
+
+}  // namespace
+
 std::string SequenceWriter::FrameName(slam::TimestampNs t_ns) const {
+  if (!options_.tum) return EurocName(t_ns) + ".png";
+  // TUM names frames by their timestamp in seconds; six whole digits (11.5
+  // days) keep the width fixed.
   char buf[64];
-  if (options_.tum) {
-    // TUM names frames by their timestamp in seconds.
-    std::snprintf(buf, sizeof(buf), "%.6f.png", slam::NsToSeconds(t_ns));
-  } else {
-    std::snprintf(buf, sizeof(buf), "%lld.png", static_cast<long long>(t_ns));
-  }
+  std::snprintf(buf, sizeof(buf), "%013.6f.png", slam::NsToSeconds(t_ns));
   return buf;
 }
 
@@ -48,42 +66,55 @@ void SequenceWriter::AddFrame(const RenderedFrame& frame, const cv::Mat& segment
   }
   if (options_.euroc) {
     const std::string euroc_path =
-        dir_.Path("mav0/cam0/data/" + std::to_string(frame.t_ns) + ".png");
+        dir_.Path("mav0/cam0/data/" + EurocName(frame.t_ns) + ".png");
     // Same bytes in both layouts: a hard link when possible.
     std::error_code ec;
     if (!rgb_path.empty()) fs::create_hard_link(rgb_path, euroc_path, ec);
     if (rgb_path.empty() || ec) slam::WriteImage(euroc_path, frame.rgb);
   }
-  // Masks are named by the nanosecond timestamp in every layout.
-  const std::string mask_name = std::to_string(frame.t_ns) + ".png";
-  slam::WriteImage(dir_.Path("masks/" + mask_name), frame.instance);
-  if (!segmentation.empty()) {
-    slam::WriteImage(dir_.Path("segmentation/" + mask_name), segmentation);
-  }
+  slam::WriteImage(dir_.Path("masks/" + name), frame.instance);
+  if (!segmentation.empty())
+    slam::WriteImage(dir_.Path("segmentation/" + name), segmentation);
   poses_.push_back({frame.t_ns, frame.world_from_cam});
+  has_segmentation_.push_back(!segmentation.empty());
   truths_.push_back(truth);
   lighting_.push_back(lighting);
 }
 
 void SequenceWriter::WriteIndexFiles() const {
-  slam::WriteOrbSlamCameraYaml(dir_.Path("camera.yaml"), camera_, options_.fps);
+  slam::WriteOrbSlamCameraYaml(dir_.Path("camera.yaml"), camera_, options_.fps,
+                               options_.orb);
+  slam::WriteOrbSlam3CameraYaml(dir_.Path("camera_orbslam3.yaml"), camera_, options_.fps,
+                                options_.orb);
+  // Masks and segmentation have index files in every layout.
+  std::vector<std::string> masks, segmentation;
+  for (size_t i = 0; i < poses_.size(); ++i) {
+    const std::string t = slam::FormatTumTimestamp(poses_[i].t_ns);
+    const std::string name = FrameName(poses_[i].t_ns);
+    masks.push_back(t + " masks/" + name);
+    if (has_segmentation_[i]) segmentation.push_back(t + " segmentation/" + name);
+  }
+  slam::WriteTextFile(dir_.Path("masks.txt"),
+                      TumIndex("instance masks (16-bit, 0 = sky)", masks));
+  slam::WriteTextFile(dir_.Path("segmentation.txt"),
+                      TumIndex("segmentation (8-bit, 1 = insulator)", segmentation));
   if (options_.tum) {
-    std::string rgb = "# color images\n# timestamp filename\n";
-    std::string depth =
-        "# depth maps (16-bit, 5000 per metre, 0 = none)\n# timestamp filename\n";
+    std::vector<std::string> rgb, depth;
     for (const slam::StampedPose& p : poses_) {
       const std::string t = slam::FormatTumTimestamp(p.t_ns);
-      rgb += t + " rgb/" + FrameName(p.t_ns) + "\n";
-      depth += t + " depth/" + FrameName(p.t_ns) + "\n";
+      rgb.push_back(t + " rgb/" + FrameName(p.t_ns));
+      depth.push_back(t + " depth/" + FrameName(p.t_ns));
     }
-    slam::WriteTextFile(dir_.Path("rgb.txt"), rgb);
-    slam::WriteTextFile(dir_.Path("depth.txt"), depth);
+    slam::WriteTextFile(dir_.Path("rgb.txt"), TumIndex("color images", rgb));
+    slam::WriteTextFile(dir_.Path("depth.txt"),
+                        TumIndex("depth maps (16-bit, 5000 per metre, 0 = none)", depth));
     slam::WriteTumTrajectory(
         dir_.Path("groundtruth.txt"), poses_,
         "ground truth: timestamp tx ty tz qx qy qz qw (world_from_cam, ENU m)");
   }
   if (options_.euroc) {
     std::string cam = "#timestamp [ns],filename\n";
+    std::string times;  // ORB-SLAM's mono_euroc: one image name stem per line
     std::string gt =
         "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], "
         "q_RS_y [], "
@@ -95,7 +126,9 @@ void SequenceWriter::WriteIndexFiles() const {
     char line[512];
     for (size_t i = 0; i < poses_.size(); ++i) {
       const slam::StampedPose& p = poses_[i];
-      cam += std::to_string(p.t_ns) + "," + std::to_string(p.t_ns) + ".png\n";
+      const std::string stem = EurocName(p.t_ns);
+      cam += stem + "," + stem + ".png\n";
+      times += stem + "\n";
       const Eigen::Quaterniond& q = p.world_from_cam.rotation;
       const Eigen::Vector3d& t = p.world_from_cam.translation;
       const Eigen::Vector3d& v = truths_[i].velocity_mps;
@@ -108,14 +141,67 @@ void SequenceWriter::WriteIndexFiles() const {
       gt += line;
     }
     slam::WriteTextFile(dir_.Path("mav0/cam0/data.csv"), cam);
+    slam::WriteTextFile(dir_.Path("timestamps.txt"), times);
     slam::WriteEurocSensorYaml(dir_.Path("mav0/cam0/sensor.yaml"), camera_, options_.fps);
     slam::WriteTextFile(dir_.Path("mav0/state_groundtruth_estimate0/data.csv"), gt);
   }
   slam::WriteTextFile(dir_.Path("lighting.csv"), LightingCsv(lighting_));
 }
 
+void SequenceWriter::WriteColmapModel() const {
+  // COLMAP puts the centre of pixel (0, 0) at (0.5, 0.5); ours is at (0, 0).
+  const slam::Camera& c = camera_;
+  char line[512];
+  const bool distorted = c.k1 != 0 || c.k2 != 0 || c.p1 != 0 || c.p2 != 0;
+  if (c.k3 != 0) {
+    std::snprintf(line, sizeof(line),
+                  "1 FULL_OPENCV %d %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g "
+                  "%.17g 0 0 0\n",
+                  c.width, c.height, c.fx, c.fy, c.cx + 0.5, c.cy + 0.5, c.k1, c.k2, c.p1,
+                  c.p2, c.k3);
+  } else if (distorted) {
+    std::snprintf(line, sizeof(line),
+                  "1 OPENCV %d %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
+                  c.width, c.height, c.fx, c.fy, c.cx + 0.5, c.cy + 0.5, c.k1, c.k2, c.p1,
+                  c.p2);
+  } else {
+    std::snprintf(line, sizeof(line), "1 PINHOLE %d %d %.17g %.17g %.17g %.17g\n",
+                  c.width, c.height, c.fx, c.fy, c.cx + 0.5, c.cy + 0.5);
+  }
+  slam::WriteTextFile(dir_.Path("colmap/cameras.txt"),
+                      "# Camera list with one line of data per camera:\n"
+                      "#   CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n"
+                      "# Number of cameras: 1\n" +
+                          std::string(line));
+  std::string images =
+      "# Image list with two lines of data per image:\n"
+      "#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
+      "#   POINTS2D[] as (X, Y, POINT3D_ID)\n"
+      "# Number of images: " +
+      std::to_string(poses_.size()) +
+      ", poses are the ground truth; names are relative to the sequence folder\n";
+  for (size_t i = 0; i < poses_.size(); ++i) {
+    // COLMAP's pose is cam_from_world.
+    const slam::Rigid3d cam_from_world = poses_[i].world_from_cam.Inverse();
+    const Eigen::Quaterniond& q = cam_from_world.rotation;
+    const Eigen::Vector3d& t = cam_from_world.translation;
+    const std::string name = options_.tum
+                                 ? "rgb/" + FrameName(poses_[i].t_ns)
+                                 : "mav0/cam0/data/" + EurocName(poses_[i].t_ns) + ".png";
+    std::snprintf(line, sizeof(line),
+                  "%zu %.17g %.17g %.17g %.17g %.17g %.17g %.17g 1 %s\n\n", i + 1, q.w(),
+                  q.x(), q.y(), q.z(), t.x(), t.y(), t.z(), name.c_str());
+    images += line;
+  }
+  slam::WriteTextFile(dir_.Path("colmap/images.txt"), images);
+  slam::WriteTextFile(dir_.Path("colmap/points3D.txt"),
+                      "# 3D point list: empty (poses only; triangulate with COLMAP's\n"
+                      "# point_triangulator)\n# Number of points: 0\n");
+}
+
 void SequenceWriter::Commit(const Scene& scene, const std::string& manifest_json) {
   WriteIndexFiles();
+  WriteColmapModel();
   slam::WriteTextFile(dir_.Path("objects.csv"), ObjectsCsv(scene));
   slam::WriteTextFile(dir_.Path("survey.csv"),
                       SurveyCsv(scene, options_.survey_sigma_m, options_.seed));

@@ -18,6 +18,7 @@
 #include "slam/core/camera.h"
 #include "slam/core/output_dir.h"
 #include "slam/core/sequence.h"
+#include "slam/frontend/orb_extractor.h"
 
 namespace ptisim::sim {
 
@@ -37,6 +38,9 @@ class SequenceWriter {
     double fps = 20.0;  // camera rate, written to camera.yaml and sensor.yaml
     double survey_sigma_m = 0.02;  // survey error (per axis, metres) of survey.csv
     uint64_t seed = 1;             // survey error draw
+    // ORBextractor.* of the ORB-SLAM settings files: PTI-SLAM's extractor.
+    slam::OrbSlamExtractorSettings orb =
+        slam::OrbExtractor::Options{}.AsOrbSlamSettings();
   };
 
   // Refuses an output folder that may not be replaced (see
@@ -60,14 +64,18 @@ class SequenceWriter {
   std::string staging() const { return dir_.staging(); }
 
  private:
+  // File name of a frame's image, mask and segmentation: fixed width, so that
+  // names sort in time order (TUM: seconds; EuRoC alone: nanoseconds).
   std::string FrameName(slam::TimestampNs t_ns) const;
   void WriteIndexFiles() const;
+  void WriteColmapModel() const;
   void WriteObjects(const Scene& scene) const;
 
   Options options_;
   slam::Camera camera_;
   slam::StagedOutputDir dir_;
   std::vector<slam::StampedPose> poses_;
+  std::vector<bool> has_segmentation_;
   std::vector<FrameTruth> truths_;
   std::vector<LightingRecord> lighting_;
 };

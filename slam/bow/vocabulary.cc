@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -623,6 +624,26 @@ void Vocabulary::Transform(const cv::Mat& descriptors, BowVector* bow,
       features->back().feature_indices.push_back(feature);
     }
   }
+}
+
+std::string Vocabulary::Dbow2Text() const {
+  PTISIM_CHECK(!empty()) << "cannot export an empty vocabulary";
+  // DBoW2's ScoringType and WeightingType enums start at L1_NORM and TF_IDF.
+  constexpr int kL1Norm = 0, kTfIdf = 0;
+  std::string out = std::to_string(branching_) + " " + std::to_string(depth_) + "  " +
+                    std::to_string(kL1Norm) + " " + std::to_string(kTfIdf) + "\n";
+  out.reserve(nodes_.size() * 140);
+  char weight[32];
+  for (size_t i = 1; i < nodes_.size(); ++i) {
+    const Node& node = nodes_[i];
+    out += std::to_string(node.parent) + (node.num_children == 0 ? " 1" : " 0");
+    const auto* bytes = reinterpret_cast<const uint8_t*>(node.descriptor.data());
+    for (int b = 0; b < kDescriptorBytes; ++b) out += " " + std::to_string(bytes[b]);
+    // 9 significant digits give the float weight back exactly.
+    std::snprintf(weight, sizeof(weight), " %.9g\n", static_cast<double>(node.weight));
+    out += weight;
+  }
+  return out;
 }
 
 void Vocabulary::Save(const std::string& path) const {

@@ -92,6 +92,14 @@ class Vocabulary {
   // renamed over `path`. Throws InputError naming the path when writing fails.
   void Save(const std::string& path) const;
 
+  // The vocabulary in DBoW2's text format, which ORB-SLAM2/3 load with
+  // TemplatedVocabulary::loadFromTextFile: a line "k L  scoring weighting"
+  // (0 0: DBoW2's L1_NORM scoring and TF_IDF weighting, ORB-SLAM's), then one
+  // line per node but the root, in node order (parents before children):
+  // "parent is_leaf d0 ... d31 weight", the descriptor's 32 bytes in decimal.
+  // DBoW2 numbers nodes and words in file order, so its ids are ours.
+  std::string Dbow2Text() const;
+
   // Reads a file written by Save (version 2) or by the older Save (version 1,
   // renumbered breadth-first). Throws InputError naming the file and the
   // field on a missing file, bad magic or version, truncation, out-of-range

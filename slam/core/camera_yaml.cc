@@ -1,5 +1,6 @@
 #include "slam/core/camera_yaml.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -66,24 +67,79 @@ void CheckOrbSlamModel(const cv::FileStorage& settings, const std::string& text,
   }
 }
 
+// `v` with 17 significant digits, always with a decimal point or an exponent:
+// cv::FileStorage reads "0" or "320" as an integer, which ORB-SLAM refuses
+// where it wants a real.
+std::string Real(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.17g", v);
+  std::string s = buf;
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+// The lines both ORB-SLAM layouts share after the intrinsics: size, RGB
+// order, the extractor and the viewer. Images are 8-bit RGB PNGs; cv::imread,
+// which ORB-SLAM's examples use, gives them in BGR order, hence Camera.RGB 0.
+// The viewer values are the ones of ORB-SLAM's own TUM and EuRoC files.
+std::string SharedOrbSlamLines(const Camera& c, const OrbSlamExtractorSettings& orb) {
+  std::string s;
+  s += "Camera.width: " + std::to_string(c.width) + "\n";
+  s += "Camera.height: " + std::to_string(c.height) + "\n";
+  s += "# Colour order of the images as cv::imread returns them (0: BGR, 1: RGB).\n";
+  s += "Camera.RGB: 0\n";
+  s += "ORBextractor.nFeatures: " + std::to_string(orb.features) + "\n";
+  s += "ORBextractor.scaleFactor: " + Real(orb.scale_factor) + "\n";
+  s += "ORBextractor.nLevels: " + std::to_string(orb.levels) + "\n";
+  s += "ORBextractor.iniThFAST: " + std::to_string(orb.ini_fast) + "\n";
+  s += "ORBextractor.minThFAST: " + std::to_string(orb.min_fast) + "\n";
+  s += "Viewer.KeyFrameSize: 0.05\nViewer.KeyFrameLineWidth: 1.0\n"
+       "Viewer.GraphLineWidth: 0.9\nViewer.PointSize: 2.0\nViewer.CameraSize: 0.08\n"
+       "Viewer.CameraLineWidth: 3.0\nViewer.ViewpointX: 0.0\nViewer.ViewpointY: -0.7\n"
+       "Viewer.ViewpointZ: -1.8\nViewer.ViewpointF: 500.0\n";
+  return s;
+}
+
+// The intrinsics as `prefix`fx ... `prefix`k3, reals.
+std::string IntrinsicsLines(const Camera& c, const std::string& prefix) {
+  const std::pair<const char*, double> values[] = {
+      {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"k1", c.k1},
+      {"k2", c.k2}, {"p1", c.p1}, {"p2", c.p2}, {"k3", c.k3}};
+  std::string s;
+  for (const auto& [name, v] : values) s += prefix + name + ": " + Real(v) + "\n";
+  return s;
+}
+
+const char kOrbSlamHeader[] =
+    "%YAML:1.0\n"
+    "# Camera settings written by PTI-Sim: pinhole with OpenCV radial-tangential\n"
+    "# distortion, pixel (0, 0) at the centre of the top-left pixel; numbers\n"
+    "# have 17 significant digits so that they read back bit for bit.\n";
+
 }  // namespace
 
-void WriteOrbSlamCameraYaml(const std::string& path, const Camera& c, double fps) {
-  char buf[1024];
-  std::snprintf(
-      buf, sizeof(buf),
-      "%%YAML:1.0\n"
-      "# Camera intrinsics written by PTI-Sim: pinhole with OpenCV radial-tangential\n"
-      "# distortion, pixel (0, 0) at the centre of the top-left pixel; numbers\n"
-      "# have 17 significant digits so that they read back bit for bit.\n"
-      "Camera.type: \"PinHole\"\n"
-      "Camera.fx: %.17g\nCamera.fy: %.17g\nCamera.cx: %.17g\nCamera.cy: %.17g\n"
-      "Camera.k1: %.17g\nCamera.k2: %.17g\nCamera.p1: %.17g\nCamera.p2: "
-      "%.17g\nCamera.k3: "
-      "%.17g\n"
-      "Camera.width: %d\nCamera.height: %d\nCamera.fps: %.6f\nCamera.RGB: 1\n",
-      c.fx, c.fy, c.cx, c.cy, c.k1, c.k2, c.p1, c.p2, c.k3, c.width, c.height, fps);
-  WriteTextFile(path, buf);
+void WriteOrbSlamCameraYaml(const std::string& path, const Camera& c, double fps,
+                            const OrbSlamExtractorSettings& orb) {
+  std::string s = kOrbSlamHeader;
+  s += "# Layout of ORB-SLAM2, and of ORB-SLAM3 without File.version\n";
+  s += "# (camera_orbslam3.yaml has ORB-SLAM3's v1.0 layout).\n";
+  s += "Camera.type: \"PinHole\"\n";
+  s += IntrinsicsLines(c, "Camera.");
+  s += "Camera.fps: " + Real(fps) + "\n";
+  s += SharedOrbSlamLines(c, orb);
+  WriteTextFile(path, s);
+}
+
+void WriteOrbSlam3CameraYaml(const std::string& path, const Camera& c, double fps,
+                             const OrbSlamExtractorSettings& orb) {
+  std::string s = kOrbSlamHeader;
+  s += "# ORB-SLAM3's v1.0 layout; Camera.fps is an integer there (the rate rounded).\n";
+  s += "File.version: \"1.0\"\n";
+  s += "Camera.type: \"PinHole\"\n";
+  s += IntrinsicsLines(c, "Camera1.");
+  s += "Camera.fps: " + std::to_string(std::max(1L, std::lround(fps))) + "\n";
+  s += SharedOrbSlamLines(c, orb);
+  WriteTextFile(path, s);
 }
 
 Camera ReadOrbSlamCameraYaml(const std::string& path, double* fps) {
@@ -102,42 +158,44 @@ Camera ReadOrbSlamCameraYaml(const std::string& path, double* fps) {
            "the top level must be a mapping of Camera.* fields (ORB-SLAM2/3 settings)");
   }
   CheckOrbSlamModel(settings, text, path);
-  // ORB-SLAM3 names the first camera Camera1.*; ORB-SLAM2 uses Camera.*.
-  const std::string prefix = settings["Camera1.fx"].isNone() ? "Camera." : "Camera1.";
-  const auto failer = [&](const std::string& name) {
-    return [&path, &text, key = prefix + name](const std::string& what) {
+  // ORB-SLAM3's v1.0 layout names the first camera's intrinsics Camera1.*;
+  // ORB-SLAM2 uses Camera.*. The size and rate are Camera.* in both.
+  const std::string lens = settings["Camera1.fx"].isNone() ? "Camera." : "Camera1.";
+  const auto failer = [&](const std::string& key) {
+    return [&path, &text, key](const std::string& what) {
       FailAt(path, LineOfKey(text, key), key, what);
     };
   };
-  const auto number = [&](const std::string& name, bool required, double fallback) {
-    const cv::FileNode n = settings[prefix + name];
+  const auto number = [&](const std::string& key, bool required, double fallback) {
+    const cv::FileNode n = settings[key];
     if (n.isNone()) {
-      if (required) failer(name)("required field is missing");
+      if (required) failer(key)("required field is missing");
       return fallback;
     }
-    if (!n.isReal() && !n.isInt()) failer(name)("expected a number");
+    if (!n.isReal() && !n.isInt()) failer(key)("expected a number");
     const double v = static_cast<double>(n);
-    if (!std::isfinite(v)) failer(name)("must be finite");
+    if (!std::isfinite(v)) failer(key)("must be finite");
     return v;
   };
   Camera c;
-  c.fx = number("fx", true, 0);
-  c.fy = number("fy", true, 0);
-  c.cx = number("cx", true, 0);
-  c.cy = number("cy", true, 0);
-  c.k1 = number("k1", false, 0);
-  c.k2 = number("k2", false, 0);
-  c.p1 = number("p1", false, 0);
-  c.p2 = number("p2", false, 0);
-  c.k3 = number("k3", false, 0);
+  c.fx = number(lens + "fx", true, 0);
+  c.fy = number(lens + "fy", true, 0);
+  c.cx = number(lens + "cx", true, 0);
+  c.cy = number(lens + "cy", true, 0);
+  c.k1 = number(lens + "k1", false, 0);
+  c.k2 = number(lens + "k2", false, 0);
+  c.p1 = number(lens + "p1", false, 0);
+  c.p2 = number(lens + "p2", false, 0);
+  c.k3 = number(lens + "k3", false, 0);
   // Without a size, the principal point is taken as the image centre.
-  c.width = CheckSide(number("width", false, std::floor(2 * c.cx + 1)), failer("width"));
-  c.height =
-      CheckSide(number("height", false, std::floor(2 * c.cy + 1)), failer("height"));
-  const double rate = number("fps", false, 0.0);
-  if (rate < 0) failer("fps")("must not be negative");
+  c.width = CheckSide(number("Camera.width", false, std::floor(2 * c.cx + 1)),
+                      failer("Camera.width"));
+  c.height = CheckSide(number("Camera.height", false, std::floor(2 * c.cy + 1)),
+                       failer("Camera.height"));
+  const double rate = number("Camera.fps", false, 0.0);
+  if (rate < 0) failer("Camera.fps")("must not be negative");
   if (fps) *fps = rate;
-  if (!c.Check()) failer("fx")("invalid intrinsics");
+  if (!c.Check()) failer(lens + "fx")("invalid intrinsics");
   return c;
 }
 

@@ -17,11 +17,32 @@ namespace ptisim::slam {
 // image reader decodes.
 constexpr int kMaxCameraSidePx = kMaxImageSidePx;
 
-// Writes camera intrinsics in the ORB-SLAM2/3 settings layout ("%YAML:1.0",
-// Camera.fx ...), readable by their mono_tum / mono_euroc examples.
-void WriteOrbSlamCameraYaml(const std::string& path, const Camera& camera, double fps);
-// Reads the ORB-SLAM2/3 settings layout (Camera.fx ... or Camera1.fx ...).
-// Width and height come from Camera.width/height when present, else 2 c + 1.
+// ORB-SLAM's feature extractor settings (ORBextractor.*), which its settings
+// parsers require beside the camera. OrbSlamSettingsOf (orb_extractor.h) gives
+// the ones of PTI-SLAM's extractor.
+struct OrbSlamExtractorSettings {
+  int features = 0;           // ORBextractor.nFeatures
+  double scale_factor = 0.0;  // ORBextractor.scaleFactor
+  int levels = 0;             // ORBextractor.nLevels
+  int ini_fast = 0;           // ORBextractor.iniThFAST
+  int min_fast = 0;           // ORBextractor.minThFAST
+};
+
+// Writes the settings file in the layout that ORB-SLAM2 and ORB-SLAM3 (which
+// takes it when File.version is absent) both read: "%YAML:1.0", Camera.type,
+// Camera.fx ... Camera.k3 always written as reals (their parsers test
+// isReal(), and "0" is an integer), Camera.width/height/fps/RGB, the
+// ORBextractor keys and the Viewer keys, which they read even with the viewer
+// off. Our readers take it too (ReadOrbSlamCameraYaml).
+void WriteOrbSlamCameraYaml(const std::string& path, const Camera& camera, double fps,
+                            const OrbSlamExtractorSettings& orb);
+// Writes the same settings in ORB-SLAM3's v1.0 layout (File.version "1.0",
+// Camera1.fx ..., an integer Camera.fps: the rate rounded, at least 1).
+void WriteOrbSlam3CameraYaml(const std::string& path, const Camera& camera, double fps,
+                             const OrbSlamExtractorSettings& orb);
+// Reads the ORB-SLAM2/3 settings layout (Camera.fx ..., or ORB-SLAM3 v1.0's
+// Camera1.fx ...). Width and height come from Camera.width/height when
+// present, else 2 c + 1; the rate from Camera.fps.
 // Camera.type, when given, must be "PinHole".
 Camera ReadOrbSlamCameraYaml(const std::string& path, double* fps = nullptr);
 // Writes EuRoC's cam0/sensor.yaml (pinhole, radial-tangential, T_BS identity).

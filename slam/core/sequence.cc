@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -184,10 +185,28 @@ std::vector<StampedPose> ReadEurocGroundTruth(const std::string& path,
 
 namespace {
 
-// PTI-Sim writes segmentation masks as segmentation/<t_ns>.png.
-void AttachSegmentation(const fs::path& root, SequenceFrame* frame) {
-  const fs::path seg = root / "segmentation" / (std::to_string(frame->t_ns) + ".png");
-  if (fs::exists(seg)) frame->segmentation_path = seg.string();
+// PTI-Sim's segmentation masks: listed in segmentation.txt ("t path", TUM
+// style); sequences written before that index existed name them
+// segmentation/<t_ns>.png. Frames the index does not list have none.
+void AttachSegmentation(const fs::path& root, Sequence* seq) {
+  const fs::path index = root / "segmentation.txt";
+  if (!fs::exists(index)) {
+    for (SequenceFrame& frame : seq->frames) {
+      const fs::path seg = root / "segmentation" / (std::to_string(frame.t_ns) + ".png");
+      if (fs::exists(seg)) frame.segmentation_path = seg.string();
+    }
+    return;
+  }
+  std::map<TimestampNs, std::string> paths;
+  const std::string index_path = index.string();
+  ForEachDataLine(index_path, [&](const std::vector<std::string>& f, int line_no) {
+    if (f.size() < 2) Fail(index_path, line_no, "", "expected 'timestamp path'");
+    paths[ParseSecondsToNs(f[0], index_path, line_no)] = (root / f[1]).string();
+  });
+  for (SequenceFrame& frame : seq->frames) {
+    const auto it = paths.find(frame.t_ns);
+    if (it != paths.end()) frame.segmentation_path = it->second;
+  }
 }
 
 // How a frame index gives its lines: "t path" with t in seconds (TUM's
@@ -200,7 +219,7 @@ struct IndexFormat {
 };
 
 // Reads a frame index; timestamps must increase strictly, line by line.
-void ReadFrameIndex(const IndexFormat& format, const fs::path& root, Sequence* seq) {
+void ReadFrameIndex(const IndexFormat& format, Sequence* seq) {
   seq->index_path = format.path;
   ForEachDataLine(format.path, [&](const std::vector<std::string>& f, int line_no) {
     if (f.size() < 2) {
@@ -216,7 +235,6 @@ void ReadFrameIndex(const IndexFormat& format, const fs::path& root, Sequence* s
     }
     frame.index_line = line_no;
     frame.image_path = (format.image_folder / f[1]).string();
-    AttachSegmentation(root, &frame);
     seq->frames.push_back(frame);
   });
 }
@@ -224,8 +242,7 @@ void ReadFrameIndex(const IndexFormat& format, const fs::path& root, Sequence* s
 // TUM: rgb.txt and groundtruth.txt in the root.
 void ReadTumFrames(const fs::path& root, Sequence* seq) {
   ReadFrameIndex(
-      {(root / "rgb.txt").string(), root, ParseSecondsToNs, "'timestamp path'"}, root,
-      seq);
+      {(root / "rgb.txt").string(), root, ParseSecondsToNs, "'timestamp path'"}, seq);
   seq->layout = "tum";
   if (fs::exists(root / "groundtruth.txt"))
     seq->groundtruth_path = (root / "groundtruth.txt").string();
@@ -237,7 +254,7 @@ void ReadEurocFrames(const fs::path& root, Sequence* seq) {
   const fs::path cam = root / "mav0" / "cam0";
   ReadFrameIndex(
       {(cam / "data.csv").string(), cam / "data", ParseNs, "'timestamp_ns,filename'"},
-      root, seq);
+      seq);
   seq->layout = "euroc";
   const fs::path gt = root / "mav0" / "state_groundtruth_estimate0" / "data.csv";
   if (fs::exists(gt)) seq->groundtruth_path = gt.string();
@@ -262,6 +279,7 @@ Sequence OpenSequence(const std::string& root_text,
          "neither a TUM (rgb.txt) nor a EuRoC (mav0/cam0/data.csv) sequence");
   }
   if (seq.frames.empty()) Fail(root_text, 0, "", "the sequence has no frames");
+  AttachSegmentation(root, &seq);
   const fs::path sensor = root / "mav0" / "cam0" / "sensor.yaml";
   if (fs::exists(root / "camera.yaml")) {
     seq.camera = ReadOrbSlamCameraYaml((root / "camera.yaml").string(), &seq.fps);

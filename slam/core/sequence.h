@@ -46,7 +46,7 @@ std::vector<StampedPose> ReadEurocGroundTruth(const std::string& path,
 struct SequenceFrame {
   TimestampNs t_ns = 0;
   std::string image_path;         // absolute or relative to the working folder
-  std::string segmentation_path;  // PTI-Sim's segmentation/<t_ns>.png, "" when none
+  std::string segmentation_path;  // PTI-Sim segmentation (segmentation.txt), "" when none
   int index_line = 0;             // 1-based line of the index file that lists it
 };
 

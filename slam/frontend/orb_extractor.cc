@@ -144,6 +144,10 @@ int OrbExtractor::Options::CellPx(int image_width) const {
                   static_cast<int>(std::lround(cell_px_at_640 * image_width / 640.0)));
 }
 
+OrbSlamExtractorSettings OrbExtractor::Options::AsOrbSlamSettings() const {
+  return {num_features, scale_factor, num_levels, fast_threshold, min_fast_threshold};
+}
+
 OrbExtractor::OrbExtractor(const Options& options) : options_(options) {
   PTISIM_CHECK(options_.Check());
   level_scale_.resize(static_cast<size_t>(options_.num_levels));

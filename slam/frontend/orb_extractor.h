@@ -9,6 +9,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "slam/core/camera_yaml.h"
+
 namespace ptisim::slam {
 
 // Keypoints of one image. Coordinates are in level-0 pixels (distorted, as
@@ -38,6 +40,9 @@ class OrbExtractor {
     bool Check() const;
     // max(cell_px_at_640, round(cell_px_at_640 * image_width / 640)).
     int CellPx(int image_width) const;
+    // The same settings as ORB-SLAM's ORBextractor.* keys, for the settings
+    // files our sequences carry.
+    OrbSlamExtractorSettings AsOrbSlamSettings() const;
   };
 
   explicit OrbExtractor(const Options& options);

@@ -119,7 +119,7 @@ void SequenceSeed(const std::string& out, const std::string& name,
   const std::string dir = ScratchDir() + "/sequence";
   WriteFileSet(dir, kSequenceFiles, packed);
   const std::string fallback =
-      files.back().empty() ? "" : dir + "/" + kSequenceFiles.back();
+      files[4].empty() ? "" : dir + "/" + kSequenceFallbackCamera;
   Expect(slam::OpenSequence(dir, fallback).frames.size() == 2,
          name + " opens with two frames");
 }
@@ -128,18 +128,22 @@ void SequenceSeeds(const std::string& out) {
   const slam::Camera camera = slam::Camera::FromFov(64, 48, 90.0);
   const std::string orb = ScratchDir() + "/camera.yaml";
   const std::string euroc = ScratchDir() + "/sensor.yaml";
-  slam::WriteOrbSlamCameraYaml(orb, camera, 20.0);
+  slam::WriteOrbSlamCameraYaml(orb, camera, 20.0, {1500, 1.2, 8, 20, 7});
   slam::WriteEurocSensorYaml(euroc, camera, 20.0);
   const std::string rgb =
       "# timestamp filename\n1.000000000 rgb/1.000000000.png\n"
       "1.050000000 rgb/1.050000000.png\n";
   const std::string csv =
       "#timestamp [ns],filename\n1000000000,1000000000.png\n1050000000,1050000000.png\n";
+  const std::string segmentation =
+      "# segmentation\n# written by PTI-Sim\n# timestamp filename\n"
+      "1.050000000 segmentation/000001.050000.png\n";
   // In kSequenceFiles order: rgb.txt, data.csv, camera.yaml, sensor.yaml,
-  // the fallback camera.
-  SequenceSeed(out, "tum", {rgb, "", Written(orb), "", ""});
-  SequenceSeed(out, "euroc", {"", csv, "", Written(euroc), ""});
-  SequenceSeed(out, "tum_fallback_camera", {rgb, "", "", "", Written(orb)});
+  // the fallback camera, segmentation.txt.
+  SequenceSeed(out, "tum", {rgb, "", Written(orb), "", "", ""});
+  SequenceSeed(out, "euroc", {"", csv, "", Written(euroc), "", ""});
+  SequenceSeed(out, "tum_fallback_camera", {rgb, "", "", "", Written(orb), ""});
+  SequenceSeed(out, "tum_segmentation", {rgb, "", Written(orb), "", "", segmentation});
 }
 
 // A run's report.json with the fields the merge reads.

@@ -53,9 +53,14 @@ std::string JoinFiles(const std::vector<std::string>& parts);
 // seeds of tools/fuzz are packed in the same order).
 // sequence: a TUM index, a EuRoC index, the camera settings of either layout,
 // and a settings file outside both that is passed as the fallback camera.
-inline const std::vector<std::string> kSequenceFiles = {
-    "rgb.txt", "mav0/cam0/data.csv", "camera.yaml", "mav0/cam0/sensor.yaml",
-    "fallback/camera.yaml"};
+inline const std::vector<std::string> kSequenceFiles = {"rgb.txt",
+                                                        "mav0/cam0/data.csv",
+                                                        "camera.yaml",
+                                                        "mav0/cam0/sensor.yaml",
+                                                        "fallback/camera.yaml",
+                                                        "segmentation.txt"};
+// The fallback camera settings among them (OpenSequence's second argument).
+inline const std::string kSequenceFallbackCamera = "fallback/camera.yaml";
 // sweep_results: a sweep folder's manifest and two of its jobs' reports, and
 // report.json, read when there is no manifest (a single `ptisim run` folder).
 inline const std::vector<std::string> kSweepFiles = {

@@ -1,6 +1,7 @@
 // Fuzzes the sequence reader (slam::OpenSequence: the folders `ptisim slam`
 // runs on) in both layouts, TUM (rgb.txt, camera.yaml) and EuRoC
-// (mav0/cam0/data.csv, sensor.yaml). One input is the folder's files:
+// (mav0/cam0/data.csv, sensor.yaml), with PTI-Sim's segmentation.txt. One
+// input is the folder's files:
 // kSequenceFiles, separated by kFileSeparator (tests/fuzz/fuzz_util.h).
 // The images the indices name are not read: that is SLAM's input, not the
 // sequence's.
@@ -17,7 +18,7 @@ namespace ptisim::fuzz {
 void FuzzOneInput(std::string_view input) {
   const std::string dir = ScratchDir() + "/sequence";
   WriteFileSet(dir, kSequenceFiles, input);
-  const std::string fallback = dir + "/" + kSequenceFiles.back();
+  const std::string fallback = dir + "/" + kSequenceFallbackCamera;
   const slam::Sequence sequence =
       slam::OpenSequence(dir, std::filesystem::exists(fallback) ? fallback : "");
   // What OpenSequence promises of a sequence it opened (slam/core/sequence.h).

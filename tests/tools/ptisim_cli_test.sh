@@ -113,5 +113,13 @@ check "vocab missing folder exits 2" run 2 vocab train "$tmp/no_images" --out "$
 check "vocab missing folder named" contains "no_images"
 check "vocab info of a non-vocabulary exits 2" run 2 vocab info "$tmp/seq_a/rgb.txt"
 check "vocab info names file and field" contains "rgb.txt: field 'magic'"
+# DBoW2 text for ORB-SLAM: header "k L  scoring weighting", then a line per node.
+check "vocab export dbow2" run 0 vocab export "$tmp/voc.bin" --format dbow2 --out "$tmp/voc.txt"
+check "vocab export header" test "$(head -1 "$tmp/voc.txt")" = "3 2  0 0"
+check "vocab export a line per node" test "$(wc -l <"$tmp/voc.txt")" -eq 13
+check "vocab export existing file refused" run 2 vocab export "$tmp/voc.bin" --out "$tmp/voc.txt"
+check "vocab export unknown format exits 2" run 2 vocab export "$tmp/voc.bin" --format fbow --out "$tmp/voc_f.txt"
+check "vocab export unknown format named" contains "--format"
+check "vocab export refusal wrote nothing" test ! -e "$tmp/voc_f.txt"
 
 finish

@@ -15,7 +15,7 @@ chmod +x "$ptisim"
 flight=(--size 160x120 --set plan.duration_s=20 --quiet)
 check "render TUM" run 0 render "${flight[@]}" --frames 6 --format tum --out "$tmp/tum"
 check "render EuRoC" run 0 render "${flight[@]}" --frames 40 --format euroc --out "$tmp/euroc"
-frame2=$(sed -n 4p "$tmp/tum/rgb.txt" | cut -d' ' -f2)  # the second frame's image
+frame2=$(sed -n 5p "$tmp/tum/rgb.txt" | cut -d' ' -f2)  # the second frame's image
 
 # has TEXT: the output contains TEXT, taken literally (contains takes a regex).
 has() { contains "$(printf '%s' "$1" | sed 's/[][\.*^$]/\\&/g')"; }
@@ -34,7 +34,7 @@ variant() { rm -rf "$tmp/$1"; cp -r "$tmp/$2" "$tmp/$1"; }
 variant fifo_index tum && rm "$tmp/fifo_index/rgb.txt" && mkfifo "$tmp/fifo_index/rgb.txt"
 slam_refused "FIFO rgb.txt" "$tmp/fifo_index" "rgb.txt" "a FIFO"
 variant fifo_image tum && rm "$tmp/fifo_image/$frame2" && mkfifo "$tmp/fifo_image/$frame2"
-slam_refused "FIFO image" "$tmp/fifo_image" "rgb.txt:4: field 'frame'" "$frame2" "a FIFO"
+slam_refused "FIFO image" "$tmp/fifo_image" "rgb.txt:5: field 'frame'" "$frame2" "a FIFO"
 variant fifo_camera tum && rm "$tmp/fifo_camera/camera.yaml" && mkfifo "$tmp/fifo_camera/camera.yaml"
 slam_refused "FIFO camera.yaml" "$tmp/fifo_camera" "camera.yaml" "a FIFO"
 variant fifo_gt tum && rm "$tmp/fifo_gt/groundtruth.txt" && mkfifo "$tmp/fifo_gt/groundtruth.txt"
@@ -47,11 +47,11 @@ gt="$tmp/fifo_euroc_gt/mav0/state_groundtruth_estimate0/data.csv"
 rm "$gt" && mkfifo "$gt"
 slam_refused "FIFO EuRoC ground truth" "$tmp/fifo_euroc_gt" "state_groundtruth_estimate0/data.csv" "a FIFO"
 variant folder_image tum && rm "$tmp/folder_image/$frame2" && mkdir "$tmp/folder_image/$frame2"
-slam_refused "folder as image" "$tmp/folder_image" "rgb.txt:4" "$frame2" "a folder"
+slam_refused "folder as image" "$tmp/folder_image" "rgb.txt:5" "$frame2" "a folder"
 
 # Timestamps: repeated, out of int64 nanoseconds, 23 EuRoC digits.
-variant dup tum && sed -i '4s/^[^ ]*/0.000000000/' "$tmp/dup/rgb.txt"
-slam_refused "repeated timestamp" "$tmp/dup" "rgb.txt:4" "strictly increasing"
+variant dup tum && sed -i '5s/^[^ ]*/0.000000000/' "$tmp/dup/rgb.txt"
+slam_refused "repeated timestamp" "$tmp/dup" "rgb.txt:5" "strictly increasing"
 variant huge_t tum && sed -i '5s/^[^ ]*/1e300/' "$tmp/huge_t/rgb.txt"
 slam_refused "1e300 s" "$tmp/huge_t" "rgb.txt:5" "int64"
 variant digits euroc && sed -i '3s/^[0-9]*/12345678901234567890123/' "$tmp/digits/mav0/cam0/data.csv"
@@ -60,17 +60,17 @@ slam_refused "23-digit EuRoC stamp" "$tmp/digits" "data.csv:3" "int64"
 # Frames of another size or depth than the camera, read header first.
 variant small tum && check "snapshot 80x60" run 0 snapshot --from "3 0 1.5" --look-at "0 0 1" --size 80x60 --out "$tmp/snap"
 cp "$tmp/snap/rgb.png" "$tmp/small/$frame2"
-slam_refused "80x60 frame" "$tmp/small" "rgb.txt:4" "$frame2" "is 80x60 8-bit" "expected 160x120 8-bit"
+slam_refused "80x60 frame" "$tmp/small" "rgb.txt:5" "$frame2" "is 80x60 8-bit" "expected 160x120 8-bit"
 variant deep tum && cp "$tmp/tum/depth/$(basename "$frame2")" "$tmp/deep/$frame2"
-slam_refused "16-bit frame" "$tmp/deep" "rgb.txt:4" "$frame2" "is 160x120 16-bit"
+slam_refused "16-bit frame" "$tmp/deep" "rgb.txt:5" "$frame2" "is 160x120 16-bit"
 # A PNG header claiming 20000x20000 (no pixels): refused before 400 MB are allocated.
 variant huge tum
 printf '\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x4e\x20\x00\x00\x4e\x20\x08\x00\x00\x00\x00\xc6\x1b\x19\xe5\x00\x00\x00\x0b\x49\x44\x41\x54\x78\x9c\x63\x60\x80\x00\x00\x00\x08\x00\x01\xb7\x58\x73\x95\x00\x00\x00\x00\x49\x45\x4e\x44\xae\x42\x60\x82' >"$tmp/huge/$frame2"
-slam_refused "20000x20000 frame" "$tmp/huge" "rgb.txt:4" "$frame2" "is 20000x20000" "expected 160x120"
+slam_refused "20000x20000 frame" "$tmp/huge" "rgb.txt:5" "$frame2" "is 20000x20000" "expected 160x120"
 
 # Camera models other than pinhole with radial-tangential distortion.
 variant fisheye tum && sed -i 's/"PinHole"/"KannalaBrandt8"/' "$tmp/fisheye/camera.yaml"
-slam_refused "KannalaBrandt8 camera.yaml" "$tmp/fisheye" "camera.yaml:5" "Camera.type" "not implemented"
+slam_refused "KannalaBrandt8 camera.yaml" "$tmp/fisheye" "camera.yaml:7" "Camera.type" "not implemented"
 variant fisheye_euroc euroc && rm "$tmp/fisheye_euroc/camera.yaml"
 sed -i 's/camera_model: pinhole/camera_model: fisheye/' "$tmp/fisheye_euroc/mav0/cam0/sensor.yaml"
 slam_refused "fisheye sensor.yaml" "$tmp/fisheye_euroc" "sensor.yaml:12" "camera_model" "'fisheye' is not implemented"

@@ -11,6 +11,7 @@
 #include "slam/core/output_dir.h"
 #include "slam/core/sequence.h"
 #include "slam/core/transform.h"
+#include "slam/frontend/orb_extractor.h"
 #include "tools/ptisim/common.h"
 
 namespace ptisim::tools {
@@ -55,7 +56,8 @@ void Run(const SnapshotOptions& o) {
   request.sun_sky = sun_sky;
   const sim::RenderedFrame frame = renderer.Render(request);
   WriteFrameLayers(frame, out.staging(), "");
-  slam::WriteOrbSlamCameraYaml(out.Path("camera.yaml"), camera, 20.0);
+  slam::WriteOrbSlamCameraYaml(out.Path("camera.yaml"), camera, 20.0,
+                               slam::OrbExtractor::Options{}.AsOrbSlamSettings());
   slam::WriteTumTrajectory(out.Path("pose.txt"), {{0, pose}},
                            "timestamp tx ty tz qx qy qz qw (world_from_cam, ENU metres)");
   out.Commit();

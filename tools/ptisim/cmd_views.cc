@@ -14,6 +14,7 @@
 #include "slam/core/output_dir.h"
 #include "slam/core/sequence.h"
 #include "slam/core/transform.h"
+#include "slam/frontend/orb_extractor.h"
 #include "tools/ptisim/common.h"
 
 namespace ptisim::tools {
@@ -121,7 +122,8 @@ void Run(const ViewsOptions& o) {
   cv::Mat sheet;
   cv::hconcat(thumbs, sheet);
   slam::WriteImage(out.Path("contact_sheet.png"), sheet);
-  slam::WriteOrbSlamCameraYaml(out.Path("camera.yaml"), camera, 20.0);
+  slam::WriteOrbSlamCameraYaml(out.Path("camera.yaml"), camera, 20.0,
+                               slam::OrbExtractor::Options{}.AsOrbSlamSettings());
   out.Commit();
   std::printf("wrote %s\n", o.out.c_str());
 }

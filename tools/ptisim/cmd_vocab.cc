@@ -22,8 +22,10 @@
 #include "slam/core/error.h"
 #include "slam/core/image_io.h"
 #include "slam/core/output_dir.h"
+#include "slam/core/text_file.h"
 #include "slam/frontend/orb_extractor.h"
 #include "tools/ptisim/common.h"
+#include "tools/ptisim/slam_results.h"
 
 namespace fs = std::filesystem;
 
@@ -211,6 +213,29 @@ void RunInfo(const std::string& path) {
   std::printf("  load time        %.1f ms\n", load_ms);
 }
 
+struct VocabExportOptions {
+  std::string vocabulary;  // "": the shipped one
+  std::string format = "dbow2";
+  std::string out;
+  bool force = false;
+};
+
+void RunExport(const VocabExportOptions& o) {
+  if (o.format != "dbow2") {
+    throw slam::InputError(slam::InputLocation{"--format", 0, 0, ""},
+                           "'" + o.format + "' is not a format; expected dbow2");
+  }
+  slam::CheckWritableFile({o.out, o.force, {o.vocabulary}});
+  const std::shared_ptr<const slam::Vocabulary> vocabulary = LoadVocabulary(o.vocabulary);
+  slam::WriteTextFile(o.out, vocabulary->Dbow2Text());
+  std::printf(
+      "wrote %s: %d words, %d nodes (branching %d, depth %d) in DBoW2's text format, "
+      "%.1f MB; ORB-SLAM2/3 load it as their ORBvoc.txt\n",
+      o.out.c_str(), vocabulary->WordCount(), vocabulary->NodeCount(),
+      vocabulary->branching(), vocabulary->depth(),
+      static_cast<double>(fs::file_size(o.out)) / (1024.0 * 1024.0));
+}
+
 }  // namespace
 
 void AddVocabCommand(CLI::App* app) {
@@ -250,6 +275,17 @@ void AddVocabCommand(CLI::App* app) {
   CLI::App* info = vocab->add_subcommand("info", "Describe a vocabulary file");
   info->add_option("file", *path, "vocabulary file")->required();
   info->callback([path] { RunInfo(*path); });
+
+  auto e = std::make_shared<VocabExportOptions>();
+  CLI::App* exp = vocab->add_subcommand(
+      "export",
+      "Write a vocabulary in another system's format (DBoW2 text: ORB-SLAM2/3)");
+  exp->add_option("file", e->vocabulary, "vocabulary file (default: the shipped one)");
+  exp->add_option("--format", e->format, "dbow2 (ORB-SLAM2/3's ORBvoc.txt layout)")
+      ->capture_default_str();
+  exp->add_option("--out", e->out, "file to write")->required();
+  exp->add_flag("--force", e->force, "replace an existing file");
+  exp->callback([e] { RunExport(*e); });
 }
 
 }  // namespace ptisim::tools

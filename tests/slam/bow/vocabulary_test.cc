@@ -383,6 +383,100 @@ TEST(Vocabulary, TrainingIsDeterministicForASeed) {
   EXPECT_TRUE(differs);
 }
 
+// A vocabulary read back from DBoW2 text as TemplatedVocabulary::
+// loadFromTextFile reads it: nodes numbered 1, 2, ... in line order, each
+// naming an earlier parent; words numbered in the order of the leaf lines.
+struct Dbow2Tree {
+  int k = 0, levels = 0, scoring = -1, weighting = -1;
+  std::vector<int> parent{0};
+  std::vector<std::vector<int>> children{{}};
+  std::vector<BinaryDescriptor> descriptor{{}};
+  std::vector<double> weight{0.0};
+  std::vector<int> word_of_node{-1};
+  int words = 0;
+
+  explicit Dbow2Tree(const std::string& text) {
+    std::istringstream in(text);
+    std::string line;
+    std::getline(in, line);
+    std::istringstream head(line);
+    head >> k >> levels >> scoring >> weighting;
+    while (std::getline(in, line)) {
+      std::istringstream fields(line);
+      const int id = static_cast<int>(parent.size());
+      int p = -1, leaf = -1;
+      fields >> p >> leaf;
+      EXPECT_TRUE(p >= 0 && p < id) << "line of node " << id << ": parent " << p;
+      uint8_t bytes[kDescriptorBytes];
+      for (uint8_t& b : bytes) {
+        int v = -1;
+        fields >> v;
+        EXPECT_TRUE(v >= 0 && v <= 255) << "node " << id;
+        b = static_cast<uint8_t>(v);
+      }
+      double w = -1;
+      fields >> w;
+      EXPECT_TRUE(fields && (leaf == 0 || leaf == 1)) << "node " << id << ": " << line;
+      std::string rest;
+      EXPECT_FALSE(fields >> rest) << "node " << id << " has extra fields";
+      parent.push_back(p);
+      children.emplace_back();
+      children[static_cast<size_t>(p)].push_back(id);
+      descriptor.push_back(ToBinaryDescriptor(bytes));
+      weight.push_back(w);
+      word_of_node.push_back(leaf == 1 ? words++ : -1);
+    }
+  }
+
+  // DBoW2's transform: the nearest child (ties to the first) down to a leaf.
+  int WordOf(const BinaryDescriptor& d) const {
+    int node = 0;
+    while (!children[static_cast<size_t>(node)].empty()) {
+      const std::vector<int>& c = children[static_cast<size_t>(node)];
+      int best = c[0];
+      for (const int child : c) {
+        if (HammingDistance(d, descriptor[static_cast<size_t>(child)]) <
+            HammingDistance(d, descriptor[static_cast<size_t>(best)])) {
+          best = child;
+        }
+      }
+      node = best;
+    }
+    return word_of_node[static_cast<size_t>(node)];
+  }
+};
+
+TEST(Vocabulary, Dbow2TextReadsBackWithTheSameWordsAndWeights) {
+  const ClusteredSet set = MakeClusteredSet(300, 30, 10, 5, 11);
+  const Vocabulary v = Vocabulary::Train(set.images, SmallOptions(6, 3));
+  const Dbow2Tree tree(v.Dbow2Text());
+  EXPECT_EQ(tree.k, 6);
+  EXPECT_EQ(tree.levels, 3);
+  EXPECT_EQ(tree.scoring, 0);    // DBoW2's L1_NORM
+  EXPECT_EQ(tree.weighting, 0);  // DBoW2's TF_IDF
+  EXPECT_EQ(static_cast<int>(tree.parent.size()), v.NodeCount());
+  ASSERT_EQ(tree.words, v.WordCount());
+  // Every word's weight, and the word every training descriptor reaches.
+  for (size_t node = 1; node < tree.parent.size(); ++node) {
+    const int word = tree.word_of_node[node];
+    if (word >= 0) {
+      EXPECT_EQ(static_cast<float>(tree.weight[node]),
+                static_cast<float>(v.WordWeight(static_cast<WordId>(word))))
+          << "word " << word;
+    } else {
+      EXPECT_EQ(tree.weight[node], 0.0) << "inner node " << node;
+    }
+  }
+  int checked = 0;
+  for (const cv::Mat& image : set.images) {
+    for (int r = 0; r < image.rows; ++r, ++checked) {
+      const BinaryDescriptor d = Row(image, r);
+      ASSERT_EQ(tree.WordOf(d), static_cast<int>(v.WordOf(d))) << "descriptor " << r;
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
 TEST(Vocabulary, TrainingWithoutDescriptorsThrows) {
   ExpectInputError(
       [] {

@@ -16,6 +16,9 @@ namespace fs = std::filesystem;
 namespace ptisim::slam {
 namespace {
 
+// ORB-SLAM's extractor keys of the settings files written here.
+const OrbSlamExtractorSettings kOrb{1500, 1.2, 8, 20, 7};
+
 std::string TempDir(const std::string& name) {
   const fs::path p = fs::temp_directory_path() / ("ptisim_sequence_test_" + name);
   fs::remove_all(p);
@@ -69,7 +72,7 @@ TEST(Sequence, CameraSettingsRoundTrip) {
   Camera c = Camera::FromFov(640, 480, 78);
   c.k1 = -0.1;
   c.p2 = 0.001;
-  WriteOrbSlamCameraYaml(dir + "/camera.yaml", c, 20.0);
+  WriteOrbSlamCameraYaml(dir + "/camera.yaml", c, 20.0, kOrb);
   double fps = 0;
   const Camera a = ReadOrbSlamCameraYaml(dir + "/camera.yaml", &fps);
   EXPECT_NEAR(a.fx, c.fx, 1e-6);
@@ -88,7 +91,7 @@ TEST(Sequence, OpensTumAndEurocFolders) {
   const std::string tum = TempDir("tumseq");
   std::ofstream(tum + "/rgb.txt")
       << "# c\n0.000000 rgb/0.000000.png\n0.050000 rgb/0.050000.png\n";
-  WriteOrbSlamCameraYaml(tum + "/camera.yaml", Camera::FromFov(64, 48, 60), 20.0);
+  WriteOrbSlamCameraYaml(tum + "/camera.yaml", Camera::FromFov(64, 48, 60), 20.0, kOrb);
   const Sequence a = OpenSequence(tum);
   EXPECT_EQ(a.layout, "tum");
   ASSERT_EQ(a.frames.size(), 2u);
@@ -127,7 +130,7 @@ void EditFile(const std::string& path, const std::string& from, const std::strin
 std::string TumFolder(const std::string& name, const std::string& rgb) {
   const std::string dir = TempDir(name);
   std::ofstream(dir + "/rgb.txt") << rgb;
-  WriteOrbSlamCameraYaml(dir + "/camera.yaml", Camera::FromFov(64, 48, 60), 20.0);
+  WriteOrbSlamCameraYaml(dir + "/camera.yaml", Camera::FromFov(64, 48, 60), 20.0, kOrb);
   return dir;
 }
 
@@ -208,7 +211,7 @@ TEST(Sequence, RefusesCameraModelsNotImplemented) {
   EditFile(tum + "/camera.yaml", "\"PinHole\"", "\"KannalaBrandt8\"");
   testing::ExpectInputError(
       [&] { OpenSequence(tum); },
-      {"camera.yaml:5", "Camera.type", "KannalaBrandt8", "not implemented", "pinhole"});
+      {"camera.yaml:7", "Camera.type", "KannalaBrandt8", "not implemented", "pinhole"});
   for (const std::string model :
        {"camera_model: fisheye", "distortion_model: equidistant"}) {
     const std::string sensor =
@@ -232,7 +235,7 @@ TEST(Sequence, RefusesMalformedCameraNumbers) {
   const std::string tum = TumFolder("wide", "0.0 rgb/a.png\n");
   EditFile(tum + "/camera.yaml", "Camera.width: 64", "Camera.width: 1e300");
   testing::ExpectInputError([&] { OpenSequence(tum); },
-                            {"camera.yaml:15", "Camera.width", "[1, 16384]"});
+                            {"camera.yaml:18", "Camera.width", "[1, 16384]"});
   // A list at the top level: cv::FileStorage asserted (the fuzzer's finding).
   const std::string list = TumFolder("list", "0.0 rgb/a.png\n");
   slam::WriteTextFile(list + "/camera.yaml", "%YAML:1.0\n[640, 480]:");
