@@ -1,11 +1,13 @@
 #include "sim/dataset/sequence_writer.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
 
 #include "sim/dataset/objects_csv.h"
+#include "slam/core/check.h"
 #include "slam/core/error.h"
 #include "slam/core/image_io.h"
 #include "slam/core/json_text.h"
@@ -132,12 +134,17 @@ void SequenceWriter::WriteIndexFiles() const {
       const Eigen::Quaterniond& q = p.world_from_cam.rotation;
       const Eigen::Vector3d& t = p.world_from_cam.translation;
       const Eigen::Vector3d& v = truths_[i].velocity_mps;
-      // Body = camera (T_BS identity); no IMU, so biases are zero.
+      // Body = camera (T_BS identity); the biases are the IMU's at the frame
+      // (the last sample at or before it), zero without an IMU.
+      const ImuSample bias = BiasAt(p.t_ns);
+      const Eigen::Vector3d& bw = bias.gyro_bias;
+      const Eigen::Vector3d& ba = bias.accel_bias;
       std::snprintf(
           line, sizeof(line),
-          "%lld,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,0,0,0,0,0,0\n",
+          "%lld,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9g,%.9g,%.9g,"
+          "%.9g,%.9g,%.9g\n",
           static_cast<long long>(p.t_ns), t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z(),
-          v.x(), v.y(), v.z());
+          v.x(), v.y(), v.z(), bw.x(), bw.y(), bw.z(), ba.x(), ba.y(), ba.z());
       gt += line;
     }
     slam::WriteTextFile(dir_.Path("mav0/cam0/data.csv"), cam);
@@ -146,6 +153,37 @@ void SequenceWriter::WriteIndexFiles() const {
     slam::WriteTextFile(dir_.Path("mav0/state_groundtruth_estimate0/data.csv"), gt);
   }
   slam::WriteTextFile(dir_.Path("lighting.csv"), LightingCsv(lighting_));
+}
+
+void SequenceWriter::SetImu(std::vector<ImuSample> samples, const ImuOptions& options) {
+  // cam0's T_BS and the EuRoC ground truth are written for an IMU at the
+  // camera (body = camera = IMU); another mounting would need both moved.
+  PTISIM_CHECK(
+      options.imu_from_cam.translation.isZero() &&
+      options.imu_from_cam.rotation.angularDistance(Eigen::Quaterniond::Identity()) == 0)
+      << "the sequence writer takes an IMU mounted at the camera";
+  imu_ = std::move(samples);
+  imu_options_ = options;
+}
+
+ImuSample SequenceWriter::BiasAt(slam::TimestampNs t_ns) const {
+  const auto after = std::upper_bound(
+      imu_.begin(), imu_.end(), t_ns,
+      [](slam::TimestampNs t, const ImuSample& s) { return t < s.t_ns; });
+  return after == imu_.begin() ? ImuSample{} : *(after - 1);
+}
+
+void SequenceWriter::WriteImu() const {
+  if (imu_.empty()) return;
+  if (options_.euroc) {
+    fs::create_directories(dir_.Path("mav0/imu0"));
+    slam::WriteTextFile(dir_.Path("mav0/imu0/data.csv"), ImuCsv(imu_));
+    slam::WriteTextFile(dir_.Path("mav0/imu0/sensor.yaml"),
+                        EurocImuSensorYaml(imu_options_));
+  } else {
+    slam::WriteTextFile(dir_.Path("imu.csv"), ImuCsv(imu_));
+  }
+  slam::WriteTextFile(dir_.Path("imu.yaml"), KalibrImuYaml(imu_options_));
 }
 
 void SequenceWriter::WriteColmapModel() const {
@@ -202,6 +240,7 @@ void SequenceWriter::WriteColmapModel() const {
 void SequenceWriter::Commit(const Scene& scene, const std::string& manifest_json) {
   WriteIndexFiles();
   WriteColmapModel();
+  WriteImu();
   slam::WriteTextFile(dir_.Path("objects.csv"), ObjectsCsv(scene));
   slam::WriteTextFile(dir_.Path("survey.csv"),
                       SurveyCsv(scene, options_.survey_sigma_m, options_.seed));
@@ -212,6 +251,15 @@ void SequenceWriter::Commit(const Scene& scene, const std::string& manifest_json
   manifest["layouts"] = nlohmann::json::array();
   if (options_.tum) manifest["layouts"].push_back("tum");
   if (options_.euroc) manifest["layouts"].push_back("euroc");
+  if (!imu_.empty()) {
+    manifest["imu"] = {
+        {"rate_hz", imu_options_.rate_hz},
+        {"samples", imu_.size()},
+        {"gyroscope_noise_density", imu_options_.noise.gyro_noise_density},
+        {"gyroscope_random_walk", imu_options_.noise.gyro_random_walk},
+        {"accelerometer_noise_density", imu_options_.noise.accel_noise_density},
+        {"accelerometer_random_walk", imu_options_.noise.accel_random_walk}};
+  }
   manifest["scene"] = scene.name;
   manifest["configuration"] =
       nlohmann::json::parse(manifest_json.empty() ? "{}" : manifest_json);

@@ -15,6 +15,7 @@
 #include "sim/lighting/lighting_record.h"
 #include "sim/render/frame.h"
 #include "sim/scene/scene.h"
+#include "sim/sensors/imu.h"
 #include "slam/core/camera.h"
 #include "slam/core/output_dir.h"
 #include "slam/core/sequence.h"
@@ -54,6 +55,10 @@ class SequenceWriter {
   // RecordImageFractions) for the index files.
   void AddFrame(const RenderedFrame& frame, const cv::Mat& segmentation,
                 const FrameTruth& truth, const LightingRecord& lighting);
+  // The IMU record of the flight, written by Commit: mav0/imu0/data.csv and
+  // sensor.yaml with the EuRoC layout (imu.csv alone otherwise), Kalibr's
+  // imu.yaml, and the true biases in the EuRoC ground truth.
+  void SetImu(std::vector<ImuSample> samples, const ImuOptions& options);
   // Writes the index files, objects.csv, survey.csv, lighting.csv and
   // manifest.json (with `manifest_json`, the resolved configuration as JSON
   // text), then moves the folder into place.
@@ -69,6 +74,9 @@ class SequenceWriter {
   std::string FrameName(slam::TimestampNs t_ns) const;
   void WriteIndexFiles() const;
   void WriteColmapModel() const;
+  void WriteImu() const;
+  // The IMU sample holding the biases at t_ns (zero biases without an IMU).
+  ImuSample BiasAt(slam::TimestampNs t_ns) const;
   void WriteObjects(const Scene& scene) const;
 
   Options options_;
@@ -78,6 +86,8 @@ class SequenceWriter {
   std::vector<bool> has_segmentation_;
   std::vector<FrameTruth> truths_;
   std::vector<LightingRecord> lighting_;
+  std::vector<ImuSample> imu_;
+  ImuOptions imu_options_;
 };
 
 }  // namespace ptisim::sim

@@ -54,7 +54,9 @@ check "objects CSV has the insulators" bash -c "[ \$(grep -c ',insulator,' '$tmp
 # A short sequence in both layouts, twice with the same seed: identical bytes.
 check "render runs" run 0 render --frames 6 --size 160x120 --out "$tmp/seq_a"
 for f in rgb.txt depth.txt groundtruth.txt camera.yaml objects.csv survey.csv lighting.csv \
-    manifest.json mav0/cam0/data.csv mav0/cam0/sensor.yaml mav0/state_groundtruth_estimate0/data.csv; do
+    manifest.json mav0/cam0/data.csv mav0/cam0/sensor.yaml mav0/state_groundtruth_estimate0/data.csv \
+    camera_orbslam3.yaml timestamps.txt masks.txt segmentation.txt colmap/cameras.txt \
+    colmap/images.txt mav0/imu0/data.csv mav0/imu0/sensor.yaml imu.yaml; do
   check "render wrote $f" test -s "$tmp/seq_a/$f"
 done
 check "render wrote 6 TUM frames" bash -c "[ \$(ls '$tmp/seq_a/rgb' | wc -l) -eq 6 ]"
@@ -62,7 +64,13 @@ check "render wrote 6 segmentation masks" bash -c "[ \$(ls '$tmp/seq_a/segmentat
 check "render again" run 0 render --frames 6 --size 160x120 --out "$tmp/seq_b"
 check "same seed, same bytes" diff -r -x manifest.json "$tmp/seq_a" "$tmp/seq_b"
 check "other seed differs" run 0 render --frames 2 --size 160x120 --seed 2 --out "$tmp/seq_c"
-check "other seed, other image" bash -c "! cmp -s '$tmp/seq_a/rgb/0.050000.png' '$tmp/seq_c/rgb/0.050000.png'"
+check "other seed, other image" bash -c "test -e '$tmp/seq_c/rgb/000000.050000.png' && ! cmp -s '$tmp/seq_a/rgb/000000.050000.png' '$tmp/seq_c/rgb/000000.050000.png'"
+check "other seed, other IMU noise" bash -c "[ \"\$(sed -n 3p '$tmp/seq_a/mav0/imu0/data.csv')\" != \"\$(sed -n 3p '$tmp/seq_c/mav0/imu0/data.csv')\" ]"
+check "render without IMU" run 0 render --frames 2 --size 160x120 --imu-rate 0 --out "$tmp/seq_noimu"
+check "no IMU, no imu0" test ! -e "$tmp/seq_noimu/mav0/imu0"
+check "bad IMU noise exits 2" run 2 render --frames 2 --imu-noise consumer --out "$tmp/seq_badimu"
+check "bad IMU noise named" contains "--imu-noise"
+check "bad IMU noise wrote nothing" test ! -e "$tmp/seq_badimu"
 printf 'type: circumvolant\nradius_m: -2\n' >"$tmp/plan.yaml"
 check "bad plan exits 2" run 2 render --plan "$tmp/plan.yaml" --frames 2 --out "$tmp/seq_d"
 check "bad plan named" contains "plan.yaml:2"

@@ -20,6 +20,7 @@
 #include "sim/lighting/lighting_record.h"
 #include "sim/render/renderer.h"
 #include "sim/segmenter/segmenter.h"
+#include "sim/sensors/imu.h"
 #include "slam/core/error.h"
 #include "slam/core/image_io.h"
 #include "slam/core/json_text.h"
@@ -35,6 +36,8 @@ struct RenderOptions {
   int stride = 1;  // render every stride-th camera frame (previews)
   std::string format = "both";
   double survey_sigma_m = 0.02;
+  double imu_rate_hz = 200.0;      // 0: no IMU
+  std::string imu_noise = "mems";  // mems (consumer MEMS densities) or none
   std::string out;
   bool force = false;
   bool quiet = false;
@@ -85,6 +88,8 @@ nlohmann::json Configuration(const RenderOptions& o, const sim::Scene& scene,
   c["stride"] = o.stride;
   c["segmenter"] = o.sim.segmenter;
   c["survey_sigma_m"] = o.survey_sigma_m;
+  c["imu_rate_hz"] = o.imu_rate_hz;
+  c["imu_noise"] = o.imu_noise;
   return c;
 }
 
@@ -93,6 +98,10 @@ void Run(RenderOptions o) {
   if (o.format != "tum" && o.format != "euroc" && o.format != "both") {
     throw slam::InputError(slam::InputLocation{"--format", 0, 0, ""},
                            "expected tum, euroc or both");
+  }
+  if (o.imu_noise != "mems" && o.imu_noise != "none") {
+    throw slam::InputError(slam::InputLocation{"--imu-noise", 0, 0, ""},
+                           "'" + o.imu_noise + "': expected mems or none");
   }
   Simulation simulation(o.sim);
   o.sim = simulation.options();
@@ -131,6 +140,19 @@ void Run(RenderOptions o) {
   }
   writing.wait();
   progress.Finish();
+  if (o.imu_rate_hz > 0 && frames > 0) {
+    // The IMU records the flight from its start to the last frame written.
+    sim::ImuOptions imu;
+    imu.rate_hz = o.imu_rate_hz;
+    if (o.imu_noise == "none") imu.noise = sim::ImuNoise::None();
+    imu.seed = o.sim.scene.seed;
+    const sim::Trajectory& trajectory = simulation.trajectory();
+    const double last_s =
+        slam::NsToSeconds(trajectory.FrameTimestampNs((frames - 1) * o.stride));
+    writer.SetImu(
+        sim::SimulateImu([&](double t) { return trajectory.Evaluate(t); }, last_s, imu),
+        imu);
+  }
   const double render_s = progress.Seconds();
   if (!thumbs.empty()) {
     cv::Mat sheet;
@@ -161,6 +183,13 @@ void AddRenderCommand(CLI::App* app) {
   cmd->add_option("--format", o->format, "tum, euroc or both")->capture_default_str();
   cmd->add_option("--survey-sigma", o->survey_sigma_m, "survey error per axis, metres")
       ->check(FiniteRange(0.0, 10.0, "m"))
+      ->capture_default_str();
+  cmd->add_option("--imu-rate", o->imu_rate_hz,
+                  "IMU samples per second, EuRoC's mav0/imu0 (0: no IMU)")
+      ->check(FiniteRange(0.0, 100000.0, "Hz"))
+      ->capture_default_str();
+  cmd->add_option("--imu-noise", o->imu_noise,
+                  "mems (a consumer MEMS IMU's noise and bias walk) or none (exact)")
       ->capture_default_str();
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_flag("--force", o->force, "replace an existing output folder");

@@ -76,6 +76,7 @@ class Simulation {
   const slam::Camera& camera() const { return camera_; }
   const sim::Scene& scene() const { return *scene_; }
   const sim::FlightPlan& plan() const { return plan_; }
+  const sim::Trajectory& trajectory() const { return *trajectory_; }
   const SimulationOptions& options() const { return options_; }
   double fps() const { return plan_.camera.rate_hz; }
 

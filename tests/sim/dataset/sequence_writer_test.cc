@@ -221,6 +221,49 @@ TEST(SequenceWriter, ColmapModelProjectsLikeTheCameraInColmapsPixelConvention) {
   EXPECT_EQ(Lines(out + "/colmap/points3D.txt").back(), "# Number of points: 0");
 }
 
+// The IMU record goes to EuRoC's imu0 (and Kalibr's imu.yaml); the EuRoC
+// ground truth carries its true biases at every frame.
+TEST(SequenceWriter, WritesTheImuRecordAndItsBiasesInTheGroundTruth) {
+  const Rendered data;
+  const std::string out = TempDir("imu");
+  SequenceWriter writer({out}, SequenceWriter::Options{}, data.camera);
+  for (const RenderedFrame& f : data.frames) {
+    writer.AddFrame(f, cv::Mat(), FrameTruth{}, LightingRecord{});
+  }
+  ImuOptions imu;
+  const MotionSource still = [](double t) {
+    MotionState s;
+    s.t_s = t;
+    return s;
+  };
+  const std::vector<ImuSample> samples = SimulateImu(still, 0.1, imu);
+  writer.SetImu(samples, imu);
+  writer.Commit(data.scene, "");
+  const std::vector<std::string> csv = Lines(out + "/mav0/imu0/data.csv");
+  ASSERT_EQ(csv.size(), 1 + samples.size());  // 0 ... 0.1 s at 200 Hz: 21
+  EXPECT_EQ(csv.size(), 22u);
+  EXPECT_EQ(csv[0].rfind("#timestamp [ns],w_RS_S_x [rad s^-1]", 0), 0u);
+  EXPECT_EQ(csv[1].substr(0, 2), "0,");
+  EXPECT_TRUE(fs::exists(out + "/mav0/imu0/sensor.yaml"));
+  EXPECT_TRUE(fs::exists(out + "/imu.yaml"));
+  // Frame i at 0.05 i s: its biases are those of sample 10 i.
+  const std::vector<std::string> gt =
+      Lines(out + "/mav0/state_groundtruth_estimate0/data.csv");
+  ASSERT_EQ(gt.size(), 4u);
+  for (size_t i = 0; i < 3; ++i) {
+    std::vector<double> v;
+    std::istringstream in(gt[1 + i]);
+    for (std::string f; std::getline(in, f, ',');) v.push_back(std::stod(f));
+    ASSERT_EQ(v.size(), 17u);
+    const ImuSample& s = samples[10 * i];
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_NEAR(v[11 + a], s.gyro_bias[a], 1e-12) << i;
+      EXPECT_NEAR(v[14 + a], s.accel_bias[a], 1e-12) << i;
+    }
+  }
+  EXPECT_NE(samples[20].accel_bias, Eigen::Vector3d::Zero());
+}
+
 TEST(SequenceWriter, InterruptedWriteLeavesNothing) {
   const Rendered data;
   const std::string out = TempDir("interrupted");
