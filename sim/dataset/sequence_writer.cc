@@ -173,6 +173,11 @@ ImuSample SequenceWriter::BiasAt(slam::TimestampNs t_ns) const {
   return after == imu_.begin() ? ImuSample{} : *(after - 1);
 }
 
+void SequenceWriter::SetGnss(std::vector<GnssFix> fixes, const GnssOptions& options) {
+  gnss_ = std::move(fixes);
+  gnss_options_ = options;
+}
+
 void SequenceWriter::WriteImu() const {
   if (imu_.empty()) return;
   if (options_.euroc) {
@@ -241,6 +246,7 @@ void SequenceWriter::Commit(const Scene& scene, const std::string& manifest_json
   WriteIndexFiles();
   WriteColmapModel();
   WriteImu();
+  if (!gnss_.empty()) slam::WriteTextFile(dir_.Path("gnss.csv"), GnssCsv(gnss_));
   slam::WriteTextFile(dir_.Path("objects.csv"), ObjectsCsv(scene));
   slam::WriteTextFile(dir_.Path("survey.csv"),
                       SurveyCsv(scene, options_.survey_sigma_m, options_.seed));
@@ -261,6 +267,12 @@ void SequenceWriter::Commit(const Scene& scene, const std::string& manifest_json
         {"accelerometer_random_walk", imu_options_.noise.accel_random_walk}};
   }
   manifest["scene"] = scene.name;
+  if (!gnss_.empty()) {
+    manifest["gnss"] = {{"profile", gnss_options_.profile.name},
+                        {"rate_hz", gnss_options_.rate_hz},
+                        {"fixes", gnss_.size()},
+                        {"antenna_above_camera_m", gnss_options_.antenna_above_camera_m}};
+  }
   manifest["configuration"] =
       nlohmann::json::parse(manifest_json.empty() ? "{}" : manifest_json);
   slam::WriteTextFile(dir_.Path("manifest.json"), slam::JsonText(manifest));

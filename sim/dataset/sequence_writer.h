@@ -15,6 +15,7 @@
 #include "sim/lighting/lighting_record.h"
 #include "sim/render/frame.h"
 #include "sim/scene/scene.h"
+#include "sim/sensors/gnss.h"
 #include "sim/sensors/imu.h"
 #include "slam/core/camera.h"
 #include "slam/core/output_dir.h"
@@ -59,6 +60,8 @@ class SequenceWriter {
   // sensor.yaml with the EuRoC layout (imu.csv alone otherwise), Kalibr's
   // imu.yaml, and the true biases in the EuRoC ground truth.
   void SetImu(std::vector<ImuSample> samples, const ImuOptions& options);
+  // The GNSS receiver's fixes, written by Commit as gnss.csv (none: no file).
+  void SetGnss(std::vector<GnssFix> fixes, const GnssOptions& options);
   // Writes the index files, objects.csv, survey.csv, lighting.csv and
   // manifest.json (with `manifest_json`, the resolved configuration as JSON
   // text), then moves the folder into place.
@@ -88,6 +91,8 @@ class SequenceWriter {
   std::vector<LightingRecord> lighting_;
   std::vector<ImuSample> imu_;
   ImuOptions imu_options_;
+  std::vector<GnssFix> gnss_;
+  GnssOptions gnss_options_;
 };
 
 }  // namespace ptisim::sim

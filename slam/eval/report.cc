@@ -63,6 +63,34 @@ std::string FormatAteTable(const AteResult& ate) {
   return out;
 }
 
+std::string FormatGnssAteTable(const AteResult& gps, const AteResult& gps_alignment) {
+  if (!gps.ok()) return "GNSS: no result: " + gps.failure + "\n";
+  char buf[256];
+  std::snprintf(
+      buf, sizeof(buf),
+      "Table 2, GPS rows (simulated receiver, antenna vs truth), metres: %d fixes\n",
+      gps.matched);
+  std::string out = buf + Header();
+  for (const auto& [name, ate] : {std::pair<const char*, const AteResult&>{"GPS", gps},
+                                  {"GPS-alignment", gps_alignment}}) {
+    if (!ate.ok()) continue;
+    out += Row(std::string("ours ") + name + " x", ate.x) +
+           Row(std::string("ours ") + name + " y", ate.y) +
+           Row(std::string("ours ") + name + " z", ate.z) +
+           Row(std::string("ours ") + name + " resultant", ate.resultant);
+  }
+  for (const char* method : {"GPS", "GPS-alignment"}) {
+    for (const char* component : {"x", "y", "z", "resultant"}) {
+      for (const paper::AteRow& r : paper::kTable2) {
+        if (std::strcmp(r.method, method) == 0 &&
+            std::strcmp(r.component, component) == 0)
+          out += PaperRow(r);
+      }
+    }
+  }
+  return out + "(paper rows: the airborne GPS of the paper's flight, Section 4.3)\n";
+}
+
 std::string FormatRpeTable(const RpeResult& rpe) {
   char buf[256];
   std::snprintf(buf, sizeof(buf), "RPE (%s) over %.3f s", AlignmentName(rpe.alignment),

@@ -16,6 +16,11 @@ namespace ptisim::slam {
 // then the paper's PTI-SLAM and GPS-alignment rows, labelled. A failed
 // result gives one line saying why.
 std::string FormatAteTable(const AteResult& ate);
+// Table 2's GPS rows: the simulated receiver's error against the truth, raw
+// ("GPS", no alignment) and with its first fix moved onto the truth
+// ("GPS-alignment", the paper's method), x, y, z and resultant each, beside
+// the paper's GPS and GPS-alignment rows.
+std::string FormatGnssAteTable(const AteResult& gps, const AteResult& gps_alignment);
 // The RPE as two rows (translation m, rotation deg) with the same columns.
 std::string FormatRpeTable(const RpeResult& rpe);
 

@@ -56,7 +56,7 @@ check "render runs" run 0 render --frames 6 --size 160x120 --out "$tmp/seq_a"
 for f in rgb.txt depth.txt groundtruth.txt camera.yaml objects.csv survey.csv lighting.csv \
     manifest.json mav0/cam0/data.csv mav0/cam0/sensor.yaml mav0/state_groundtruth_estimate0/data.csv \
     camera_orbslam3.yaml timestamps.txt masks.txt segmentation.txt colmap/cameras.txt \
-    colmap/images.txt mav0/imu0/data.csv mav0/imu0/sensor.yaml imu.yaml; do
+    colmap/images.txt mav0/imu0/data.csv mav0/imu0/sensor.yaml imu.yaml gnss.csv; do
   check "render wrote $f" test -s "$tmp/seq_a/$f"
 done
 check "render wrote 6 TUM frames" bash -c "[ \$(ls '$tmp/seq_a/rgb' | wc -l) -eq 6 ]"
@@ -71,6 +71,9 @@ check "no IMU, no imu0" test ! -e "$tmp/seq_noimu/mav0/imu0"
 check "bad IMU noise exits 2" run 2 render --frames 2 --imu-noise consumer --out "$tmp/seq_badimu"
 check "bad IMU noise named" contains "--imu-noise"
 check "bad IMU noise wrote nothing" test ! -e "$tmp/seq_badimu"
+check "no GNSS, no gnss.csv" bash -c "'$ptisim' render --frames 2 --size 160x120 --gnss none --out '$tmp/seq_nognss' >/dev/null 2>&1 && test ! -e '$tmp/seq_nognss/gnss.csv'"
+check "bad GNSS profile exits 2" run 2 render --frames 2 --gnss gps --out "$tmp/seq_badgnss"
+check "bad GNSS profile named" contains "--gnss"
 printf 'type: circumvolant\nradius_m: -2\n' >"$tmp/plan.yaml"
 check "bad plan exits 2" run 2 render --plan "$tmp/plan.yaml" --frames 2 --out "$tmp/seq_d"
 check "bad plan named" contains "plan.yaml:2"

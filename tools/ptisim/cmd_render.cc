@@ -90,6 +90,7 @@ nlohmann::json Configuration(const RenderOptions& o, const sim::Scene& scene,
   c["survey_sigma_m"] = o.survey_sigma_m;
   c["imu_rate_hz"] = o.imu_rate_hz;
   c["imu_noise"] = o.imu_noise;
+  c["gnss"] = o.sim.gnss;
   return c;
 }
 
@@ -140,18 +141,22 @@ void Run(RenderOptions o) {
   }
   writing.wait();
   progress.Finish();
-  if (o.imu_rate_hz > 0 && frames > 0) {
-    // The IMU records the flight from its start to the last frame written.
-    sim::ImuOptions imu;
-    imu.rate_hz = o.imu_rate_hz;
-    if (o.imu_noise == "none") imu.noise = sim::ImuNoise::None();
-    imu.seed = o.sim.scene.seed;
+  if (frames > 0) {
+    // The IMU and the GNSS receiver record the flight from its start to the
+    // last frame written.
     const sim::Trajectory& trajectory = simulation.trajectory();
     const double last_s =
         slam::NsToSeconds(trajectory.FrameTimestampNs((frames - 1) * o.stride));
-    writer.SetImu(
-        sim::SimulateImu([&](double t) { return trajectory.Evaluate(t); }, last_s, imu),
-        imu);
+    writer.SetGnss(simulation.GnssFixes(last_s), simulation.gnss_options());
+    if (o.imu_rate_hz > 0) {
+      sim::ImuOptions imu;
+      imu.rate_hz = o.imu_rate_hz;
+      if (o.imu_noise == "none") imu.noise = sim::ImuNoise::None();
+      imu.seed = o.sim.scene.seed;
+      writer.SetImu(
+          sim::SimulateImu([&](double t) { return trajectory.Evaluate(t); }, last_s, imu),
+          imu);
+    }
   }
   const double render_s = progress.Seconds();
   if (!thumbs.empty()) {

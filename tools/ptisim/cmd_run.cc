@@ -18,6 +18,7 @@
 #include "slam/core/json_text.h"
 #include "slam/core/output_dir.h"
 #include "slam/core/text_file.h"
+#include "slam/eval/report.h"
 #include "slam/eval/trajectory_error.h"
 #include "tools/ptisim/common.h"
 #include "tools/ptisim/lighting_analysis.h"
@@ -104,6 +105,36 @@ void AddRenderInTurnFlag(CLI::App* cmd, bool* flag) {
                 "its own (slower; per-module times without the contention)");
 }
 
+// The simulated receiver's fixes as positions of the camera (the antenna's
+// lever arm taken off), scored against the truth as the paper's Table 2
+// scores its airborne GPS: raw, and with the first fix moved onto the truth.
+nlohmann::json ScoreGnss(const std::vector<sim::GnssFix>& fixes,
+                         const sim::GnssOptions& options,
+                         const std::vector<slam::StampedPose>& truth,
+                         std::string* table) {
+  const Eigen::Vector3d lever(0.0, 0.0, options.antenna_above_camera_m);
+  std::vector<slam::StampedPose> raw;
+  for (const sim::GnssFix& f : fixes) {
+    raw.push_back(
+        {f.t_ns, slam::Rigid3d(Eigen::Quaterniond::Identity(), f.enu_m - lever)});
+  }
+  const slam::AteResult gps = slam::ComputeAte(raw, truth, slam::Alignment::kNone);
+  std::vector<slam::StampedPose> aligned = raw;
+  if (!raw.empty() && !truth.empty() && raw.front().t_ns == truth.front().t_ns) {
+    const Eigen::Vector3d shift =
+        truth.front().world_from_cam.translation - raw.front().world_from_cam.translation;
+    for (slam::StampedPose& p : aligned) p.world_from_cam.translation += shift;
+  }
+  const slam::AteResult gps_alignment =
+      slam::ComputeAte(aligned, truth, slam::Alignment::kNone);
+  *table = slam::FormatGnssAteTable(gps, gps_alignment);
+  return {{"profile", options.profile.name},
+          {"rate_hz", options.rate_hz},
+          {"fixes", fixes.size()},
+          {"gps", slam::ToJson(gps)},
+          {"gps_alignment", slam::ToJson(gps_alignment)}};
+}
+
 void Run(RunCliOptions o) {
   CheckSets(o.sim.scene.sets, kRunSetPrefixes);
   slam::SystemOptions options = o.slam.Load(o.sim.scene.sets);
@@ -162,11 +193,20 @@ void Run(RunCliOptions o) {
                         {"set", o.sim.scene.sets},
                         {"size", o.sim.size},
                         {"segmenter", o.sim.segmenter},
+                        {"gnss", o.sim.gnss},
                         {"config", o.slam.config},
                         {"mode", slam::PipelineModeName(options.mode)},
                         {"frames", frames},
                         {"render_in_turn", o.render_in_turn}};
   nlohmann::json report = WriteSlamResults(system, out.staging(), truth.poses, config);
+  std::string gnss_table;
+  if (simulation.gnss_options().profile.enabled() && !truth.poses.empty()) {
+    const std::vector<sim::GnssFix> fixes =
+        simulation.GnssFixes(slam::NsToSeconds(truth.poses.back().t_ns));
+    slam::WriteTextFile(out.Path("gnss.csv"), sim::GnssCsv(fixes));
+    report["gnss"] =
+        ScoreGnss(fixes, simulation.gnss_options(), truth.poses, &gnss_table);
+  }
   report["tracking"]["dropped_frames"] = clock.dropped();
   const slam::AteResult ate =
       slam::ComputeAte(system.FrameTrajectory(), truth.poses, slam::Alignment::kSim3);
@@ -185,6 +225,7 @@ void Run(RunCliOptions o) {
   WriteRunReport(out.staging(), report, PlotInputs(system, truth, std::move(light)));
   out.Commit();
   PrintSlamSummary(report, report.value("ate_table", ""));
+  std::printf("%s", gnss_table.c_str());
   std::printf("%s", FormatSemanticTables(report).c_str());
   if (o.bench)
     std::printf("%s", FormatBenchTable(report, frames / simulation.fps()).c_str());

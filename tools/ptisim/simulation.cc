@@ -24,6 +24,10 @@ void SimulationOptions::AddTo(CLI::App* app) {
   app->add_option("--segmenter", segmenter,
                   "simulated segmenter profile (perfect, segnet-paper, noisy, poor)")
       ->capture_default_str();
+  app->add_option("--gnss", gnss,
+                  "GNSS receiver profile (" + sim::GnssProfileNames() +
+                      "): gnss.csv, and Table 2's GPS rows")
+      ->capture_default_str();
 }
 
 std::vector<std::string> SimulationOptions::InputPaths() const {
@@ -43,6 +47,7 @@ SimulationInputs LoadSimulationInputs(const SimulationOptions& o) {
   in.lighting.seed = o.scene.seed;
   in.segmenter = sim::SimulatedSegmenter::Profile(o.segmenter);
   in.scene = sim::LoadSceneSpec(ResolveDataPath(in.scene_path), overrides);
+  in.gnss = sim::GnssProfile::Named(o.gnss);
   return in;
 }
 
@@ -67,6 +72,15 @@ Simulation::Simulation(SimulationOptions o) : options_(std::move(o)) {
                                    options_.scene.seed}));
   lighting_ = std::make_unique<sim::Lighting>(lighting_options_, scene_->anchor);
   exposure_ = std::make_unique<sim::ExposureController>(lighting_options_.exposure);
+  gnss_options_.profile = in.gnss;
+  gnss_options_.seed = options_.scene.seed;
+}
+
+std::vector<sim::GnssFix> Simulation::GnssFixes(double until_s) const {
+  const slam::EnuFrame enu({scene_->anchor.latitude_deg, scene_->anchor.longitude_deg,
+                            scene_->anchor.altitude_m});
+  return sim::SimulateGnss([this](double t) { return trajectory_->Evaluate(t); }, until_s,
+                           gnss_options_, enu);
 }
 
 SimulatedFrame Simulation::Render(int plan_index, int k, sim::RenderedFrame* frame) {

@@ -21,6 +21,7 @@
 #include "sim/scene/scene.h"
 #include "sim/scene/scene_spec.h"
 #include "sim/segmenter/segmenter.h"
+#include "sim/sensors/gnss.h"
 #include "slam/core/bounded_queue.h"
 #include "slam/core/camera.h"
 #include "tools/ptisim/common.h"
@@ -35,7 +36,9 @@ struct SimulationOptions {
   double hfov_deg = 78.0;
   int samples_per_pixel = 1;
   std::string segmenter = "segnet-paper";
-  // Adds --plan, --lighting, --size, --hfov, --spp, --segmenter (and the scene options).
+  std::string gnss = "civilian";  // GNSS receiver profile (sim::GnssProfile)
+  // Adds --plan, --lighting, --size, --hfov, --spp, --segmenter, --gnss (and
+  // the scene options).
   void AddTo(CLI::App* app);
   // The files read: scene, plan and lighting (resolved as they are loaded).
   std::vector<std::string> InputPaths() const;
@@ -49,6 +52,7 @@ struct SimulationInputs {
   sim::SimulatedSegmenter::Options segmenter;
   sim::SceneSpec scene;
   std::string scene_path;  // the plan's scene unless --scene was given
+  sim::GnssProfile gnss;
 };
 // Reads every input of `options` with its --set overrides applied; throws
 // InputError naming the file, line and field. Cheap: nothing is built.
@@ -77,6 +81,10 @@ class Simulation {
   const sim::Scene& scene() const { return *scene_; }
   const sim::FlightPlan& plan() const { return plan_; }
   const sim::Trajectory& trajectory() const { return *trajectory_; }
+  // The GNSS receiver's fixes from the start to `until_s` (none for the
+  // profile none), seeded by the scene seed.
+  std::vector<sim::GnssFix> GnssFixes(double until_s) const;
+  const sim::GnssOptions& gnss_options() const { return gnss_options_; }
   const SimulationOptions& options() const { return options_; }
   double fps() const { return plan_.camera.rate_hz; }
 
@@ -92,6 +100,7 @@ class Simulation {
   std::unique_ptr<sim::Lighting> lighting_;
   std::unique_ptr<sim::ExposureController> exposure_;
   double metered_ = 0.0;
+  sim::GnssOptions gnss_options_;
 };
 
 // Renders a simulation's frames on a thread of its own, up to `depth` frames
