@@ -21,13 +21,20 @@ namespace ptisim::sim {
 SequenceWriter::SequenceWriter(const slam::OutputRequest& out, const Options& options,
                                const slam::Camera& camera)
     : options_(options), camera_(camera), dir_(out) {
-  std::vector<std::string> folders = {"masks", "segmentation", "colmap"};
+  std::vector<std::string> folders = {"masks", "segmentation"};
+  if (options_.tum || options_.euroc) folders.push_back("colmap");
   if (options_.tum) folders.insert(folders.end(), {"rgb", "depth"});
   if (options_.euroc) {
     folders.insert(folders.end(), {"mav0/cam0/data", "mav0/state_groundtruth_estimate0"});
   }
   for (const std::string& f : folders) fs::create_directories(dir_.Path(f));
+  if (options_.rosbag) {
+    rosbag_ = std::make_unique<RosbagWriter>(dir_.Path("sequence.bag"), camera_,
+                                             options_.clock_origin_ns);
+  }
 }
+
+SequenceWriter::~SequenceWriter() = default;
 
 namespace {
 
@@ -74,6 +81,7 @@ void SequenceWriter::AddFrame(const RenderedFrame& frame, const cv::Mat& segment
     if (!rgb_path.empty()) fs::create_hard_link(rgb_path, euroc_path, ec);
     if (rgb_path.empty() || ec) slam::WriteImage(euroc_path, frame.rgb);
   }
+  if (rosbag_) rosbag_->AddFrame(frame.t_ns, frame.rgb, frame.world_from_cam);
   slam::WriteImage(dir_.Path("masks/" + name), frame.instance);
   if (!segmentation.empty())
     slam::WriteImage(dir_.Path("segmentation/" + name), segmentation);
@@ -86,8 +94,15 @@ void SequenceWriter::AddFrame(const RenderedFrame& frame, const cv::Mat& segment
 void SequenceWriter::WriteIndexFiles() const {
   slam::WriteOrbSlamCameraYaml(dir_.Path("camera.yaml"), camera_, options_.fps,
                                options_.orb);
+  slam::OrbSlamImuSettings imu;
+  imu.noise_gyro = imu_options_.noise.gyro_noise_density;
+  imu.noise_acc = imu_options_.noise.accel_noise_density;
+  imu.gyro_walk = imu_options_.noise.gyro_random_walk;
+  imu.acc_walk = imu_options_.noise.accel_random_walk;
+  imu.frequency = imu_options_.rate_hz;
+  imu.imu_from_cam = imu_options_.imu_from_cam;
   slam::WriteOrbSlam3CameraYaml(dir_.Path("camera_orbslam3.yaml"), camera_, options_.fps,
-                                options_.orb);
+                                options_.orb, imu_.empty() ? nullptr : &imu);
   // Masks and segmentation have index files in every layout.
   std::vector<std::string> masks, segmentation;
   for (size_t i = 0; i < poses_.size(); ++i) {
@@ -192,6 +207,7 @@ void SequenceWriter::WriteImu() const {
 }
 
 void SequenceWriter::WriteColmapModel() const {
+  if (!options_.tum && !options_.euroc) return;  // a bag alone: no image files
   // COLMAP puts the centre of pixel (0, 0) at (0.5, 0.5); ours is at (0, 0).
   const slam::Camera& c = camera_;
   char line[512];
@@ -247,6 +263,11 @@ void SequenceWriter::Commit(const Scene& scene, const std::string& manifest_json
   WriteColmapModel();
   WriteImu();
   if (!gnss_.empty()) slam::WriteTextFile(dir_.Path("gnss.csv"), GnssCsv(gnss_));
+  if (rosbag_) {
+    rosbag_->AddImu(imu_, imu_options_);
+    rosbag_->AddGnss(gnss_);
+    rosbag_->Close();
+  }
   slam::WriteTextFile(dir_.Path("objects.csv"), ObjectsCsv(scene));
   slam::WriteTextFile(dir_.Path("survey.csv"),
                       SurveyCsv(scene, options_.survey_sigma_m, options_.seed));
@@ -257,6 +278,10 @@ void SequenceWriter::Commit(const Scene& scene, const std::string& manifest_json
   manifest["layouts"] = nlohmann::json::array();
   if (options_.tum) manifest["layouts"].push_back("tum");
   if (options_.euroc) manifest["layouts"].push_back("euroc");
+  if (options_.rosbag) {
+    manifest["layouts"].push_back("rosbag");
+    manifest["rosbag_clock_origin_ns"] = options_.clock_origin_ns;
+  }
   if (!imu_.empty()) {
     manifest["imu"] = {
         {"rate_hz", imu_options_.rate_hz},

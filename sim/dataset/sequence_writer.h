@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "sim/dataset/rosbag_writer.h"
 #include "sim/lighting/lighting_record.h"
 #include "sim/render/frame.h"
 #include "sim/scene/scene.h"
@@ -37,6 +38,9 @@ class SequenceWriter {
     bool tum =
         true;  // TUM RGB-D layout (rgb/, depth/, rgb.txt, depth.txt, groundtruth.txt)
     bool euroc = true;  // EuRoC/ASL layout (mav0/cam0, mav0/state_groundtruth_estimate0)
+    bool rosbag = false;  // a ROS 1 bag, sequence.bag (rosbag_writer.h)
+    // The bag's clock at t = 0 (ROS time cannot be 0): the flight's UTC start, ns.
+    slam::TimestampNs clock_origin_ns = 0;
     double fps = 20.0;  // camera rate, written to camera.yaml and sensor.yaml
     double survey_sigma_m = 0.02;  // survey error (per axis, metres) of survey.csv
     uint64_t seed = 1;             // survey error draw
@@ -49,6 +53,7 @@ class SequenceWriter {
   // slam::CheckReplaceableFolder) with slam::InputError.
   SequenceWriter(const slam::OutputRequest& out, const Options& options,
                  const slam::Camera& camera);
+  ~SequenceWriter();
 
   // Writes one frame: images, depth, masks, segmentation (empty Mat: none),
   // and remembers its pose, motion and lighting record (written to
@@ -92,6 +97,7 @@ class SequenceWriter {
   std::vector<ImuSample> imu_;
   ImuOptions imu_options_;
   std::vector<GnssFix> gnss_;
+  std::unique_ptr<RosbagWriter> rosbag_;
   GnssOptions gnss_options_;
 };
 

@@ -131,7 +131,8 @@ void WriteOrbSlamCameraYaml(const std::string& path, const Camera& c, double fps
 }
 
 void WriteOrbSlam3CameraYaml(const std::string& path, const Camera& c, double fps,
-                             const OrbSlamExtractorSettings& orb) {
+                             const OrbSlamExtractorSettings& orb,
+                             const OrbSlamImuSettings* imu) {
   std::string s = kOrbSlamHeader;
   s += "# ORB-SLAM3's v1.0 layout; Camera.fps is an integer there (the rate rounded).\n";
   s += "File.version: \"1.0\"\n";
@@ -139,6 +140,23 @@ void WriteOrbSlam3CameraYaml(const std::string& path, const Camera& c, double fp
   s += IntrinsicsLines(c, "Camera1.");
   s += "Camera.fps: " + std::to_string(std::max(1L, std::lround(fps))) + "\n";
   s += SharedOrbSlamLines(c, orb);
+  if (imu) {
+    s += "# The simulated IMU, for ORB-SLAM3's monocular-inertial examples.\n";
+    s += "IMU.NoiseGyro: " + Real(imu->noise_gyro) + "\n";
+    s += "IMU.NoiseAcc: " + Real(imu->noise_acc) + "\n";
+    s += "IMU.GyroWalk: " + Real(imu->gyro_walk) + "\n";
+    s += "IMU.AccWalk: " + Real(imu->acc_walk) + "\n";
+    s += "IMU.Frequency: " + Real(imu->frequency) + "\n";
+    const Eigen::Matrix3d r = imu->imu_from_cam.rotation.toRotationMatrix();
+    const Eigen::Vector3d& t = imu->imu_from_cam.translation;
+    s += "IMU.T_b_c1: !!opencv-matrix\n  rows: 4\n  cols: 4\n  dt: f\n  data: [";
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 4; ++j) {
+        const double v = i < 3 ? (j < 3 ? r(i, j) : t[i]) : (j < 3 ? 0.0 : 1.0);
+        s += Real(v) + (i == 3 && j == 3 ? "]\n" : ", ");
+      }
+    }
+  }
   WriteTextFile(path, s);
 }
 

@@ -36,10 +36,23 @@ struct OrbSlamExtractorSettings {
 // off. Our readers take it too (ReadOrbSlamCameraYaml).
 void WriteOrbSlamCameraYaml(const std::string& path, const Camera& camera, double fps,
                             const OrbSlamExtractorSettings& orb);
+// ORB-SLAM3's IMU settings (IMU.*), for its monocular-inertial examples:
+// continuous-time densities as Kalibr gives them.
+struct OrbSlamImuSettings {
+  double noise_gyro = 0.0;  // IMU.NoiseGyro, rad/s/sqrt(Hz)
+  double noise_acc = 0.0;   // IMU.NoiseAcc, m/s^2/sqrt(Hz)
+  double gyro_walk = 0.0;   // IMU.GyroWalk, rad/s^2/sqrt(Hz)
+  double acc_walk = 0.0;    // IMU.AccWalk, m/s^3/sqrt(Hz)
+  double frequency = 0.0;   // IMU.Frequency, Hz
+  Rigid3d imu_from_cam;     // IMU.T_b_c1 (the body is the IMU)
+};
+
 // Writes the same settings in ORB-SLAM3's v1.0 layout (File.version "1.0",
-// Camera1.fx ..., an integer Camera.fps: the rate rounded, at least 1).
+// Camera1.fx ..., an integer Camera.fps: the rate rounded, at least 1), with
+// the IMU.* keys when `imu` is given.
 void WriteOrbSlam3CameraYaml(const std::string& path, const Camera& camera, double fps,
-                             const OrbSlamExtractorSettings& orb);
+                             const OrbSlamExtractorSettings& orb,
+                             const OrbSlamImuSettings* imu = nullptr);
 // Reads the ORB-SLAM2/3 settings layout (Camera.fx ..., or ORB-SLAM3 v1.0's
 // Camera1.fx ...). Width and height come from Camera.width/height when
 // present, else 2 c + 1; the rate from Camera.fps.

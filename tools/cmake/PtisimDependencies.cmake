@@ -38,6 +38,30 @@ find_package(GeographicLib REQUIRED)
 ptisim_import_target(GeographicLib::GeographicLib INCLUDES ${GeographicLib_INCLUDE_DIRS}
                      LIBS ${GeographicLib_LIBRARIES})
 
+# ROS 1 bags (render --format rosbag): Debian's rosbag_storage and message
+# headers. Their pkg-config and CMake files do not resolve on Debian 12 (they
+# name a pluginlib that is ROS 2's), so the libraries and the include folders
+# that bag.h reaches through that pluginlib are found one by one.
+foreach(lib rosbag_storage roscpp_serialization rostime cpp_common console_bridge
+            boost_filesystem)
+  find_library(PTISIM_ROS_${lib} NAMES ${lib} REQUIRED)
+  list(APPEND PTISIM_ROS_LIBS ${PTISIM_ROS_${lib}})
+endforeach()
+set(PTISIM_ROS_INCLUDES)
+foreach(header rosbag/bag.h sensor_msgs/Imu.h tf2_msgs/TFMessage.h
+               pluginlib/class_loader.hpp class_loader/class_loader.hpp
+               rcpputils/shared_library.hpp rcutils/shared_library.h
+               ament_index_cpp/get_package_prefix.hpp)
+  string(MAKE_C_IDENTIFIER "${header}" var)
+  find_path(PTISIM_ROS_${var} NAMES ${header}
+            PATHS /usr/include /usr/include/pluginlib /usr/include/class_loader
+                  /usr/include/rcpputils /usr/include/rcutils /usr/include/ament_index_cpp
+            NO_DEFAULT_PATH REQUIRED)
+  list(APPEND PTISIM_ROS_INCLUDES ${PTISIM_ROS_${var}})
+endforeach()
+list(REMOVE_DUPLICATES PTISIM_ROS_INCLUDES)
+ptisim_import_target(ptisim::rosbag INCLUDES ${PTISIM_ROS_INCLUDES} LIBS ${PTISIM_ROS_LIBS})
+
 # OpenCV's CMake config exposes plain variables; wrap them in one target.
 ptisim_import_target(ptisim::opencv INCLUDES ${OpenCV_INCLUDE_DIRS} LIBS ${OpenCV_LIBS})
 

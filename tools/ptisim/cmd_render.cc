@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <sstream>
 
 #include <tbb/task_group.h>
 #include <nlohmann/json.hpp>
@@ -72,6 +73,33 @@ class Progress {
   std::chrono::steady_clock::time_point start_;
 };
 
+// The layouts of --format: a comma list of tum, euroc, rosbag; both (tum and
+// euroc) and all.
+struct Layouts {
+  bool tum = false, euroc = false, rosbag = false;
+};
+
+Layouts ParseLayouts(const std::string& format) {
+  Layouts l;
+  std::stringstream list(format);
+  for (std::string name; std::getline(list, name, ',');) {
+    if (name == "tum" || name == "both" || name == "all") l.tum = true;
+    if (name == "euroc" || name == "both" || name == "all") l.euroc = true;
+    if (name == "rosbag" || name == "all") l.rosbag = true;
+    if (name != "tum" && name != "euroc" && name != "rosbag" && name != "both" &&
+        name != "all") {
+      throw slam::InputError(slam::InputLocation{"--format", 0, 0, ""},
+                             "'" + name +
+                                 "': expected tum, euroc, rosbag, both or all, "
+                                 "or a comma list of them (tum,rosbag)");
+    }
+  }
+  if (!l.tum && !l.euroc && !l.rosbag) {
+    throw slam::InputError(slam::InputLocation{"--format", 0, 0, ""}, "no layout given");
+  }
+  return l;
+}
+
 nlohmann::json Configuration(const RenderOptions& o, const sim::Scene& scene,
                              int frames) {
   nlohmann::json c;
@@ -96,10 +124,7 @@ nlohmann::json Configuration(const RenderOptions& o, const sim::Scene& scene,
 
 void Run(RenderOptions o) {
   CheckSets(o.sim.scene.sets, kFlightSetPrefixes);
-  if (o.format != "tum" && o.format != "euroc" && o.format != "both") {
-    throw slam::InputError(slam::InputLocation{"--format", 0, 0, ""},
-                           "expected tum, euroc or both");
-  }
+  const Layouts layouts = ParseLayouts(o.format);
   if (o.imu_noise != "mems" && o.imu_noise != "none") {
     throw slam::InputError(slam::InputLocation{"--imu-noise", 0, 0, ""},
                            "'" + o.imu_noise + "': expected mems or none");
@@ -112,8 +137,10 @@ void Run(RenderOptions o) {
   const int available = (simulation.FrameCount() + o.stride - 1) / o.stride;
   const int frames = o.frames > 0 ? std::min(o.frames, available) : available;
   sim::SequenceWriter::Options writer_options;
-  writer_options.tum = o.format != "euroc";
-  writer_options.euroc = o.format != "tum";
+  writer_options.tum = layouts.tum;
+  writer_options.euroc = layouts.euroc;
+  writer_options.rosbag = layouts.rosbag;
+  writer_options.clock_origin_ns = simulation.StartUtcNs();
   writer_options.fps = simulation.fps() / o.stride;
   writer_options.survey_sigma_m = o.survey_sigma_m;
   writer_options.seed = o.sim.scene.seed;
@@ -185,7 +212,11 @@ void AddRenderCommand(CLI::App* app) {
   cmd->add_option("--stride", o->stride, "keep every N-th camera frame (previews)")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
-  cmd->add_option("--format", o->format, "tum, euroc or both")->capture_default_str();
+  cmd->add_option(
+         "--format", o->format,
+         "layouts: tum, euroc, rosbag (a ROS 1 bag), both (tum,euroc), all, or a "
+         "comma list")
+      ->capture_default_str();
   cmd->add_option("--survey-sigma", o->survey_sigma_m, "survey error per axis, metres")
       ->check(FiniteRange(0.0, 10.0, "m"))
       ->capture_default_str();

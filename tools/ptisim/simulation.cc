@@ -76,6 +76,15 @@ Simulation::Simulation(SimulationOptions o) : options_(std::move(o)) {
   gnss_options_.seed = options_.scene.seed;
 }
 
+slam::TimestampNs Simulation::StartUtcNs() const {
+  const sim::Lighting::SunOptions& sun = lighting_options_.sun;
+  constexpr double kUnixEpochJulianDay = 2440587.5;
+  const double days =
+      sim::JulianDayFromLocal(sun.local_time, sun.utc_offset_h) - kUnixEpochJulianDay;
+  return static_cast<slam::TimestampNs>(std::llround(days * 86400.0)) *
+         slam::kNsPerSecond;
+}
+
 std::vector<sim::GnssFix> Simulation::GnssFixes(double until_s) const {
   const slam::EnuFrame enu({scene_->anchor.latitude_deg, scene_->anchor.longitude_deg,
                             scene_->anchor.altitude_m});

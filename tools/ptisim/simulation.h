@@ -85,6 +85,9 @@ class Simulation {
   // profile none), seeded by the scene seed.
   std::vector<sim::GnssFix> GnssFixes(double until_s) const;
   const sim::GnssOptions& gnss_options() const { return gnss_options_; }
+  // The flight's start on the UTC clock, ns since 1970: the lighting's local
+  // date and time at t = 0 (its nominal one when the sun is set by angles).
+  slam::TimestampNs StartUtcNs() const;
   const SimulationOptions& options() const { return options_; }
   double fps() const { return plan_.camera.rate_hz; }
 

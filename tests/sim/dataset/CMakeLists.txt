@@ -1,2 +1,3 @@
 ptisim_add_test(sim_dataset_sequence_writer_test SRCS sequence_writer_test.cc
   LINK sim_dataset sim_render ptisim_testing)
+ptisim_add_test(sim_dataset_rosbag_writer_test SRCS rosbag_writer_test.cc LINK sim_dataset ptisim::rosbag)

@@ -115,6 +115,38 @@ TEST(OrbSlamSettings, Version1LayoutPassesOrbSlam3Settings) {
   for (const std::string& k : kViewerKeys) ExpectNumber(fs, k);
 }
 
+// Settings::readIMU: four reals, the rate, and IMU.T_b_c1 as a 4x4 matrix.
+TEST(OrbSlamSettings, Version1LayoutCarriesTheImuForMonocularInertial) {
+  OrbSlamImuSettings imu;
+  imu.noise_gyro = 2.4e-4;
+  imu.noise_acc = 1.8e-3;
+  imu.gyro_walk = 1.9393e-5;
+  imu.acc_walk = 3e-3;
+  imu.frequency = 200;
+  imu.imu_from_cam.translation = {0.1, 0.0, -0.05};
+  const fs::path path = fs::temp_directory_path() / "ptisim_orbslam_settings_imu.yaml";
+  WriteOrbSlam3CameraYaml(path.string(), IntegralCamera(), 20.0, kOrb, &imu);
+  cv::FileStorage fs(path.string(), cv::FileStorage::READ);
+  ASSERT_TRUE(fs.isOpened());
+  for (const char* k : {"NoiseGyro", "NoiseAcc", "GyroWalk", "AccWalk", "Frequency"}) {
+    ExpectNumber(fs, std::string("IMU.") + k);
+  }
+  EXPECT_DOUBLE_EQ(fs["IMU.NoiseGyro"].real(), 2.4e-4);
+  EXPECT_DOUBLE_EQ(fs["IMU.Frequency"].real(), 200.0);
+  const cv::Mat t = fs["IMU.T_b_c1"].mat();
+  ASSERT_EQ(t.rows, 4);
+  ASSERT_EQ(t.cols, 4);
+  ASSERT_EQ(t.type(), CV_32F);  // ORB-SLAM3's Converter reads floats
+  EXPECT_FLOAT_EQ(t.at<float>(0, 0), 1.0f);
+  EXPECT_FLOAT_EQ(t.at<float>(0, 3), 0.1f);
+  EXPECT_FLOAT_EQ(t.at<float>(2, 3), -0.05f);
+  EXPECT_FLOAT_EQ(t.at<float>(3, 3), 1.0f);
+  // Without an IMU the keys are absent (readIMU runs for inertial sensors only).
+  cv::FileStorage plain(Written("no_imu.yaml", true, IntegralCamera(), 20.0),
+                        cv::FileStorage::READ);
+  EXPECT_TRUE(plain["IMU.NoiseGyro"].empty());
+}
+
 TEST(OrbSlamSettings, BothLayoutsReadBackAsTheSameCamera) {
   Camera c = Camera::FromFov(800, 600, 78);
   c.k1 = -0.12;
