@@ -94,11 +94,19 @@ void SequenceWriter::AddFrame(const RenderedFrame& frame, const cv::Mat& segment
 void SequenceWriter::WriteIndexFiles() const {
   slam::WriteOrbSlamCameraYaml(dir_.Path("camera.yaml"), camera_, options_.fps,
                                options_.orb);
+  // ORB-SLAM3 weighs IMU terms by 1 / sigma^2: the zero densities of an
+  // exact IMU (--imu-noise none) make it abort (NaN rotations), so each
+  // density is written at least at a floor 1 % of the MEMS default.
+  const ImuNoise& noise = imu_options_.noise;
+  const ImuNoise mems;
+  const auto floored = [](double v, double typical) {
+    return std::max(v, 0.01 * typical);
+  };
   slam::OrbSlamImuSettings imu;
-  imu.noise_gyro = imu_options_.noise.gyro_noise_density;
-  imu.noise_acc = imu_options_.noise.accel_noise_density;
-  imu.gyro_walk = imu_options_.noise.gyro_random_walk;
-  imu.acc_walk = imu_options_.noise.accel_random_walk;
+  imu.noise_gyro = floored(noise.gyro_noise_density, mems.gyro_noise_density);
+  imu.noise_acc = floored(noise.accel_noise_density, mems.accel_noise_density);
+  imu.gyro_walk = floored(noise.gyro_random_walk, mems.gyro_random_walk);
+  imu.acc_walk = floored(noise.accel_random_walk, mems.accel_random_walk);
   imu.frequency = imu_options_.rate_hz;
   imu.imu_from_cam = imu_options_.imu_from_cam;
   slam::WriteOrbSlam3CameraYaml(dir_.Path("camera_orbslam3.yaml"), camera_, options_.fps,

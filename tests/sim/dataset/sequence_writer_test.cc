@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 
 #include "sim/render/renderer.h"
 #include "slam/core/error.h"
@@ -262,6 +263,30 @@ TEST(SequenceWriter, WritesTheImuRecordAndItsBiasesInTheGroundTruth) {
     }
   }
   EXPECT_NE(samples[20].accel_bias, Eigen::Vector3d::Zero());
+}
+
+// An exact IMU's settings for ORB-SLAM3 keep positive densities: it weighs
+// IMU terms by 1 / sigma^2 and aborts on zeros.
+TEST(SequenceWriter, ExactImuGivesOrbSlam3PositiveNoise) {
+  const Rendered data;
+  const std::string out = TempDir("exact_imu");
+  SequenceWriter writer({out}, SequenceWriter::Options{}, data.camera);
+  writer.AddFrame(data.frames[0], cv::Mat(), FrameTruth{}, LightingRecord{});
+  ImuOptions imu;
+  imu.noise = ImuNoise::None();
+  writer.SetImu(SimulateImu(
+                    [](double t) {
+                      MotionState s;
+                      s.t_s = t;
+                      return s;
+                    },
+                    0.05, imu),
+                imu);
+  writer.Commit(data.scene, "");
+  cv::FileStorage fs(out + "/camera_orbslam3.yaml", cv::FileStorage::READ);
+  for (const char* k : {"IMU.NoiseGyro", "IMU.NoiseAcc", "IMU.GyroWalk", "IMU.AccWalk"}) {
+    EXPECT_GT(fs[k].real(), 0.0) << k;
+  }
 }
 
 TEST(SequenceWriter, InterruptedWriteLeavesNothing) {
