@@ -252,9 +252,8 @@ void SequenceWriter::WriteColmapModel() const {
     const slam::Rigid3d cam_from_world = poses_[i].world_from_cam.Inverse();
     const Eigen::Quaterniond& q = cam_from_world.rotation;
     const Eigen::Vector3d& t = cam_from_world.translation;
-    const std::string name = options_.tum
-                                 ? "rgb/" + FrameName(poses_[i].t_ns)
-                                 : "mav0/cam0/data/" + EurocName(poses_[i].t_ns) + ".png";
+    const std::string name =
+        (options_.tum ? "rgb/" : "mav0/cam0/data/") + FrameName(poses_[i].t_ns);
     std::snprintf(line, sizeof(line),
                   "%zu %.17g %.17g %.17g %.17g %.17g %.17g %.17g 1 %s\n\n", i + 1, q.w(),
                   q.x(), q.y(), q.z(), t.x(), t.y(), t.z(), name.c_str());

@@ -38,9 +38,12 @@ GnssProfile GnssProfile::Named(const std::string& name, const std::string& flag)
 
 std::string GnssProfileNames() { return "rtk, civilian or none"; }
 
+Eigen::Vector3d AntennaLeverArm(const GnssOptions& options) {
+  return {0.0, 0.0, options.antenna_above_camera_m};
+}
+
 Eigen::Vector3d AntennaPosition(const MotionState& state, const GnssOptions& options) {
-  return state.world_from_cam.translation +
-         Eigen::Vector3d(0.0, 0.0, options.antenna_above_camera_m);
+  return state.world_from_cam.translation + AntennaLeverArm(options);
 }
 
 std::vector<GnssFix> SimulateGnss(const MotionSource& motion, double duration_s,

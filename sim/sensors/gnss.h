@@ -59,6 +59,9 @@ struct GnssFix {
 std::vector<GnssFix> SimulateGnss(const MotionSource& motion, double duration_s,
                                   const GnssOptions& options, const slam::EnuFrame& enu);
 
+// The antenna's offset from the camera centre, world ENU (straight up: the
+// airframe is taken level).
+Eigen::Vector3d AntennaLeverArm(const GnssOptions& options);
 // The antenna's true position at a motion state (camera centre + lever arm).
 Eigen::Vector3d AntennaPosition(const MotionState& state, const GnssOptions& options);
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <sstream>
 
@@ -80,19 +81,24 @@ struct Layouts {
 };
 
 Layouts ParseLayouts(const std::string& format) {
+  static const std::map<std::string, Layouts> kNames = {{"tum", {true, false, false}},
+                                                        {"euroc", {false, true, false}},
+                                                        {"rosbag", {false, false, true}},
+                                                        {"both", {true, true, false}},
+                                                        {"all", {true, true, true}}};
   Layouts l;
   std::stringstream list(format);
   for (std::string name; std::getline(list, name, ',');) {
-    if (name == "tum" || name == "both" || name == "all") l.tum = true;
-    if (name == "euroc" || name == "both" || name == "all") l.euroc = true;
-    if (name == "rosbag" || name == "all") l.rosbag = true;
-    if (name != "tum" && name != "euroc" && name != "rosbag" && name != "both" &&
-        name != "all") {
+    const auto it = kNames.find(name);
+    if (it == kNames.end()) {
       throw slam::InputError(slam::InputLocation{"--format", 0, 0, ""},
                              "'" + name +
                                  "': expected tum, euroc, rosbag, both or all, "
                                  "or a comma list of them (tum,rosbag)");
     }
+    l.tum |= it->second.tum;
+    l.euroc |= it->second.euroc;
+    l.rosbag |= it->second.rosbag;
   }
   if (!l.tum && !l.euroc && !l.rosbag) {
     throw slam::InputError(slam::InputLocation{"--format", 0, 0, ""}, "no layout given");

@@ -112,7 +112,7 @@ nlohmann::json ScoreGnss(const std::vector<sim::GnssFix>& fixes,
                          const sim::GnssOptions& options,
                          const std::vector<slam::StampedPose>& truth,
                          std::string* table) {
-  const Eigen::Vector3d lever(0.0, 0.0, options.antenna_above_camera_m);
+  const Eigen::Vector3d lever = sim::AntennaLeverArm(options);
   std::vector<slam::StampedPose> raw;
   for (const sim::GnssFix& f : fixes) {
     raw.push_back(

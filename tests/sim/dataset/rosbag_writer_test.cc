@@ -16,6 +16,8 @@
 #include <sensor_msgs/NavSatFix.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include "tests/testing/still_motion.h"
+
 namespace fs = std::filesystem;
 
 namespace ptisim::sim {
@@ -35,12 +37,7 @@ TEST(RosbagWriter, ReadsBackWithTheTopicsCountsStampsAndContents) {
       Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())),
       Eigen::Vector3d(1.0, -2.0, 1.5));
   ImuOptions imu_options;
-  const MotionSource still = [](double t) {
-    MotionState s;
-    s.t_s = t;
-    return s;
-  };
-  const std::vector<ImuSample> imu = SimulateImu(still, 0.1, imu_options);
+  const std::vector<ImuSample> imu = SimulateImu(testing::AtRest, 0.1, imu_options);
   GnssFix fix;
   fix.t_ns = 200'000'000;
   fix.wgs84 = {30.5, 114.3, 41.0};

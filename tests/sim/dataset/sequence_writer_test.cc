@@ -12,6 +12,7 @@
 #include "slam/core/error.h"
 #include "slam/core/image_io.h"
 #include "slam/core/sequence.h"
+#include "tests/testing/still_motion.h"
 #include "tests/testing/synthetic_scenes.h"
 
 namespace fs = std::filesystem;
@@ -232,12 +233,7 @@ TEST(SequenceWriter, WritesTheImuRecordAndItsBiasesInTheGroundTruth) {
     writer.AddFrame(f, cv::Mat(), FrameTruth{}, LightingRecord{});
   }
   ImuOptions imu;
-  const MotionSource still = [](double t) {
-    MotionState s;
-    s.t_s = t;
-    return s;
-  };
-  const std::vector<ImuSample> samples = SimulateImu(still, 0.1, imu);
+  const std::vector<ImuSample> samples = SimulateImu(testing::AtRest, 0.1, imu);
   writer.SetImu(samples, imu);
   writer.Commit(data.scene, "");
   const std::vector<std::string> csv = Lines(out + "/mav0/imu0/data.csv");
@@ -274,14 +270,7 @@ TEST(SequenceWriter, ExactImuGivesOrbSlam3PositiveNoise) {
   writer.AddFrame(data.frames[0], cv::Mat(), FrameTruth{}, LightingRecord{});
   ImuOptions imu;
   imu.noise = ImuNoise::None();
-  writer.SetImu(SimulateImu(
-                    [](double t) {
-                      MotionState s;
-                      s.t_s = t;
-                      return s;
-                    },
-                    0.05, imu),
-                imu);
+  writer.SetImu(SimulateImu(testing::AtRest, 0.05, imu), imu);
   writer.Commit(data.scene, "");
   cv::FileStorage fs(out + "/camera_orbslam3.yaml", cv::FileStorage::READ);
   for (const char* k : {"IMU.NoiseGyro", "IMU.NoiseAcc", "IMU.GyroWalk", "IMU.AccWalk"}) {

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "sim/flight/flight_plan.h"
+#include "tests/testing/still_motion.h"
 
 namespace ptisim::sim {
 namespace {
@@ -142,12 +143,7 @@ std::vector<ImuSample> StaticRecord(const ImuNoise& noise, double seconds) {
   ImuOptions o;
   o.noise = noise;
   o.seed = 17;
-  const MotionSource still = [](double t) {
-    MotionState s;
-    s.t_s = t;
-    return s;
-  };
-  return SimulateImu(still, seconds, o);
+  return SimulateImu(testing::AtRest, seconds, o);
 }
 
 // Axis `axis` of the gyro (0-2) or the accelerometer (3-5) of every sample.
