@@ -79,7 +79,8 @@ check "render a bag" run 0 render --frames 8 --size 160x120 --format rosbag --ou
 check "rosbag info reads it" bash -c "rosbag info --freq '$tmp/seq_bag/sequence.bag' >'$tmp/bag_info.txt' 2>&1"
 check "bag: 8 images at 20 Hz" grep -Eq "/cam0/image_raw +8 msgs @ +20.0 Hz : sensor_msgs/Image" "$tmp/bag_info.txt"
 check "bag: camera info" grep -Eq "/cam0/camera_info +8 msgs @ +20.0 Hz : sensor_msgs/CameraInfo" "$tmp/bag_info.txt"
-check "bag: IMU at 200 Hz" grep -Eq "/imu0 +71 msgs @ +200.0 Hz : sensor_msgs/Imu" "$tmp/bag_info.txt"
+# 0 to 0.40 s: one frame period past the last frame (0.35 s).
+check "bag: IMU at 200 Hz" grep -Eq "/imu0 +81 msgs @ +200.0 Hz : sensor_msgs/Imu" "$tmp/bag_info.txt"
 check "bag: GNSS at 5 Hz" grep -Eq "/gnss +2 msgs @ +5.0 Hz : sensor_msgs/NavSatFix" "$tmp/bag_info.txt"
 check "bag: true poses and tf" grep -Eq "/groundtruth/pose +8 msgs" "$tmp/bag_info.txt"
 check "bag: tf" grep -Eq "/tf +8 msgs @ +20.0 Hz : tf2_msgs/TFMessage" "$tmp/bag_info.txt"

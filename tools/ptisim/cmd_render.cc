@@ -175,8 +175,8 @@ void Run(RenderOptions o) {
   writing.wait();
   progress.Finish();
   if (frames > 0) {
-    // The IMU and the GNSS receiver record the flight from its start to the
-    // last frame written.
+    // The GNSS receiver records the flight from its start to the last frame
+    // written.
     const sim::Trajectory& trajectory = simulation.trajectory();
     const double last_s =
         slam::NsToSeconds(trajectory.FrameTimestampNs((frames - 1) * o.stride));
@@ -186,9 +186,14 @@ void Run(RenderOptions o) {
       imu.rate_hz = o.imu_rate_hz;
       if (o.imu_noise == "none") imu.noise = sim::ImuNoise::None();
       imu.seed = o.sim.scene.seed;
-      writer.SetImu(
-          sim::SimulateImu([&](double t) { return trajectory.Evaluate(t); }, last_s, imu),
-          imu);
+      // The IMU goes on to the next frame's time (within the flight): readers
+      // that take the samples up to the next frame, as ORB-SLAM3's
+      // mono_inertial_euroc does, find them for the last frame too.
+      const double imu_until_s =
+          std::min(trajectory.duration_s(), last_s + o.stride / simulation.fps());
+      writer.SetImu(sim::SimulateImu([&](double t) { return trajectory.Evaluate(t); },
+                                     imu_until_s, imu),
+                    imu);
     }
   }
   const double render_s = progress.Seconds();
