@@ -63,6 +63,12 @@ semantic:                 # segmentation + semantic positioning threads (Section
   keep_apart_batches: 3   # objects seen apart in this many batches never merge (ours; 0 = off)
   object_depth_sigma_ratio: 10  # a batch centroid's sigma along its ray / across it
                                 #   (ours); 1 = eq. 3's point-count weights alone
+  gnss_prior: true        # let GNSS fixes (gnss.csv, ptisim run --gnss) choose between
+                          #   association hypotheses the survey leaves open (a
+                          #   symmetric tower); never used as a position
+  gnss_min_fixes: 10      # ... camera positions with a fix before it may choose
+  gnss_max_rms_m: 0.6     # ... the chosen track's RMS from the fixes, offset removed
+  gnss_margin_m: 1.0      # ... and every other track's, this much larger
   geo_source: object_map  # object_map (Umeyama on all associated mapped objects, each
                           #   batch) | algorithm1 (the paper's per-batch fit + refit)
   geo_refit_after: 12     # Algorithm 1: continuous observations before the refit

@@ -269,7 +269,7 @@ void SequenceWriter::Commit(const Scene& scene, const std::string& manifest_json
   WriteIndexFiles();
   WriteColmapModel();
   WriteImu();
-  if (!gnss_.empty()) slam::WriteTextFile(dir_.Path("gnss.csv"), GnssCsv(gnss_));
+  if (!gnss_.empty()) slam::WriteTextFile(dir_.Path("gnss.csv"), slam::GnssCsv(gnss_));
   if (rosbag_) {
     rosbag_->AddImu(imu_, imu_options_);
     rosbag_->AddGnss(gnss_);

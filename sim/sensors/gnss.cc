@@ -79,19 +79,4 @@ std::vector<GnssFix> SimulateGnss(const MotionSource& motion, double duration_s,
   return fixes;
 }
 
-std::string GnssCsv(const std::vector<GnssFix>& fixes) {
-  std::string text =
-      "t_ns,latitude_deg,longitude_deg,altitude_m,east_m,north_m,up_m,accuracy_h_m,"
-      "accuracy_v_m\n";
-  char line[256];
-  for (const GnssFix& f : fixes) {
-    std::snprintf(line, sizeof(line), "%lld,%.9f,%.9f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f\n",
-                  static_cast<long long>(f.t_ns), f.wgs84.latitude_deg,
-                  f.wgs84.longitude_deg, f.wgs84.altitude_m, f.enu_m.x(), f.enu_m.y(),
-                  f.enu_m.z(), f.accuracy_horizontal_m, f.accuracy_vertical_m);
-    text += line;
-  }
-  return text;
-}
-
 }  // namespace ptisim::sim

@@ -17,6 +17,7 @@
 
 #include "sim/sensors/imu.h"
 #include "slam/core/geodetic.h"
+#include "slam/core/gnss.h"
 #include "slam/core/time.h"
 
 namespace ptisim::sim {
@@ -47,13 +48,7 @@ struct GnssOptions {
   uint64_t seed = 1;
 };
 
-struct GnssFix {
-  slam::TimestampNs t_ns = 0;
-  Eigen::Vector3d enu_m = Eigen::Vector3d::Zero();  // measured antenna position, ENU
-  slam::Wgs84 wgs84;                                // the same in WGS84
-  double accuracy_horizontal_m = 0.0;               // reported 1-sigma
-  double accuracy_vertical_m = 0.0;
-};
+using slam::GnssFix;
 
 // Fixes at t = k / rate_hz while t <= duration_s; empty for profile none.
 std::vector<GnssFix> SimulateGnss(const MotionSource& motion, double duration_s,
@@ -64,9 +59,5 @@ std::vector<GnssFix> SimulateGnss(const MotionSource& motion, double duration_s,
 Eigen::Vector3d AntennaLeverArm(const GnssOptions& options);
 // The antenna's true position at a motion state (camera centre + lever arm).
 Eigen::Vector3d AntennaPosition(const MotionState& state, const GnssOptions& options);
-
-// gnss.csv: "t_ns,latitude_deg,longitude_deg,altitude_m,east_m,north_m,up_m,
-// accuracy_h_m,accuracy_v_m".
-std::string GnssCsv(const std::vector<GnssFix>& fixes);
 
 }  // namespace ptisim::sim

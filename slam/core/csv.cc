@@ -29,4 +29,35 @@ double ParseCsvNumber(const std::string& text, const InputLocation& where) {
   return value;
 }
 
+std::vector<CsvRow> ReadCsvRows(const std::string& text, const std::string& file_name,
+                                const std::string& header) {
+  const size_t columns = SplitCsvFields(header).size();
+  std::istringstream in(text);
+  std::vector<CsvRow> rows;
+  bool have_header = false;
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    if (!have_header) {
+      if (line != header)
+        throw InputError(InputLocation{file_name, line_no, 0, ""},
+                         "wrong header; expected '" + header + "'");
+      have_header = true;
+      continue;
+    }
+    CsvRow row{line_no, SplitCsvFields(line)};
+    if (row.fields.size() != columns)
+      throw InputError(InputLocation{file_name, line_no, 0, ""},
+                       "expected " + std::to_string(columns) + " columns, got " +
+                           std::to_string(row.fields.size()));
+    rows.push_back(std::move(row));
+  }
+  if (!have_header)
+    throw InputError(InputLocation{file_name, 0, 0, ""},
+                     "empty file; expected the header '" + header + "'");
+  return rows;
+}
+
 }  // namespace ptisim::slam

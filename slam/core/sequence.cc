@@ -296,6 +296,7 @@ Sequence OpenSequence(const std::string& root_text,
               static_cast<double>(seq.frames.back().t_ns - seq.frames.front().t_ns);
   }
   if (fs::exists(root / "survey.csv")) seq.survey_path = (root / "survey.csv").string();
+  if (fs::exists(root / "gnss.csv")) seq.gnss_path = (root / "gnss.csv").string();
   return seq;
 }
 

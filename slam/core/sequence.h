@@ -61,6 +61,7 @@ struct Sequence {
   std::string groundtruth_path;  // "" when the sequence has none (never read by SLAM)
   Rigid3d body_from_cam;         // EuRoC's T_BS (cam0/sensor.yaml); else identity
   std::string survey_path;       // PTI-Sim survey.csv, "" when absent
+  std::string gnss_path;         // PTI-Sim gnss.csv (slam/core/gnss.h), "" when absent
 };
 
 // Opens a TUM (rgb.txt) or EuRoC (mav0/cam0/data.csv) folder. Camera from

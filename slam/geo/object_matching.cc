@@ -58,14 +58,6 @@ namespace {
 
 using Pairs = std::vector<std::pair<int, int>>;
 
-// One verified hypothesis.
-struct Answer {
-  Pairs pairs;  // sorted by slam index
-  Sim3d enu_from_slam;
-  double rms_m = 0.0;
-  double score = 0.0;
-};
-
 class Matcher {
  public:
   Matcher(const std::vector<Eigen::Vector3d>& slam,
@@ -75,7 +67,7 @@ class Matcher {
       for (size_t b = 0; b < enu.size(); ++b) enu_dist_(a, b) = (enu[a] - enu[b]).norm();
   }
 
-  std::vector<Answer> Run();
+  std::vector<ObjectHypothesis> Run();
 
  private:
   void TrySlamTriple(int i, int j, int k);
@@ -89,7 +81,7 @@ class Matcher {
   const std::vector<Eigen::Vector3d>& enu_;
   const ObjectMatchingOptions& options_;
   Eigen::MatrixXd enu_dist_;  // distances between surveyed objects, m
-  std::vector<Answer> answers_;
+  std::vector<ObjectHypothesis> answers_;
   std::set<Pairs> seen_;    // the assignments of answers_
   std::vector<int> large_;  // answers_ with more than 3 pairs
 };
@@ -181,7 +173,7 @@ void Matcher::TryHypothesis(const std::array<int, 3>& s, const std::array<int, 3
   t = Fit(pairs);
   if (!ScaleAllowed(t.scale)) return;
   if (!seen_.insert(pairs).second) return;
-  Answer answer;
+  ObjectHypothesis answer;
   sq = 0.0;
   for (const auto& [a, b] : pairs) sq += (t * slam_[a] - enu_[b]).squaredNorm();
   answer.rms_m = std::sqrt(sq / static_cast<double>(pairs.size()));
@@ -229,7 +221,7 @@ void Matcher::TrySlamTriple(int i, int j, int k) {
   }
 }
 
-std::vector<Answer> Matcher::Run() {
+std::vector<ObjectHypothesis> Matcher::Run() {
   const int n = static_cast<int>(slam_.size());
   std::vector<std::array<int, 3>> triples;
   for (int i = 0; i < n; ++i)
@@ -254,10 +246,11 @@ std::vector<Answer> Matcher::Run() {
       std::swap(t[0], t[2]);
     TrySlamTriple(t[0], t[1], t[2]);
   }
-  std::sort(answers_.begin(), answers_.end(), [](const Answer& x, const Answer& y) {
-    if (x.score != y.score) return x.score > y.score;
-    return x.pairs < y.pairs;
-  });
+  std::sort(answers_.begin(), answers_.end(),
+            [](const ObjectHypothesis& x, const ObjectHypothesis& y) {
+              if (x.score != y.score) return x.score > y.score;
+              return x.pairs < y.pairs;
+            });
   return std::move(answers_);
 }
 
@@ -301,19 +294,22 @@ ObjectMatch MatchObjects(const std::vector<Eigen::Vector3d>& slam_world,
                     " SLAM and " + std::to_string(survey_enu.size()) + " surveyed";
     return result;
   }
-  const std::vector<Answer> answers = Matcher(slam_world, survey_enu, options).Run();
+  const std::vector<ObjectHypothesis> answers =
+      Matcher(slam_world, survey_enu, options).Run();
   if (answers.empty() || answers[0].pairs.size() < need) {
     result.reason = "no Sim(3) explains " + std::to_string(need) + " pairs within " +
                     std::to_string(options.inlier_m) + " m";
     return result;
   }
-  const Answer& best = answers[0];
-  result.pairs = best.pairs;
-  result.enu_from_slam = best.enu_from_slam;
-  result.rms_m = best.rms_m;
+  const ObjectHypothesis& best = answers[0];
+  static_cast<ObjectHypothesis&>(result) = best;
   const size_t could = std::min(slam_world.size(), survey_enu.size());
-  if (static_cast<double>(best.pairs.size()) <
-      options.min_inlier_fraction * static_cast<double>(could)) {
+  const auto enough_pairs = [&](const ObjectHypothesis& h) {
+    return h.pairs.size() >= need &&
+           static_cast<double>(h.pairs.size()) >=
+               options.min_inlier_fraction * static_cast<double>(could);
+  };
+  if (!enough_pairs(best)) {
     result.reason = "the best answer explains only " + std::to_string(best.pairs.size()) +
                     " of " + std::to_string(could) + " objects";
     return result;
@@ -327,13 +323,15 @@ ObjectMatch MatchObjects(const std::vector<Eigen::Vector3d>& slam_world,
         "is undetermined";
     return result;
   }
+  // Answers are sorted: the first conflicting one is the closest.
   for (size_t a = 1; a < answers.size(); ++a) {
-    const Answer& other = answers[a];
+    const ObjectHypothesis& other = answers[a];
+    if (best.score - other.score >= options.ambiguity_margin) break;
     if (other.pairs.size() < need ||
         !Conflicts(best.pairs, other.pairs, best.enu_from_slam, slam_world,
                    options.copy_m()))
       continue;
-    if (best.score - other.score < options.ambiguity_margin) {
+    if (!result.ambiguous) {
       std::ostringstream why;
       why << "ambiguous: assignment [" << PairsText(other.pairs) << "] (score "
           << other.score << ", rms " << other.rms_m << " m) fits about as well as ["
@@ -342,7 +340,7 @@ ObjectMatch MatchObjects(const std::vector<Eigen::Vector3d>& slam_world,
       result.ambiguous = true;
       result.reason = why.str();
     }
-    break;  // answers are sorted: the first conflicting one is the closest
+    if (enough_pairs(other)) result.rivals.push_back(other);
   }
   return result;
 }

@@ -40,13 +40,24 @@ struct ObjectMatchingOptions {
       const;  // positive inlier_m, min_pairs >= 3, sane bounds, fraction in [0, 1]
 };
 
-// The association and the similarity it implies.
-struct ObjectMatch {
+// One assignment and the similarity it implies.
+struct ObjectHypothesis {
   std::vector<std::pair<int, int>> pairs;  // (slam index, survey index), by slam index
   Sim3d enu_from_slam;                     // fitted on `pairs` (Umeyama)
   double rms_m = 0.0;                      // RMS residual of the pairs, ENU metres
-  bool ambiguous = false;                  // another assignment fits about as well
-  std::string reason;                      // why it failed or is ambiguous ("" when fine)
+  double score = 0.0;                      // inliers - rms_m / inlier_m
+};
+
+// The association: the best hypothesis, and what else fits about as well.
+struct ObjectMatch : ObjectHypothesis {
+  bool ambiguous = false;  // another assignment fits about as well
+  std::string reason;      // why it failed or is ambiguous ("" when fine)
+  // When ambiguous by a conflicting assignment: every conflicting one within
+  // ambiguity_margin of the best that would pass as an answer itself, best
+  // first. Something other than the positions may choose among them
+  // (gnss_prior.h).
+  std::vector<ObjectHypothesis> rivals;
+  std::string chosen_by;  // what chose this one among rivals ("" for the positions)
   // At least 3 pairs, not ambiguous, no failure reason.
   bool ok() const;
 };
@@ -61,7 +72,8 @@ struct ObjectMatch {
 // one more than copy_m() away: nearer ones are copies of one object)
 // scores within `ambiguity_margin` of it, or when
 // its inliers are nearly collinear; an ambiguous answer still carries the
-// best pairs and transform. An answer with too few pairs (min_pairs,
+// best pairs and transform, and the conflicting ones as `rivals`. An
+// answer with too few pairs (min_pairs,
 // min_inlier_fraction) fails with a reason but keeps its pairs for
 // diagnosis. Only proper rotations are considered: a mirror
 // image of the layout does not match. Cost: C(n,3) (capped) SLAM triangles

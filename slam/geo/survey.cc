@@ -120,36 +120,17 @@ Wgs84 RecoverEnuOrigin(const std::vector<SurveyedObject>& objects, double* max_r
 }
 
 Survey ParseSurvey(const std::string& text, const std::string& file_name) {
-  std::istringstream in(text);
   Survey survey;
   std::vector<int> row_lines;
   std::set<int> instances;
-  bool have_header = false;
-  int line_no = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (Trim(line).empty()) continue;
-    if (!have_header) {
-      if (line != kSurveyCsvHeader)
-        Fail(file_name, line_no, "",
-             "wrong header; expected '" + std::string(kSurveyCsvHeader) + "'");
-      have_header = true;
-      continue;
-    }
-    const std::vector<std::string> fields = SplitCsvFields(line);
-    if (static_cast<int>(fields.size()) != kColumns)
-      Fail(file_name, line_no, "",
-           "expected " + std::to_string(kColumns) + " columns, got " +
-               std::to_string(fields.size()));
-    SurveyedObject object = ParseRow(fields, file_name, line_no);
+  for (const CsvRow& row : ReadCsvRows(text, file_name, kSurveyCsvHeader)) {
+    SurveyedObject object = ParseRow(row.fields, file_name, row.line);
     if (!instances.insert(object.instance).second)
-      Fail(file_name, line_no, "instance",
+      Fail(file_name, row.line, "instance",
            "duplicate instance " + std::to_string(object.instance));
     survey.objects.push_back(std::move(object));
-    row_lines.push_back(line_no);
+    row_lines.push_back(row.line);
   }
-  if (!have_header) Fail(file_name, 0, "", "empty file; expected a survey.csv header");
   if (static_cast<int>(survey.objects.size()) < kMinRows)
     Fail(file_name, 0, "",
          "need at least " + std::to_string(kMinRows) + " surveyed objects, got " +

@@ -7,9 +7,10 @@
 namespace ptisim::slam {
 
 SurveyAssociation::SurveyAssociation(const Survey& survey, const std::string& class_name,
-                                     const ObjectMatchingOptions& options)
-    : options_(options) {
-  PTISIM_CHECK(options_.Check());
+                                     const ObjectMatchingOptions& options,
+                                     const GnssPriorOptions& gnss_options)
+    : options_(options), gnss_options_(gnss_options) {
+  PTISIM_CHECK(options_.Check() && gnss_options_.Check());
   for (size_t i = 0; i < survey.objects.size(); ++i) {
     if (!class_name.empty() && survey.objects[i].class_name != class_name) continue;
     survey_enu_.push_back(survey.objects[i].enu_m);
@@ -19,10 +20,12 @@ SurveyAssociation::SurveyAssociation(const Survey& survey, const std::string& cl
 
 bool SurveyAssociation::Update(const std::vector<int>& ids,
                                const std::vector<Eigen::Vector3d>& slam_world,
-                               const CurrentId& current_id) {
+                               const CurrentId& current_id, const GnssEvidence* gnss) {
   PTISIM_CHECK(ids.size() == slam_world.size());
   if (slam_world.size() < static_cast<size_t>(options_.min_pairs)) return false;
   ObjectMatch match = MatchObjects(slam_world, survey_enu_, options_);
+  if (gnss != nullptr && gnss_options_.enabled)
+    ResolveWithGnss(&match, *gnss, gnss_options_);
   if (!match.ok() && match_.ok()) return false;
   std::vector<std::pair<int, int>> pairs;
   for (const auto& [slam_index, survey_index] : match.pairs)

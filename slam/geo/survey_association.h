@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "slam/geo/gnss_prior.h"
 #include "slam/geo/object_matching.h"
 #include "slam/geo/survey.h"
 
@@ -28,7 +29,8 @@ class SurveyAssociation {
   // Survey indices of the pairs refer to `survey.objects`; only the objects
   // of class `class_name` take part ("" for all).
   SurveyAssociation(const Survey& survey, const std::string& class_name,
-                    const ObjectMatchingOptions& options);
+                    const ObjectMatchingOptions& options,
+                    const GnssPriorOptions& gnss_options = {});
 
   // Re-associates the objects as they are now: `ids[k]` at `slam_world[k]`.
   // A good association is replaced only by a good one; a failed one (say an
@@ -36,8 +38,10 @@ class SurveyAssociation {
   // changes a pair of the one it replaces: what was fitted on the old pairs
   // no longer holds. Pairs merely added do not count, nor a pair moving to a
   // copy of its object (ObjectMatchingOptions::copy_m, as in MatchObjects).
+  // With `gnss` (fixes in the survey's ENU frame), an ambiguous answer may be
+  // resolved by them (ResolveWithGnss) when the GNSS options enable it.
   bool Update(const std::vector<int>& ids, const std::vector<Eigen::Vector3d>& slam_world,
-              const CurrentId& current_id);
+              const CurrentId& current_id, const GnssEvidence* gnss = nullptr);
 
   // The latest association (MatchObjects' answer: indices of the last
   // Update's objects and of the class's surveyed objects, in survey order).
@@ -50,6 +54,7 @@ class SurveyAssociation {
   std::vector<Eigen::Vector3d> survey_enu_;  // of the class's objects
   std::vector<int> survey_index_;            // their indices in the survey
   ObjectMatchingOptions options_;
+  GnssPriorOptions gnss_options_;
   ObjectMatch match_;
   std::vector<std::pair<int, int>> pairs_;  // match_ as (object id, survey index)
 };

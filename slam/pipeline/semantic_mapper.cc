@@ -42,16 +42,19 @@ bool SemanticOptions::Check() const {
          min_baseline_x_depth >= 0.0 && segment_margin_px >= -1 &&
          min_prior_points >= 1 && cluster_tolerance_x_depth > 0.0 &&
          min_cluster_share >= 0.0 && roi.Check() && depth.Check() &&
-         positioning.Check() && objects.Check() && matching.Check() && geo.Check();
+         positioning.Check() && objects.Check() && matching.Check() &&
+         gnss_prior.Check() && geo.Check();
 }
 
 SemanticMapper::SemanticMapper(const Camera& camera, const SemanticOptions& options,
-                               const Map* map, std::optional<Survey> survey)
+                               const Map* map, std::optional<Survey> survey,
+                               const GnssLog* gnss)
     : camera_(camera),
       pinhole_(camera),
       options_(options),
       map_(map),
       survey_(std::move(survey)),
+      gnss_(gnss),
       objects_(options.objects) {
   PTISIM_CHECK(options_.Check());
   pinhole_.k1 = pinhole_.k2 = pinhole_.p1 = pinhole_.p2 = pinhole_.k3 = 0.0;
@@ -63,10 +66,15 @@ SemanticMapper::SemanticMapper(const Camera& camera, const SemanticOptions& opti
     cv::initUndistortRectifyMap(k, d, cv::Mat(), k, cv::Size(camera.width, camera.height),
                                 CV_32FC1, undistort_x_, undistort_y_);
   }
-  if (survey_) {
-    geo_.emplace(options_.geo, *survey_);
-    association_.emplace(*survey_, options_.segment_class, options_.matching);
-  }
+  if (survey_) survey_enu_.emplace(survey_->origin);
+  StartGeo();
+}
+
+void SemanticMapper::StartGeo() {
+  if (!survey_) return;
+  geo_.emplace(options_.geo, *survey_);
+  association_.emplace(*survey_, options_.segment_class, options_.matching,
+                       options_.gnss_prior);
 }
 
 std::optional<Sim3d> SemanticMapper::EnuFromSlam() const {
@@ -319,7 +327,10 @@ void SemanticMapper::UpdateGeo(const BatchRecord& record,
     slam_world.push_back(o.centroid_world);
   }
   const auto current_id = [this](int id) { return objects_.CurrentId(id); };
-  if (association_->Update(ids, slam_world, current_id)) {
+  std::optional<GnssEvidence> gnss;
+  if (gnss_ != nullptr && options_.gnss_prior.enabled && !gnss_->empty())
+    gnss = Evidence(window_.back().t_ns);
+  if (association_->Update(ids, slam_world, current_id, gnss ? &*gnss : nullptr)) {
     // Algorithm 1's history, and the object-map fit, were made under pairs
     // that no longer hold.
     ++association_changes_;
@@ -358,6 +369,19 @@ void SemanticMapper::UpdateGeo(const BatchRecord& record,
   geo_->AddObservation(observation);
 }
 
+GnssEvidence SemanticMapper::Evidence(TimestampNs t_ns) const {
+  GnssEvidence evidence;
+  for (GnssFix fix : gnss_->Until(t_ns)) {
+    fix.enu_m = survey_enu_->FromWgs84(fix.wgs84);
+    evidence.fixes.push_back(fix);
+  }
+  auto lock = map_->Lock();
+  for (const auto& [id, keyframe] : map_->keyframes())
+    if (keyframe.t_ns <= t_ns)
+      evidence.camera_world.push_back({keyframe.t_ns, keyframe.Center()});
+  return evidence;
+}
+
 void SemanticMapper::Refresh() {
   auto lock = map_->Lock();
   objects_.Refresh(Lookup());
@@ -368,10 +392,7 @@ void SemanticMapper::Reset() {
   objects_ = ObjectMap(options_.objects);
   clouds_.clear();
   object_map_fit_.reset();
-  if (survey_) {
-    geo_.emplace(options_.geo, *survey_);
-    association_.emplace(*survey_, options_.segment_class, options_.matching);
-  }
+  StartGeo();
 }
 
 SemanticSnapshot SemanticMapper::Snapshot() const {

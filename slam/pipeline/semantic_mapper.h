@@ -19,8 +19,10 @@
 #include <opencv2/core.hpp>
 
 #include "slam/core/camera.h"
+#include "slam/core/geodetic.h"
 #include "slam/core/time.h"
 #include "slam/geo/geo_positioner.h"
+#include "slam/geo/gnss_prior.h"
 #include "slam/geo/object_matching.h"
 #include "slam/geo/survey.h"
 #include "slam/geo/survey_association.h"
@@ -76,6 +78,7 @@ struct SemanticOptions {
   BatchPositioningOptions positioning;  // Section 3.2.2
   ObjectMap::Options objects;           // Section 3.2.3
   ObjectMatchingOptions matching;       // SLAM-to-survey association
+  GnssPriorOptions gnss_prior;          // GNSS choosing among ambiguous associations
   GeoPositioner::Options geo;           // Algorithm 1
   // kObjectMap measured 11.7 cm RMSE on the default orbit against 36 cm for
   // kAlgorithm1 (whose refit on five UAV positions along an arc leaves the
@@ -142,9 +145,10 @@ struct SemanticSnapshot {
 
 class SemanticMapper {
  public:
-  // `camera` as tracked; `map` is read under its lock; `survey` may be empty.
+  // `camera` as tracked; `map` is read under its lock; `survey` may be empty;
+  // `gnss` (may be null) is read up to the latest keyframe's time.
   SemanticMapper(const Camera& camera, const SemanticOptions& options, const Map* map,
-                 std::optional<Survey> survey);
+                 std::optional<Survey> survey, const GnssLog* gnss = nullptr);
 
   // Adds a keyframe; runs the batch it closes. Returns true when a batch ran.
   bool Process(SemanticKeyframe keyframe);
@@ -181,7 +185,11 @@ class SemanticMapper {
                                   const std::vector<GridRoi>& rois,
                                   const cv::Mat& depth_mask) const;
   ObjectMap::PoseLookup Lookup() const;
+  void StartGeo();  // a fresh association and Algorithm 1, with a survey
   void UpdateGeo(const BatchRecord& record, const Rigid3d& world_from_reference);
+  // The fixes until `t_ns` in the survey's ENU frame, and the map's keyframe
+  // centres until then.
+  GnssEvidence Evidence(TimestampNs t_ns) const;
 
   Camera camera_;   // as tracked
   Camera pinhole_;  // the same without distortion
@@ -189,6 +197,8 @@ class SemanticMapper {
   SemanticOptions options_;
   const Map* map_;
   std::optional<Survey> survey_;
+  std::optional<EnuFrame> survey_enu_;  // the survey's ENU frame
+  const GnssLog* gnss_;
   std::deque<WindowKeyframe> window_;
   int keyframes_skipped_ = 0;
   ObjectMap objects_;

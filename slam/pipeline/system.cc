@@ -46,7 +46,7 @@ System::System(const Camera& camera, const SystemOptions& options,
   loop_thread_ = std::thread([this] { LoopClosingLoop(); });
   if (segmenter_ != nullptr && options_.semantic.enabled) {
     semantic_ = std::make_unique<SemanticMapper>(camera_, options_.semantic, &map_,
-                                                 std::move(survey));
+                                                 std::move(survey), &gnss_);
     segmentation_thread_ = std::thread([this] { SegmentationLoop(); });
     semantic_thread_ = std::thread([this] { SemanticLoop(); });
   }
@@ -182,6 +182,11 @@ void System::ResetMap() {
   mapper_.Reset();
   loop_closer_.Reset();
   tracker_.Reset();
+}
+
+void System::AddGnss(const GnssFix& fix) {
+  PTISIM_CHECK(!finished_);
+  gnss_.Add(fix);
 }
 
 TrackResult System::Track(const cv::Mat& gray, TimestampNs t_ns) {

@@ -26,8 +26,10 @@
 #include "slam/bow/vocabulary.h"
 #include "slam/core/bounded_queue.h"
 #include "slam/core/camera.h"
+#include "slam/core/gnss.h"
 #include "slam/core/sequence.h"
 #include "slam/frontend/tracker.h"
+#include "slam/geo/gnss_prior.h"
 #include "slam/loop/loop_closer.h"
 #include "slam/map/map.h"
 #include "slam/mapping/local_mapper.h"
@@ -97,6 +99,11 @@ class System {
 
   // Tracks one 8-bit grey image (caller's thread).
   TrackResult Track(const cv::Mat& gray, TimestampNs t_ns);
+  // A GNSS fix of the drone's receiver, given before the frames after it
+  // (caller's thread; times increasing). With a survey the semantic thread
+  // may use the fixes to choose between association hypotheses
+  // (slam/geo/gnss_prior.h), never as a position.
+  void AddGnss(const GnssFix& fix);
   // Waits until every thread is idle, then stops them. Further Track calls
   // are not allowed.
   void Finish();
@@ -152,6 +159,7 @@ class System {
   std::atomic<bool> mapper_busy_{false};
   std::thread mapping_thread_, loop_thread_;
 
+  GnssLog gnss_;  // the receiver's fixes so far, read by the semantic thread
   std::shared_ptr<Segmenter> segmenter_;
   std::unique_ptr<SemanticMapper> semantic_;  // guarded by semantic_mutex_
   mutable std::mutex semantic_mutex_;

@@ -103,6 +103,12 @@ void ReadSemantic(const YamlMap& m, SemanticOptions* o) {
       m.Int("keep_apart_batches", o->objects.keep_apart_batches, 0, 1000);
   o->objects.depth_sigma_ratio =
       m.Number("object_depth_sigma_ratio", o->objects.depth_sigma_ratio, 1.0, 1000.0);
+  o->gnss_prior.enabled = m.Bool("gnss_prior", o->gnss_prior.enabled);
+  o->gnss_prior.min_fixes = m.Int("gnss_min_fixes", o->gnss_prior.min_fixes, 3, 100000);
+  o->gnss_prior.max_rms_m =
+      m.Number("gnss_max_rms_m", o->gnss_prior.max_rms_m, 1e-3, 1000.0);
+  o->gnss_prior.margin_m =
+      m.Number("gnss_margin_m", o->gnss_prior.margin_m, 1e-3, 1000.0);
   o->geo_source = ParseGeoSource(
       m.Choice("geo_source", GeoSourceName(o->geo_source), {"algorithm1", "object_map"}));
   // The refit takes the best `refit_best` of `refit_after` observations, all

@@ -22,6 +22,7 @@ ptisim_add_fuzz_target(fuzz_segmenter SRCS segmenter_fuzz.cc LINK sim_segmenter)
 ptisim_add_fuzz_target(fuzz_gltf SRCS gltf_fuzz.cc LINK sim_scene)
 ptisim_add_fuzz_target(fuzz_sequence SRCS sequence_fuzz.cc LINK slam_core)
 ptisim_add_fuzz_target(fuzz_tum_trajectory SRCS tum_trajectory_fuzz.cc LINK slam_core)
+ptisim_add_fuzz_target(fuzz_gnss SRCS gnss_fuzz.cc LINK slam_core)
 ptisim_add_fuzz_target(fuzz_vocabulary SRCS vocabulary_fuzz.cc LINK slam_bow)
 ptisim_add_fuzz_target(fuzz_sweep_results SRCS sweep_results_fuzz.cc LINK ptisim_tool_common)
 

@@ -20,6 +20,7 @@
 #include "sim/scene/scene.h"
 #include "slam/bow/vocabulary.h"
 #include "slam/core/camera.h"
+#include "slam/core/gnss.h"
 #include "slam/core/sequence.h"
 #include "slam/core/text_file.h"
 #include "tests/fuzz/fuzz_util.h"
@@ -109,6 +110,20 @@ void TrajectorySeeds(const std::string& out) {
              Seed(out, "tum_trajectory", "three_poses.txt", Written(path)))
                  .size() == 3,
          "three_poses.txt reads back three poses");
+}
+
+void GnssSeeds(const std::string& out) {
+  std::vector<slam::GnssFix> fixes(3);
+  for (size_t i = 0; i < fixes.size(); ++i) {
+    fixes[i].t_ns = static_cast<int64_t>(i) * 200000000;
+    fixes[i].wgs84 = {30.4921 + 1e-6 * i, 114.4102, 37.5};
+    fixes[i].enu_m = Eigen::Vector3d(0.1 * i, -7.0, 13.65);
+    fixes[i].accuracy_horizontal_m = 3.0;
+    fixes[i].accuracy_vertical_m = 5.0;
+  }
+  Expect(slam::ReadGnssCsv(Seed(out, "gnss", "three_fixes.csv", slam::GnssCsv(fixes)))
+                 .size() == 3,
+         "three_fixes.csv reads back three fixes");
 }
 
 // One sequence seed: the files of kSequenceFiles, opened as the target does.
@@ -216,6 +231,7 @@ int main(int argc, char** argv) {
     GltfSeeds(argv[1]);
     VocabularySeeds(argv[1]);
     TrajectorySeeds(argv[1]);
+    GnssSeeds(argv[1]);
     SequenceSeeds(argv[1]);
     SweepSeeds(argv[1]);
   } catch (const std::exception& e) {

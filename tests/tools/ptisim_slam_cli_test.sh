@@ -16,6 +16,8 @@ flight=(--size 320x240 --set plan.duration_s=20 --frames 120)
 check "render a short sequence" run 0 render "${flight[@]}" --format tum --quiet --out "$tmp/seq"
 check "slam on it" run 0 slam --sequence "$tmp/seq" --out "$tmp/slam"
 check "slam reports ATE" contains "resultant"
+check "slam scores the sequence's gnss.csv (Table 2's GPS rows)" contains "ours GPS-alignment resultant"
+check "... in report.json" grep -q '"gps_alignment"' "$tmp/slam/report.json"
 check "run the same flight" run 0 run "${flight[@]}" --out "$tmp/run1"
 check "run prints the paper's row" contains "PTI-SLAM"
 check "run writes report.json" test -s "$tmp/run1/report.json"
@@ -49,5 +51,11 @@ check "corrupt lighting.csv exits 2" run 2 slam --sequence "$tmp/badlight" --out
 check "corrupt lighting.csv named with its line and field" contains "lighting.csv:3"
 check "corrupt lighting.csv field named" contains "glint_fraction"
 check "no partial output after a corrupt lighting.csv" test ! -e "$tmp/o6"
+cp -r "$tmp/seq" "$tmp/badgnss"
+sed -i '4s/^\([0-9]*\),[^,]*,/\1,95.5,/' "$tmp/badgnss/gnss.csv"
+check "corrupt gnss.csv exits 2" run 2 slam --sequence "$tmp/badgnss" --out "$tmp/o7"
+check "corrupt gnss.csv named with its line and field" contains "gnss.csv:4"
+check "corrupt gnss.csv field named" contains "latitude_deg"
+check "no partial output after a corrupt gnss.csv" test ! -e "$tmp/o7"
 
 finish

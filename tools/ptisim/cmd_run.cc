@@ -105,36 +105,6 @@ void AddRenderInTurnFlag(CLI::App* cmd, bool* flag) {
                 "its own (slower; per-module times without the contention)");
 }
 
-// The simulated receiver's fixes as positions of the camera (the antenna's
-// lever arm taken off), scored against the truth as the paper's Table 2
-// scores its airborne GPS: raw, and with the first fix moved onto the truth.
-nlohmann::json ScoreGnss(const std::vector<sim::GnssFix>& fixes,
-                         const sim::GnssOptions& options,
-                         const std::vector<slam::StampedPose>& truth,
-                         std::string* table) {
-  const Eigen::Vector3d lever = sim::AntennaLeverArm(options);
-  std::vector<slam::StampedPose> raw;
-  for (const sim::GnssFix& f : fixes) {
-    raw.push_back(
-        {f.t_ns, slam::Rigid3d(Eigen::Quaterniond::Identity(), f.enu_m - lever)});
-  }
-  const slam::AteResult gps = slam::ComputeAte(raw, truth, slam::Alignment::kNone);
-  std::vector<slam::StampedPose> aligned = raw;
-  if (!raw.empty() && !truth.empty() && raw.front().t_ns == truth.front().t_ns) {
-    const Eigen::Vector3d shift =
-        truth.front().world_from_cam.translation - raw.front().world_from_cam.translation;
-    for (slam::StampedPose& p : aligned) p.world_from_cam.translation += shift;
-  }
-  const slam::AteResult gps_alignment =
-      slam::ComputeAte(aligned, truth, slam::Alignment::kNone);
-  *table = slam::FormatGnssAteTable(gps, gps_alignment);
-  return {{"profile", options.profile.name},
-          {"rate_hz", options.rate_hz},
-          {"fixes", fixes.size()},
-          {"gps", slam::ToJson(gps)},
-          {"gps_alignment", slam::ToJson(gps_alignment)}};
-}
-
 void Run(RunCliOptions o) {
   CheckSets(o.sim.scene.sets, kRunSetPrefixes);
   slam::SystemOptions options = o.slam.Load(o.sim.scene.sets);
@@ -160,6 +130,13 @@ void Run(RunCliOptions o) {
   CameraClock clock(options.mode, simulation.fps());
   const int frames = o.slam.frames > 0 ? std::min(o.slam.frames, simulation.FrameCount())
                                        : simulation.FrameCount();
+  // The drone's receiver from the start of the flight to the last frame: the
+  // SLAM gets each fix before the frames after it (GnssFeed).
+  const std::vector<slam::GnssFix> fixes =
+      frames > 0 ? simulation.GnssFixes(slam::NsToSeconds(
+                       simulation.trajectory().FrameTimestampNs(frames - 1)))
+                 : std::vector<slam::GnssFix>();
+  GnssFeed gnss_feed(fixes);
   std::vector<sim::LightingRecord> light;
   std::vector<double> render_frame_ms;
   const auto start = std::chrono::steady_clock::now();
@@ -178,6 +155,7 @@ void Run(RunCliOptions o) {
     cv::Mat gray;
     cv::cvtColor(frame.rgb, gray, cv::COLOR_RGB2GRAY);
     segmenter->Offer(s.poses.t_ns, s.segmentation);
+    gnss_feed.Until(s.poses.t_ns, &system);
     const slam::Stopwatch track_clock;
     system.Track(gray, s.poses.t_ns);
     clock.Tracked(track_clock.ElapsedMs());
@@ -201,11 +179,11 @@ void Run(RunCliOptions o) {
   nlohmann::json report = WriteSlamResults(system, out.staging(), truth.poses, config);
   std::string gnss_table;
   if (simulation.gnss_options().profile.enabled() && !truth.poses.empty()) {
-    const std::vector<sim::GnssFix> fixes =
-        simulation.GnssFixes(slam::NsToSeconds(truth.poses.back().t_ns));
-    slam::WriteTextFile(out.Path("gnss.csv"), sim::GnssCsv(fixes));
-    report["gnss"] =
-        ScoreGnss(fixes, simulation.gnss_options(), truth.poses, &gnss_table);
+    slam::WriteTextFile(out.Path("gnss.csv"), slam::GnssCsv(fixes));
+    report["gnss"] = ScoreGnss(fixes, sim::AntennaLeverArm(simulation.gnss_options()),
+                               truth.poses, &gnss_table);
+    report["gnss"]["profile"] = simulation.gnss_options().profile.name;
+    report["gnss"]["rate_hz"] = simulation.gnss_options().rate_hz;
   }
   report["tracking"]["dropped_frames"] = clock.dropped();
   const slam::AteResult ate =

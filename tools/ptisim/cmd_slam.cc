@@ -8,7 +8,9 @@
 #include <memory>
 
 #include "sim/lighting/lighting_record.h"
+#include "sim/sensors/gnss.h"
 #include "slam/core/error.h"
+#include "slam/core/gnss.h"
 #include "slam/core/image_io.h"
 #include "slam/core/json_text.h"
 #include "slam/core/output_dir.h"
@@ -52,6 +54,10 @@ void Run(const SlamCliOptions& o) {
   }
   std::optional<slam::Survey> survey;
   if (!sequence.survey_path.empty()) survey = slam::ReadSurvey(sequence.survey_path);
+  // The drone's receiver: it may choose between association hypotheses (and
+  // is scored as Table 2's GPS rows when there is a ground truth).
+  std::vector<slam::GnssFix> fixes;
+  if (!sequence.gnss_path.empty()) fixes = slam::ReadGnssCsv(sequence.gnss_path);
   std::shared_ptr<SequenceMaskSegmenter> segmenter;
   const bool has_masks = std::any_of(
       sequence.frames.begin(), sequence.frames.end(),
@@ -76,6 +82,7 @@ void Run(const SlamCliOptions& o) {
 
   slam::System system(sequence.camera, options, vocabulary, segmenter, survey);
   CameraClock clock(options.mode, sequence.fps);
+  GnssFeed gnss_feed(fixes);
   const size_t count = o.slam.frames > 0
                            ? std::min<size_t>(o.slam.frames, sequence.frames.size())
                            : sequence.frames.size();
@@ -86,6 +93,7 @@ void Run(const SlamCliOptions& o) {
     const slam::SequenceFrame& frame = sequence.frames[k];
     const cv::Mat gray = ReadFrame(sequence, frame, shape);
     if (!clock.Admit(frame.t_ns)) continue;
+    gnss_feed.Until(frame.t_ns, &system);
     const slam::Stopwatch track_clock;
     system.Track(gray, frame.t_ns);
     clock.Tracked(track_clock.ElapsedMs());
@@ -99,6 +107,12 @@ void Run(const SlamCliOptions& o) {
                         {"frames", static_cast<int>(count)}};
   nlohmann::json report = WriteSlamResults(system, out.staging(), truth.poses, config);
   report["tracking"]["dropped_frames"] = clock.dropped();
+  std::string gnss_table;
+  if (!fixes.empty() && !truth.poses.empty()) {
+    // gnss.csv's antenna is PTI-Sim's, above the camera (docs/formats.md).
+    report["gnss"] = ScoreGnss(fixes, sim::AntennaLeverArm(sim::GnssOptions()),
+                               truth.poses, &gnss_table);
+  }
   if (!truth.poses.empty()) {
     const slam::AteResult ate =
         slam::ComputeAte(system.FrameTrajectory(), truth.poses, slam::Alignment::kSim3);
@@ -114,6 +128,7 @@ void Run(const SlamCliOptions& o) {
   WriteRunReport(out.staging(), report, PlotInputs(system, truth, std::move(light)));
   out.Commit();
   PrintSlamSummary(report, report.value("ate_table", ""));
+  std::printf("%s", gnss_table.c_str());
   std::printf("%s", FormatSemanticTables(report).c_str());
   std::printf("wrote %s\n", o.slam.out.c_str());
 }

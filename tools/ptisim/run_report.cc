@@ -159,6 +159,7 @@ void WriteRunReport(const std::string& dir, const nlohmann::json& report,
           Number(objects_json, "rmse_m", 100, "%.2f cm") + " |\n";
     md += std::string("| automatic association | ") +
           (g.value("association_correct", false) ? "right" : "wrong or incomplete") +
+          (g.contains("association_chosen_by") ? " (chosen by the GNSS fixes)" : "") +
           " |\n";
     md += "| geo error RMSE / max, online | " + Number(g, "rmse_m", 100, "%.2f cm") +
           " / " + Number(g, "max_m", 100, "%.2f cm") +

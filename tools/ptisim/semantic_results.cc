@@ -344,6 +344,8 @@ void AddSemanticReport(const slam::System& system, const slam::SemanticSnapshot&
   geo["association_ambiguous"] = s.match.ambiguous;
   geo["association_changes"] = s.association_changes;
   if (!s.match.reason.empty()) geo["association_reason"] = s.match.reason;
+  geo["association_rivals"] = static_cast<int>(s.match.rivals.size());
+  if (!s.match.chosen_by.empty()) geo["association_chosen_by"] = s.match.chosen_by;
   geo["refined"] = s.geo_refined;
   geo["frames"] = static_cast<int>(enu.size());
   geo["semantic_keyframes_dropped"] = system.Stats().semantic_dropped;
@@ -554,6 +556,10 @@ std::string FormatSemanticTables(const nlohmann::json& report) {
             " (" + std::to_string(g.value("association_pairs", 0)) + " pairs)" +
             (g.value("refined", false) ? ", refined by the 12-observation rule" : "") +
             "\n";
+    if (g.contains("association_chosen_by"))
+      text += "  chosen among " + std::to_string(g.value("association_rivals", 0) + 1) +
+              " that fit the survey by " + g["association_chosen_by"].get<std::string>() +
+              "\n";
   }
   if (g.contains("rmse_m")) {
     text +=

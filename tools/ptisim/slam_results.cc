@@ -21,6 +21,30 @@ nlohmann::json TimingJson(const std::vector<double>& ms) {
                         {"min", s.min},     {"max", s.max},       {"sd", s.sd}};
 }
 
+nlohmann::json ScoreGnss(const std::vector<slam::GnssFix>& fixes,
+                         const Eigen::Vector3d& lever_arm,
+                         const std::vector<slam::StampedPose>& truth,
+                         std::string* table) {
+  std::vector<slam::StampedPose> raw;
+  for (const slam::GnssFix& f : fixes) {
+    raw.push_back(
+        {f.t_ns, slam::Rigid3d(Eigen::Quaterniond::Identity(), f.enu_m - lever_arm)});
+  }
+  const slam::AteResult gps = slam::ComputeAte(raw, truth, slam::Alignment::kNone);
+  std::vector<slam::StampedPose> aligned = raw;
+  if (!raw.empty() && !truth.empty() && raw.front().t_ns == truth.front().t_ns) {
+    const Eigen::Vector3d shift =
+        truth.front().world_from_cam.translation - raw.front().world_from_cam.translation;
+    for (slam::StampedPose& p : aligned) p.world_from_cam.translation += shift;
+  }
+  const slam::AteResult gps_alignment =
+      slam::ComputeAte(aligned, truth, slam::Alignment::kNone);
+  *table = slam::FormatGnssAteTable(gps, gps_alignment);
+  return {{"fixes", fixes.size()},
+          {"gps", slam::ToJson(gps)},
+          {"gps_alignment", slam::ToJson(gps_alignment)}};
+}
+
 namespace {
 
 std::string TrackingCsv(const slam::System& system) {

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "slam/core/gnss.h"
 #include "slam/core/sequence.h"
 #include "slam/pipeline/system.h"
 
@@ -23,6 +24,15 @@ nlohmann::json TimingJson(const std::vector<double>& ms);
 nlohmann::json WriteSlamResults(const slam::System& system, const std::string& dir,
                                 const std::vector<slam::StampedPose>& truth,
                                 nlohmann::json configuration);
+
+// The receiver's fixes (gnss.csv) as positions of the camera, the antenna's
+// `lever_arm` (ENU, from the camera) taken off, scored against the truth as
+// the paper's Table 2 scores its airborne GPS: raw, and with the first fix
+// moved onto the truth (GPS-alignment). Returns report.json's `gnss` object
+// (`fixes`, `gps`, `gps_alignment`) and sets `table` to the printed rows.
+nlohmann::json ScoreGnss(const std::vector<slam::GnssFix>& fixes,
+                         const Eigen::Vector3d& lever_arm,
+                         const std::vector<slam::StampedPose>& truth, std::string* table);
 
 // Prints the run summary and, with a truth, the ATE table beside the paper's.
 void PrintSlamSummary(const nlohmann::json& report, const std::string& ate_table);

@@ -71,6 +71,11 @@ void CameraClock::Tracked(double track_wall_ms) {
   if (realtime_) now_ms_ += track_wall_ms;
 }
 
+void GnssFeed::Until(slam::TimestampNs t_ns, slam::System* system) {
+  for (; next_ < fixes_.size() && fixes_[next_].t_ns <= t_ns; ++next_)
+    system->AddGnss(fixes_[next_]);
+}
+
 void HandedMaskSegmenter::Offer(slam::TimestampNs t_ns, cv::Mat mask) {
   std::lock_guard<std::mutex> lock(mutex_);
   masks_[t_ns] = std::move(mask);

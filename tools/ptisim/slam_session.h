@@ -1,18 +1,21 @@
 #pragma once
 // What `ptisim run` and `ptisim slam` share around a slam::System: their SLAM
-// options on the command line, the camera clock of realtime mode, and the
-// segmenters they hand to the semantic threads (the simulated network's
-// masks, or the masks stored with a sequence).
+// options on the command line, the camera clock of realtime mode, the GNSS
+// fixes handed over in time, and the segmenters they hand to the semantic
+// threads (the simulated network's masks, or the masks stored with a
+// sequence).
 
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <opencv2/core.hpp>
 
+#include "slam/core/gnss.h"
 #include "slam/core/output_dir.h"
 #include "slam/core/sequence.h"
 #include "slam/pipeline/system.h"
@@ -59,6 +62,19 @@ class CameraClock {
   slam::TimestampNs first_t_ns_ = 0;
   double now_ms_ = 0.0;  // the clock: tracking plus waiting, since the first frame
   int dropped_ = 0;
+};
+
+// The drone's GNSS fixes handed to the SLAM in time: each one before the
+// first frame after it, as a receiver's would arrive.
+class GnssFeed {
+ public:
+  explicit GnssFeed(std::vector<slam::GnssFix> fixes) : fixes_(std::move(fixes)) {}
+  // Gives `system` the fixes at or before `t_ns` it has not had yet.
+  void Until(slam::TimestampNs t_ns, slam::System* system);
+
+ private:
+  std::vector<slam::GnssFix> fixes_;  // by time
+  size_t next_ = 0;
 };
 
 // The masks of the simulated network, handed over by the frame loop before

@@ -107,10 +107,10 @@ TEST(Gnss, CivilianIsAnOffsetOfMetresThatBarelyMoves) {
 TEST(Gnss, SeedsRepeatAndDifferAndNoneGivesNothing) {
   GnssOptions a, b;
   b.seed = 2;
-  EXPECT_EQ(GnssCsv(SimulateGnss(Circle, 5.0, a, kEnu)),
-            GnssCsv(SimulateGnss(Circle, 5.0, a, kEnu)));
-  EXPECT_NE(GnssCsv(SimulateGnss(Circle, 5.0, a, kEnu)),
-            GnssCsv(SimulateGnss(Circle, 5.0, b, kEnu)));
+  EXPECT_EQ(slam::GnssCsv(SimulateGnss(Circle, 5.0, a, kEnu)),
+            slam::GnssCsv(SimulateGnss(Circle, 5.0, a, kEnu)));
+  EXPECT_NE(slam::GnssCsv(SimulateGnss(Circle, 5.0, a, kEnu)),
+            slam::GnssCsv(SimulateGnss(Circle, 5.0, b, kEnu)));
   GnssOptions none;
   none.profile = GnssProfile::Named("none");
   EXPECT_TRUE(SimulateGnss(Circle, 5.0, none, kEnu).empty());

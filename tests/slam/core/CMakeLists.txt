@@ -7,6 +7,7 @@ ptisim_add_test(slam_core_sequence_test SRCS sequence_test.cc LINK slam_core)
 ptisim_add_test(slam_core_orbslam_settings_test SRCS orbslam_settings_test.cc LINK slam_core)
 ptisim_add_test(slam_core_output_dir_test SRCS output_dir_test.cc LINK slam_core)
 ptisim_add_test(slam_core_json_text_test SRCS json_text_test.cc LINK slam_core)
+ptisim_add_test(slam_core_gnss_test SRCS gnss_test.cc LINK slam_core)
 if(PTISIM_SANITIZE)
   # OpenImageIO leaks an error string when libpng longjmps out of a corrupt
   # file (the test feeds it some); full unwinding lets the suppression match.

@@ -1,5 +1,6 @@
 #include "slam/geo/survey_association.h"
 
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -167,6 +168,51 @@ TEST(SurveyAssociation, MatchesOnlyTheSegmentedClass) {
   EXPECT_FALSE(none.match().ok());
   EXPECT_NE(none.match().reason.find("0 surveyed"), std::string::npos)
       << none.match().reason;
+}
+
+// The T-tower's strings fit two assignments; fixes along the camera's
+// track (here exact but for a 4 m offset) let the association choose.
+TEST(SurveyAssociation, GnssChoosesBetweenTheTTowersTwoAssignments) {
+  Survey survey;
+  for (const Eigen::Vector3d& p : testing::TTower35kv()) {
+    SurveyedObject o;
+    o.instance = static_cast<int>(survey.objects.size()) + 1;
+    o.class_name = "insulator";
+    o.enu_m = p;
+    survey.objects.push_back(o);
+  }
+  const std::vector<int> ids = {11, 12, 13};
+  const Points slam =
+      ToSlam(testing::TTower35kv(), {0, 1, 2}, TrueEnuFromSlam(), 0.01, 5);
+
+  SurveyAssociation alone(survey, "insulator", ObjectMatchingOptions());
+  alone.Update(ids, slam, SameId);
+  EXPECT_TRUE(alone.match().ambiguous);
+  EXPECT_TRUE(alone.SurveyOfObject(SameId).empty());
+
+  GnssEvidence gnss;
+  const Sim3d slam_from_enu = TrueEnuFromSlam().Inverse();
+  for (int k = 0; k < 40; ++k) {
+    const double a = 0.05 * k;  // 2 rad of a 7 m orbit at 13.5 m
+    const Eigen::Vector3d camera(7.0 * std::cos(a), 7.0 * std::sin(a), 13.5);
+    GnssFix fix;
+    fix.t_ns = SecondsToNs(0.25 * k);
+    fix.enu_m = camera + Eigen::Vector3d(4.0, 0.0, 0.0);
+    gnss.fixes.push_back(fix);
+    gnss.camera_world.push_back({fix.t_ns, slam_from_enu * camera});
+  }
+  SurveyAssociation helped(survey, "insulator", ObjectMatchingOptions());
+  helped.Update(ids, slam, SameId, &gnss);
+  ASSERT_TRUE(helped.match().ok()) << helped.match().reason;
+  EXPECT_EQ(helped.SurveyOfObject(SameId),
+            (std::map<int, int>{{11, 0}, {12, 1}, {13, 2}}));
+
+  // Disabled, the fixes are not used.
+  GnssPriorOptions off;
+  off.enabled = false;
+  SurveyAssociation disabled(survey, "insulator", ObjectMatchingOptions(), off);
+  disabled.Update(ids, slam, SameId, &gnss);
+  EXPECT_TRUE(disabled.match().ambiguous);
 }
 
 }  // namespace

@@ -34,6 +34,16 @@ inline Points DoubleCircuit() {
           {-3.58417, -0.02886, 29.25187}, {3.58265, 0.02870, 29.23603}};
 }
 
+// Insulators of the tower_35kv_t scene (survey.csv, seed 1): two under the
+// crossarm, one on the peak. An isosceles triangle: a half turn about its
+// axis of symmetry maps it onto itself within 2.4 cm, so the positions alone
+// cannot tell the two crossarm strings apart.
+inline Points TTower35kv() {
+  return {{-2.38519, -0.01558, 12.69340},
+          {2.39870, -0.00553, 12.68601},
+          {-0.02223, -1.41268, 14.67681}};
+}
+
 // A monocular map's frame: about 1/2.4 of the metric scale, turned, shifted.
 inline slam::Sim3d TrueEnuFromSlam() {
   return slam::Sim3d(2.4,

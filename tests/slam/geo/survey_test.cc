@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/testing/expect_input_error.h"
+
 #include "slam/core/error.h"
 
 namespace fs = std::filesystem;
@@ -57,15 +59,8 @@ std::string ValidText(const std::string& extra = "") {
 // Expects ParseSurvey to throw naming `line` and `field` (may be empty).
 void ExpectInputError(const std::string& text, int line, const std::string& field,
                       const std::string& words) {
-  try {
-    ParseSurvey(text, "survey.csv");
-    ADD_FAILURE() << "no error; expected one at line " << line;
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.where().file, "survey.csv");
-    EXPECT_EQ(e.where().line, line) << e.what();
-    EXPECT_EQ(e.where().field, field) << e.what();
-    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
-  }
+  testing::ExpectInputErrorAt([&] { ParseSurvey(text, "survey.csv"); }, "survey.csv",
+                              line, field, words);
 }
 
 TEST(Survey, ParsesSimulatorOutputAndRecoversTheAnchor) {
