@@ -76,10 +76,42 @@ double TrackDisagreement(const Sim3d& enu_from_slam, const GnssEvidence& evidenc
   return std::sqrt(sq / static_cast<double>(differences.size()));
 }
 
+bool IsSurveySymmetry(const Sim3d& first_enu_from_slam, const Sim3d& second_enu_from_slam,
+                      const std::vector<Eigen::Vector3d>& survey_enu,
+                      double tolerance_m) {
+  const Sim3d motion = second_enu_from_slam * first_enu_from_slam.Inverse();
+  std::vector<bool> taken(survey_enu.size(), false);
+  for (const Eigen::Vector3d& p : survey_enu) {
+    const Eigen::Vector3d moved = motion * p;
+    int nearest = -1;
+    double nearest_m = tolerance_m;
+    for (size_t q = 0; q < survey_enu.size(); ++q) {
+      const double d = (moved - survey_enu[q]).norm();
+      if (!taken[q] && d <= nearest_m) {
+        nearest = static_cast<int>(q);
+        nearest_m = d;
+      }
+    }
+    if (nearest < 0) return false;
+    taken[nearest] = true;
+  }
+  return true;
+}
+
 bool ResolveWithGnss(ObjectMatch* match, const GnssEvidence& evidence,
+                     const std::vector<Eigen::Vector3d>& survey_enu, double tolerance_m,
                      const GnssPriorOptions& options) {
   PTISIM_CHECK(options.Check());
   if (!match->ambiguous || match->rivals.empty()) return false;
+  for (const ObjectHypothesis& rival : match->rivals) {
+    if (!IsSurveySymmetry(match->enu_from_slam, rival.enu_from_slam, survey_enu,
+                          tolerance_m)) {
+      match->reason +=
+          "; GNSS not asked: a rival is no symmetry of the survey, so more mapped "
+          "objects can decide";
+      return false;
+    }
+  }
   // Hypothesis 0 is the match's own, then the rivals in order.
   std::vector<ObjectHypothesis> hypotheses = {*match};
   hypotheses.insert(hypotheses.end(), match->rivals.begin(), match->rivals.end());

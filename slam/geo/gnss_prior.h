@@ -6,8 +6,9 @@
 // two put the UAV on opposite sides of the tower, metres apart. A drone's
 // civilian receiver is off by metres, but almost all of that is one slowly
 // varying offset: the shape of the track it reports is good to decimetres.
-// So the fixes only choose among the hypotheses the positions left open;
-// they never enter the transform.
+// So the fixes only choose among the hypotheses the positions cannot decide
+// even once every object is mapped (a symmetry of the survey); they never
+// enter the transform.
 
 #include <mutex>
 #include <vector>
@@ -74,13 +75,24 @@ struct GnssEvidence {
 double TrackDisagreement(const Sim3d& enu_from_slam, const GnssEvidence& evidence,
                          const GnssPriorOptions& options, int* used = nullptr);
 
+// Whether the motion between two hypotheses (second_enu_from_slam *
+// first_enu_from_slam^-1, ENU to ENU) maps every surveyed object to within
+// `tolerance_m` of another one, one to one: a symmetry of the whole survey,
+// which no object mapped later can break.
+bool IsSurveySymmetry(const Sim3d& first_enu_from_slam, const Sim3d& second_enu_from_slam,
+                      const std::vector<Eigen::Vector3d>& survey_enu, double tolerance_m);
+
 // Among an ambiguous match's best hypothesis and its rivals, chooses the one
 // whose track agrees with the fixes within max_rms_m when every other one
 // disagrees by margin_m more: it becomes the match (not ambiguous, no reason,
-// `chosen_by` says how; the others stay as rivals). Otherwise the match is
-// left ambiguous and `reason` says why the fixes could not choose. Returns
-// whether it chose. A match without rivals is left as it is.
+// `chosen_by` says how; the others stay as rivals). Only when every rival is
+// a symmetry of the survey (`survey_enu`, within `tolerance_m`): an
+// ambiguity that only comes from objects not mapped yet is left to the
+// positions, which more objects will decide. Otherwise the match is left
+// ambiguous and `reason` says why the fixes did not choose. Returns whether
+// it chose. A match without rivals is left as it is.
 bool ResolveWithGnss(ObjectMatch* match, const GnssEvidence& evidence,
+                     const std::vector<Eigen::Vector3d>& survey_enu, double tolerance_m,
                      const GnssPriorOptions& options);
 
 }  // namespace ptisim::slam

@@ -25,7 +25,7 @@ bool SurveyAssociation::Update(const std::vector<int>& ids,
   if (slam_world.size() < static_cast<size_t>(options_.min_pairs)) return false;
   ObjectMatch match = MatchObjects(slam_world, survey_enu_, options_);
   if (gnss != nullptr && gnss_options_.enabled)
-    ResolveWithGnss(&match, *gnss, gnss_options_);
+    ResolveWithGnss(&match, *gnss, survey_enu_, options_.inlier_m, gnss_options_);
   if (!match.ok() && match_.ok()) return false;
   std::vector<std::pair<int, int>> pairs;
   for (const auto& [slam_index, survey_index] : match.pairs)

@@ -26,6 +26,9 @@ GnssFix Fix(double t_s, const Eigen::Vector3d& enu_m) {
   return fix;
 }
 
+// MatchObjects' inlier gate: what the positions cannot tell apart.
+const double kTolerance = ObjectMatchingOptions().inlier_m;
+
 // The camera on the T-tower orbit of issue 24 (radius 7 m at 13.5 m), ENU.
 Eigen::Vector3d Orbit(double t_s) {
   const double a = 0.2 * t_s;  // rad/s: a turn in about 31 s
@@ -86,7 +89,8 @@ TEST(GnssPrior, CivilianFixesChooseTheRightAssignmentEitherWay) {
   // the two the positions ranked first.
   ObjectMatch m = AmbiguousTTower();
   const GnssEvidence evidence = Evidence(TrueEnuFromSlam(), 10.0, Orbit);
-  ASSERT_TRUE(ResolveWithGnss(&m, evidence, GnssPriorOptions())) << m.reason;
+  ASSERT_TRUE(ResolveWithGnss(&m, evidence, TTower35kv(), kTolerance, GnssPriorOptions()))
+      << m.reason;
   EXPECT_TRUE(m.ok());
   EXPECT_TRUE(IsIdentity(m.pairs));
   EXPECT_FALSE(m.chosen_by.empty());
@@ -102,7 +106,9 @@ TEST(GnssPrior, CivilianFixesChooseTheRightAssignmentEitherWay) {
   const GnssEvidence other = Evidence(TrueEnuFromSlam(), 10.0, [&](double t) {
     return Eigen::Vector3d(rival * (slam_from_enu * Orbit(t)));
   });
-  ASSERT_TRUE(ResolveWithGnss(&turned, other, GnssPriorOptions())) << turned.reason;
+  ASSERT_TRUE(
+      ResolveWithGnss(&turned, other, TTower35kv(), kTolerance, GnssPriorOptions()))
+      << turned.reason;
   EXPECT_EQ(turned.pairs, AmbiguousTTower().rivals[0].pairs);
 }
 
@@ -113,7 +119,8 @@ TEST(GnssPrior, TheChosenTransformIsTheObjectsFitNotTheFixes) {
     h.insert(h.end(), m.rivals.begin(), m.rivals.end());
     return h;
   }();
-  ASSERT_TRUE(ResolveWithGnss(&m, Evidence(TrueEnuFromSlam(), 10.0, Orbit), {}));
+  ASSERT_TRUE(ResolveWithGnss(&m, Evidence(TrueEnuFromSlam(), 10.0, Orbit), TTower35kv(),
+                              kTolerance, {}));
   bool found = false;
   for (const ObjectHypothesis& h : all) {
     if (h.pairs != m.pairs) continue;
@@ -128,7 +135,8 @@ TEST(GnssPrior, LeavesTheMatchAmbiguousWhenTheFixesCannotTell) {
   const GnssPriorOptions options;
   // Too few camera positions with a fix: the first second of flight.
   ObjectMatch early = AmbiguousTTower();
-  EXPECT_FALSE(ResolveWithGnss(&early, Evidence(TrueEnuFromSlam(), 1.0, Orbit), options));
+  EXPECT_FALSE(ResolveWithGnss(&early, Evidence(TrueEnuFromSlam(), 1.0, Orbit),
+                               TTower35kv(), kTolerance, options));
   EXPECT_TRUE(early.ambiguous);
   EXPECT_NE(early.reason.find("GNSS cannot choose yet"), std::string::npos)
       << early.reason;
@@ -139,7 +147,7 @@ TEST(GnssPrior, LeavesTheMatchAmbiguousWhenTheFixesCannotTell) {
   GnssEvidence still = Evidence(TrueEnuFromSlam(), 10.0, Orbit);
   for (StampedPoint& c : still.camera_world) c.p = still.camera_world.front().p;
   for (GnssFix& f : still.fixes) f.enu_m = still.fixes.front().enu_m;
-  EXPECT_FALSE(ResolveWithGnss(&hover, still, options));
+  EXPECT_FALSE(ResolveWithGnss(&hover, still, TTower35kv(), kTolerance, options));
   EXPECT_TRUE(hover.ambiguous);
   EXPECT_NE(hover.reason.find("GNSS cannot choose"), std::string::npos) << hover.reason;
 
@@ -148,7 +156,7 @@ TEST(GnssPrior, LeavesTheMatchAmbiguousWhenTheFixesCannotTell) {
   const GnssEvidence elsewhere = Evidence(TrueEnuFromSlam(), 10.0, [](double t) {
     return Eigen::Vector3d(3.0 * t, 0.0, 13.5);
   });
-  EXPECT_FALSE(ResolveWithGnss(&wrong, elsewhere, options));
+  EXPECT_FALSE(ResolveWithGnss(&wrong, elsewhere, TTower35kv(), kTolerance, options));
   EXPECT_TRUE(wrong.ambiguous);
 }
 
@@ -159,10 +167,52 @@ TEST(GnssPrior, AMatchWithoutRivalsIsLeftAlone) {
                    tower, ObjectMatchingOptions());
   ASSERT_TRUE(m.ok()) << m.reason;
   const std::vector<std::pair<int, int>> pairs = m.pairs;
-  EXPECT_FALSE(ResolveWithGnss(&m, Evidence(TrueEnuFromSlam(), 10.0, Orbit), {}));
+  EXPECT_FALSE(ResolveWithGnss(&m, Evidence(TrueEnuFromSlam(), 10.0, Orbit), tower,
+                               kTolerance, {}));
   EXPECT_TRUE(m.ok());
   EXPECT_EQ(m.pairs, pairs);
   EXPECT_TRUE(m.chosen_by.empty());
+}
+
+TEST(GnssPrior, OnlyASymmetryOfTheWholeSurveyIsLeftToTheFixes) {
+  // The T-tower's turn maps its survey onto itself; the double circuit's
+  // too. The miniature tower is symmetric only without its peak string:
+  // while that string is unmapped the positions are ambiguous, but the
+  // mapped peak string will decide, so the fixes are not asked.
+  const ObjectMatch t = AmbiguousTTower();
+  EXPECT_TRUE(IsSurveySymmetry(t.enu_from_slam, t.rivals[0].enu_from_slam, TTower35kv(),
+                               kTolerance));
+  EXPECT_TRUE(
+      IsSurveySymmetry(t.enu_from_slam, t.enu_from_slam, TTower35kv(), kTolerance));
+  const Points circuit = testing::DoubleCircuit();
+  const ObjectMatch c =
+      MatchObjects(ToSlam(circuit, {0, 1, 2, 3, 4, 5}, TrueEnuFromSlam(), 0.02, 1),
+                   circuit, ObjectMatchingOptions());
+  ASSERT_FALSE(c.rivals.empty()) << c.reason;
+  EXPECT_TRUE(
+      IsSurveySymmetry(c.enu_from_slam, c.rivals[0].enu_from_slam, circuit, kTolerance));
+
+  const Points tower = testing::MiniatureTower();
+  const std::vector<int> without_peak = {0, 1, 3, 4, 5, 6};
+  ObjectMatch m = MatchObjects(ToSlam(tower, without_peak, TrueEnuFromSlam(), 0.02, 2),
+                               tower, ObjectMatchingOptions());
+  ASSERT_TRUE(m.ambiguous) << m.reason;
+  ASSERT_FALSE(m.rivals.empty()) << m.reason;
+  EXPECT_FALSE(
+      IsSurveySymmetry(m.enu_from_slam, m.rivals[0].enu_from_slam, tower, kTolerance));
+  EXPECT_FALSE(ResolveWithGnss(&m, Evidence(TrueEnuFromSlam(), 10.0, Orbit), tower,
+                               kTolerance, {}));
+  EXPECT_TRUE(m.ambiguous);
+  EXPECT_NE(m.reason.find("no symmetry of the survey"), std::string::npos) << m.reason;
+
+  // Without the peak string in the survey either, the turn is a symmetry.
+  Points no_peak_survey;
+  for (int k : without_peak) no_peak_survey.push_back(tower[k]);
+  ObjectMatch n = MatchObjects(ToSlam(tower, without_peak, TrueEnuFromSlam(), 0.02, 2),
+                               no_peak_survey, ObjectMatchingOptions());
+  ASSERT_FALSE(n.rivals.empty()) << n.reason;
+  EXPECT_TRUE(IsSurveySymmetry(n.enu_from_slam, n.rivals[0].enu_from_slam, no_peak_survey,
+                               kTolerance));
 }
 
 TEST(GnssPrior, TrackDisagreementRemovesTheOffsetAndInterpolates) {
