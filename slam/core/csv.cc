@@ -15,12 +15,30 @@ std::vector<std::string> SplitCsvFields(const std::string& line) {
   return fields;
 }
 
-double ParseCsvNumber(const std::string& text, const InputLocation& where) {
+namespace {
+
+std::string TrimField(const std::string& text) {
   const size_t first = text.find_first_not_of(" \t\r");
-  const std::string s =
-      first == std::string::npos
-          ? std::string()
-          : text.substr(first, text.find_last_not_of(" \t\r") - first + 1);
+  return first == std::string::npos
+             ? std::string()
+             : text.substr(first, text.find_last_not_of(" \t\r") - first + 1);
+}
+
+}  // namespace
+
+int64_t ParseCsvInteger(const std::string& text, const InputLocation& where, int64_t min,
+                        int64_t max) {
+  const std::string s = TrimField(text);
+  int64_t value = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+  if (s.empty() || ec != std::errc() || end != s.data() + s.size() || value < min ||
+      value > max)
+    throw InputError(where, "'" + s + "' is not an integer");
+  return value;
+}
+
+double ParseCsvNumber(const std::string& text, const InputLocation& where) {
+  const std::string s = TrimField(text);
   double value = 0.0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
   if (s.empty() || ec != std::errc() || end != s.data() + s.size())

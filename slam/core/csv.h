@@ -3,6 +3,7 @@
 // fields of one line (also objects.csv): split at commas, numbers parsed
 // whole and locale-independently.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,11 @@ std::vector<std::string> SplitCsvFields(const std::string& line);
 // A finite double filling the whole field (surrounding blanks allowed);
 // InputError at `where` otherwise.
 double ParseCsvNumber(const std::string& text, const InputLocation& where);
+
+// An integer filling the whole field (surrounding blanks allowed), in
+// [min, max]; InputError at `where` ("'...' is not an integer") otherwise.
+int64_t ParseCsvInteger(const std::string& text, const InputLocation& where,
+                        int64_t min = INT64_MIN, int64_t max = INT64_MAX);
 
 // One data row of a CSV text: its fields and its 1-based line.
 struct CsvRow {

@@ -1,6 +1,5 @@
 #include "slam/core/gnss.h"
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 
@@ -26,21 +25,9 @@ const char* const kFieldNames[kColumns] = {"t_ns",       "latitude_deg", "longit
   throw InputError(InputLocation{file, line, 0, field}, what);
 }
 
-TimestampNs ParseTime(const std::string& text, const std::string& file, int line) {
-  const size_t first = text.find_first_not_of(' ');
-  const size_t last = text.find_last_not_of(' ');
-  const std::string s =
-      first == std::string::npos ? "" : text.substr(first, last - first + 1);
-  TimestampNs value = 0;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-  if (s.empty() || ec != std::errc() || end != s.data() + s.size())
-    Fail(file, line, "t_ns", "'" + s + "' is not an integer of nanoseconds");
-  return value;
-}
-
 GnssFix ParseRow(const std::vector<std::string>& f, const std::string& file, int line) {
   GnssFix fix;
-  fix.t_ns = ParseTime(f[0], file, line);
+  fix.t_ns = ParseCsvInteger(f[0], InputLocation{file, line, 0, "t_ns"});
   double v[kColumns];
   for (int c = 1; c < kColumns; ++c)
     v[c] = ParseCsvNumber(f[c], InputLocation{file, line, 0, kFieldNames[c]});

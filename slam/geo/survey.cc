@@ -1,6 +1,6 @@
 #include "slam/geo/survey.h"
 
-#include <charconv>
+#include <climits>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -56,12 +56,8 @@ double ParseNumber(const std::string& text, const std::string& file, int line,
 }
 
 int ParseInstance(const std::string& text, const std::string& file, int line) {
-  const std::string s = Trim(text);
-  int value = 0;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-  if (s.empty() || ec != std::errc() || end != s.data() + s.size())
-    Fail(file, line, "instance", "'" + s + "' is not an integer");
-  return value;
+  return static_cast<int>(
+      ParseCsvInteger(text, InputLocation{file, line, 0, "instance"}, INT_MIN, INT_MAX));
 }
 
 SurveyedObject ParseRow(const std::vector<std::string>& f, const std::string& file,

@@ -369,12 +369,15 @@ void SemanticMapper::UpdateGeo(const BatchRecord& record,
   geo_->AddObservation(observation);
 }
 
-GnssEvidence SemanticMapper::Evidence(TimestampNs t_ns) const {
-  GnssEvidence evidence;
-  for (GnssFix fix : gnss_->Until(t_ns)) {
-    fix.enu_m = survey_enu_->FromWgs84(fix.wgs84);
-    evidence.fixes.push_back(fix);
+GnssEvidence SemanticMapper::Evidence(TimestampNs t_ns) {
+  // Each fix is converted once; the log only grows.
+  const std::vector<GnssFix> fixes = gnss_->Until(t_ns);
+  for (size_t k = gnss_enu_.size(); k < fixes.size(); ++k) {
+    gnss_enu_.push_back(fixes[k]);
+    gnss_enu_.back().enu_m = survey_enu_->FromWgs84(fixes[k].wgs84);
   }
+  GnssEvidence evidence;
+  evidence.fixes.assign(gnss_enu_.begin(), gnss_enu_.begin() + fixes.size());
   auto lock = map_->Lock();
   for (const auto& [id, keyframe] : map_->keyframes())
     if (keyframe.t_ns <= t_ns)

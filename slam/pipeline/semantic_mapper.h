@@ -189,7 +189,7 @@ class SemanticMapper {
   void UpdateGeo(const BatchRecord& record, const Rigid3d& world_from_reference);
   // The fixes until `t_ns` in the survey's ENU frame, and the map's keyframe
   // centres until then.
-  GnssEvidence Evidence(TimestampNs t_ns) const;
+  GnssEvidence Evidence(TimestampNs t_ns);
 
   Camera camera_;   // as tracked
   Camera pinhole_;  // the same without distortion
@@ -199,6 +199,7 @@ class SemanticMapper {
   std::optional<Survey> survey_;
   std::optional<EnuFrame> survey_enu_;  // the survey's ENU frame
   const GnssLog* gnss_;
+  std::vector<GnssFix> gnss_enu_;  // gnss_'s fixes read so far, in the survey's frame
   std::deque<WindowKeyframe> window_;
   int keyframes_skipped_ = 0;
   ObjectMap objects_;
