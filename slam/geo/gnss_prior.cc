@@ -10,7 +10,8 @@
 namespace ptisim::slam {
 
 bool GnssPriorOptions::Check() const {
-  return min_fixes >= 3 && max_fix_gap_s > 0.0 && max_rms_m > 0.0 && margin_m > 0.0;
+  return min_fixes >= 3 && max_fix_gap_s > 0.0 && max_rms_m > 0.0 && margin_m > 0.0 &&
+         max_offset_sigmas > 0.0 && max_lever_arm_m >= 0.0;
 }
 
 void GnssLog::Add(const GnssFix& fix) {
@@ -37,13 +38,13 @@ namespace {
 // The fix interpolated at `t_ns` from those bracketing it, when they are at
 // most `max_gap_ns` apart.
 bool FixAt(const std::vector<GnssFix>& fixes, TimestampNs t_ns, TimestampNs max_gap_ns,
-           Eigen::Vector3d* enu_m) {
+           GnssFix* fix) {
   const auto after =
       std::lower_bound(fixes.begin(), fixes.end(), t_ns,
                        [](const GnssFix& f, TimestampNs t) { return f.t_ns < t; });
   if (after == fixes.end()) return false;
   if (after->t_ns == t_ns) {
-    *enu_m = after->enu_m;
+    *fix = *after;
     return true;
   }
   if (after == fixes.begin()) return false;
@@ -51,29 +52,68 @@ bool FixAt(const std::vector<GnssFix>& fixes, TimestampNs t_ns, TimestampNs max_
   const TimestampNs gap = after->t_ns - before.t_ns;
   if (gap > max_gap_ns) return false;
   const double w = static_cast<double>(t_ns - before.t_ns) / static_cast<double>(gap);
-  *enu_m = (1.0 - w) * before.enu_m + w * after->enu_m;
+  fix->t_ns = t_ns;
+  fix->enu_m = (1.0 - w) * before.enu_m + w * after->enu_m;
+  fix->accuracy_horizontal_m =
+      (1.0 - w) * before.accuracy_horizontal_m + w * after->accuracy_horizontal_m;
+  fix->accuracy_vertical_m =
+      (1.0 - w) * before.accuracy_vertical_m + w * after->accuracy_vertical_m;
   return true;
+}
+
+// `excess_m` in units of `sigma_m`; infinite when a zero sigma rules out any.
+double InSigmas(double excess_m, double sigma_m) {
+  if (excess_m <= 0.0) return 0.0;
+  return sigma_m > 0.0 ? excess_m / sigma_m : HUGE_VAL;
 }
 
 }  // namespace
 
-double TrackDisagreement(const Sim3d& enu_from_slam, const GnssEvidence& evidence,
-                         const GnssPriorOptions& options, int* used) {
+TrackFit FitTrack(const Sim3d& enu_from_slam, const GnssEvidence& evidence,
+                  const GnssPriorOptions& options) {
   const TimestampNs max_gap_ns = SecondsToNs(options.max_fix_gap_s);
   std::vector<Eigen::Vector3d> differences;
+  double sigma_h = 0.0, sigma_v = 0.0;
   for (const StampedPoint& c : evidence.camera_world) {
-    Eigen::Vector3d fix;
-    if (FixAt(evidence.fixes, c.t_ns, max_gap_ns, &fix))
-      differences.push_back(fix - enu_from_slam * c.p);
+    GnssFix fix;
+    if (!FixAt(evidence.fixes, c.t_ns, max_gap_ns, &fix)) continue;
+    differences.push_back(fix.enu_m - enu_from_slam * c.p);
+    sigma_h += fix.accuracy_horizontal_m;
+    sigma_v += fix.accuracy_vertical_m;
   }
-  if (used != nullptr) *used = static_cast<int>(differences.size());
-  if (static_cast<int>(differences.size()) < options.min_fixes) return -1.0;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& d : differences) mean += d;
-  mean /= static_cast<double>(differences.size());
+  TrackFit fit;
+  fit.used = static_cast<int>(differences.size());
+  if (fit.used < options.min_fixes) return fit;
+  for (const Eigen::Vector3d& d : differences) fit.offset_m += d;
+  fit.offset_m /= fit.used;
   double sq = 0.0;
-  for (const Eigen::Vector3d& d : differences) sq += (d - mean).squaredNorm();
-  return std::sqrt(sq / static_cast<double>(differences.size()));
+  for (const Eigen::Vector3d& d : differences) sq += (d - fit.offset_m).squaredNorm();
+  fit.rms_m = std::sqrt(sq / fit.used);
+  const double h = InSigmas(fit.offset_m.head<2>().norm() - options.max_lever_arm_m,
+                            sigma_h / fit.used);
+  const double v =
+      InSigmas(std::abs(fit.offset_m.z()) - options.max_lever_arm_m, sigma_v / fit.used);
+  fit.offset_sigmas = std::hypot(h, v);
+  return fit;
+}
+
+std::string Disagreement(const TrackFit& fit, const GnssPriorOptions& options) {
+  PTISIM_CHECK(fit.rms_m >= 0.0);
+  char text[200];
+  if (fit.rms_m > options.max_rms_m) {
+    std::snprintf(text, sizeof(text),
+                  "the track is %.2f m RMS from %d fixes (offset removed), over %.2f m",
+                  fit.rms_m, fit.used, options.max_rms_m);
+    return text;
+  }
+  if (fit.offset_sigmas > options.max_offset_sigmas) {
+    std::snprintf(text, sizeof(text),
+                  "the track is %.1f m off the fixes (%.1f sigma of their reported "
+                  "accuracy, over %.1f)",
+                  fit.offset_m.norm(), fit.offset_sigmas, options.max_offset_sigmas);
+    return text;
+  }
+  return "";
 }
 
 bool IsSurveySymmetry(const Sim3d& first_enu_from_slam, const Sim3d& second_enu_from_slam,
@@ -115,27 +155,32 @@ bool ResolveWithGnss(ObjectMatch* match, const GnssEvidence& evidence,
   // Hypothesis 0 is the match's own, then the rivals in order.
   std::vector<ObjectHypothesis> hypotheses = {*match};
   hypotheses.insert(hypotheses.end(), match->rivals.begin(), match->rivals.end());
-  std::vector<double> rms;
-  int used = 0;
+  std::vector<TrackFit> fits;
   for (const ObjectHypothesis& h : hypotheses)
-    rms.push_back(TrackDisagreement(h.enu_from_slam, evidence, options, &used));
-  if (rms[0] < 0.0) {
-    match->reason += "; GNSS cannot choose yet: " + std::to_string(used) +
+    fits.push_back(FitTrack(h.enu_from_slam, evidence, options));
+  if (fits[0].rms_m < 0.0) {
+    match->reason += "; GNSS cannot choose yet: " + std::to_string(fits[0].used) +
                      " camera positions with a fix, " +
                      std::to_string(options.min_fixes) + " needed";
     return false;
   }
-  const size_t best = std::min_element(rms.begin(), rms.end()) - rms.begin();
+  const auto by_rms = [](const TrackFit& a, const TrackFit& b) {
+    return a.rms_m < b.rms_m;
+  };
+  const size_t best = std::min_element(fits.begin(), fits.end(), by_rms) - fits.begin();
   double runner_up = HUGE_VAL;
-  for (size_t h = 0; h < rms.size(); ++h)
-    if (h != best) runner_up = std::min(runner_up, rms[h]);
+  for (size_t h = 0; h < fits.size(); ++h)
+    if (h != best) runner_up = std::min(runner_up, fits[h].rms_m);
   char text[200];
-  std::snprintf(text, sizeof(text),
-                "GNSS: the track is %.2f m RMS from %d fixes (offset removed), the "
-                "next hypothesis' %.2f m",
-                rms[best], used, runner_up);
-  if (rms[best] > options.max_rms_m || runner_up - rms[best] < options.margin_m) {
-    match->reason += std::string("; ") + text + ": GNSS cannot choose";
+  std::snprintf(
+      text, sizeof(text),
+      "GNSS: the track is %.2f m RMS from %d fixes (offset removed, %.1f m), the "
+      "next hypothesis' %.2f m",
+      fits[best].rms_m, fits[best].used, fits[best].offset_m.norm(), runner_up);
+  const std::string disagreement = Disagreement(fits[best], options);
+  if (!disagreement.empty() || runner_up - fits[best].rms_m < options.margin_m) {
+    match->reason += std::string("; ") + text + ": GNSS cannot choose" +
+                     (disagreement.empty() ? "" : " (" + disagreement + ")");
     return false;
   }
   ObjectMatch chosen;

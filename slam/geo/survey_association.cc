@@ -1,6 +1,8 @@
 #include "slam/geo/survey_association.h"
 
+#include <algorithm>
 #include <map>
+#include <string>
 
 #include "slam/core/check.h"
 
@@ -24,9 +26,23 @@ bool SurveyAssociation::Update(const std::vector<int>& ids,
   PTISIM_CHECK(ids.size() == slam_world.size());
   if (slam_world.size() < static_cast<size_t>(options_.min_pairs)) return false;
   ObjectMatch match = MatchObjects(slam_world, survey_enu_, options_);
-  if (gnss != nullptr && gnss_options_.enabled)
+  const bool use_gnss = gnss != nullptr && gnss_options_.enabled;
+  if (use_gnss)
     ResolveWithGnss(&match, *gnss, survey_enu_, options_.inlier_m, gnss_options_);
-  if (!match.ok() && match_.ok()) return false;
+  if (!match.ok() && match_.ok()) {
+    if (!use_gnss || match_.chosen_by.empty()) return false;
+    const std::string disagreement =
+        HeldChoiceDisagreement(ids, slam_world, current_id, *gnss);
+    if (disagreement.empty()) return false;
+    // What the fixes chose, they no longer back: the map has moved away
+    // from them since.
+    ++withdrawals_;
+    last_withdrawal_ = disagreement;
+    match_ = ObjectMatch();
+    match_.reason = "withdrawn, as the GNSS fixes no longer back it: " + disagreement;
+    pairs_.clear();
+    return true;
+  }
   std::vector<std::pair<int, int>> pairs;
   for (const auto& [slam_index, survey_index] : match.pairs)
     pairs.push_back({ids[slam_index], survey_index_[survey_index]});
@@ -54,6 +70,23 @@ bool SurveyAssociation::Update(const std::vector<int>& ids,
   match_ = std::move(match);
   pairs_ = std::move(pairs);
   return changed;
+}
+
+std::string SurveyAssociation::HeldChoiceDisagreement(
+    const std::vector<int>& ids, const std::vector<Eigen::Vector3d>& slam_world,
+    const CurrentId& current_id, const GnssEvidence& gnss) const {
+  std::vector<Eigen::Vector3d> from, to;
+  for (const auto& [id, survey_index] : pairs_) {
+    const auto k = std::find(ids.begin(), ids.end(), current_id(id));
+    const auto s = std::find(survey_index_.begin(), survey_index_.end(), survey_index);
+    if (k == ids.end() || s == survey_index_.end()) continue;  // culled, or a copy
+    from.push_back(slam_world[k - ids.begin()]);
+    to.push_back(survey_enu_[s - survey_index_.begin()]);
+  }
+  // Too few of the pairs left to refit: the positions will decide.
+  if (from.size() < static_cast<size_t>(options_.min_pairs)) return "";
+  const TrackFit fit = FitTrack(FitSim3(from, to), gnss, gnss_options_);
+  return fit.rms_m < 0.0 ? "" : Disagreement(fit, gnss_options_);
 }
 
 std::map<int, int> SurveyAssociation::SurveyOfObject(const CurrentId& current_id) const {

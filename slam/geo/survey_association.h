@@ -39,7 +39,11 @@ class SurveyAssociation {
   // no longer holds. Pairs merely added do not count, nor a pair moving to a
   // copy of its object (ObjectMatchingOptions::copy_m, as in MatchObjects).
   // With `gnss` (fixes in the survey's ENU frame), an ambiguous answer may be
-  // resolved by them (ResolveWithGnss) when the GNSS options enable it.
+  // resolved by them (ResolveWithGnss) when the GNSS options enable it. An
+  // association the fixes chose is held only while they back it: when a
+  // later answer fails, the held pairs are refitted on the objects as now,
+  // and if the fixes rule that track out (Disagreement), the association is
+  // withdrawn (not ok, `reason` says why; returns true).
   bool Update(const std::vector<int>& ids, const std::vector<Eigen::Vector3d>& slam_world,
               const CurrentId& current_id, const GnssEvidence* gnss = nullptr);
 
@@ -49,14 +53,27 @@ class SurveyAssociation {
   // Object id (as now) -> survey index, while the association is good. An
   // object that two paired objects merged into is left out.
   std::map<int, int> SurveyOfObject(const CurrentId& current_id) const;
+  // Associations withdrawn because the fixes no longer backed them, and the
+  // last one's Disagreement ("" if none).
+  int withdrawals() const { return withdrawals_; }
+  const std::string& last_withdrawal() const { return last_withdrawal_; }
 
  private:
+  // Why the fixes rule out the held association's pairs refitted on the
+  // objects as now; "" when they do not, or cannot tell.
+  std::string HeldChoiceDisagreement(const std::vector<int>& ids,
+                                     const std::vector<Eigen::Vector3d>& slam_world,
+                                     const CurrentId& current_id,
+                                     const GnssEvidence& gnss) const;
+
   std::vector<Eigen::Vector3d> survey_enu_;  // of the class's objects
   std::vector<int> survey_index_;            // their indices in the survey
   ObjectMatchingOptions options_;
   GnssPriorOptions gnss_options_;
   ObjectMatch match_;
   std::vector<std::pair<int, int>> pairs_;  // match_ as (object id, survey index)
+  int withdrawals_ = 0;
+  std::string last_withdrawal_;
 };
 
 }  // namespace ptisim::slam

@@ -330,10 +330,15 @@ void SemanticMapper::UpdateGeo(const BatchRecord& record,
   std::optional<GnssEvidence> gnss;
   if (gnss_ != nullptr && options_.gnss_prior.enabled && !gnss_->empty())
     gnss = Evidence(window_.back().t_ns);
+  const int withdrawals = association_->withdrawals();
   if (association_->Update(ids, slam_world, current_id, gnss ? &*gnss : nullptr)) {
     // Algorithm 1's history, and the object-map fit, were made under pairs
     // that no longer hold.
     ++association_changes_;
+    if (association_->withdrawals() > withdrawals) {
+      ++association_withdrawals_;
+      last_withdrawal_ = association_->last_withdrawal();
+    }
     geo_.emplace(options_.geo, *survey_);
     object_map_fit_.reset();
   }
@@ -408,6 +413,8 @@ SemanticSnapshot SemanticMapper::Snapshot() const {
   s.object_class = options_.segment_class;
   if (association_) s.match = association_->match();
   s.association_changes = association_changes_;
+  s.association_withdrawals = association_withdrawals_;
+  s.last_withdrawal = last_withdrawal_;
   s.enu_from_slam = EnuFromSlam();
   s.geo_refined = geo_ && geo_->refined();
   std::map<int, int> survey_of_object;

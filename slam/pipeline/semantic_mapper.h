@@ -139,6 +139,10 @@ struct SemanticSnapshot {
   std::string object_class;     // SemanticOptions::segment_class
   ObjectMatch match;            // the latest SLAM-to-survey association
   int association_changes = 0;  // good associations replaced, a pair dropped or changed
+  // Of those, the GNSS fixes' choices they no longer backed (SurveyAssociation),
+  // and why the last one was withdrawn.
+  int association_withdrawals = 0;
+  std::string last_withdrawal;
   std::optional<Sim3d> enu_from_slam;  // Algorithm 1's transform in use
   bool geo_refined = false;            // R_gol etc. from the 12-observation rule
 };
@@ -208,6 +212,8 @@ class SemanticMapper {
   std::vector<double> segmentation_ms_;
   std::optional<SurveyAssociation> association_;  // with a survey only
   int association_changes_ = 0;                   // see SemanticSnapshot
+  int association_withdrawals_ = 0;               // see SemanticSnapshot
+  std::string last_withdrawal_;
   std::optional<GeoPositioner> geo_;              // with a survey only
   std::optional<Sim3d> object_map_fit_;           // GeoSource::kObjectMap's transform
   uint64_t next_batch_ = 0;

@@ -346,6 +346,10 @@ void AddSemanticReport(const slam::System& system, const slam::SemanticSnapshot&
   if (!s.match.reason.empty()) geo["association_reason"] = s.match.reason;
   geo["association_rivals"] = static_cast<int>(s.match.rivals.size());
   if (!s.match.chosen_by.empty()) geo["association_chosen_by"] = s.match.chosen_by;
+  if (s.association_withdrawals > 0) {
+    geo["association_withdrawals"] = s.association_withdrawals;
+    geo["association_last_withdrawal"] = s.last_withdrawal;
+  }
   geo["refined"] = s.geo_refined;
   geo["frames"] = static_cast<int>(enu.size());
   geo["semantic_keyframes_dropped"] = system.Stats().semantic_dropped;
@@ -561,6 +565,11 @@ std::string FormatSemanticTables(const nlohmann::json& report) {
               " that fit the survey by " + g["association_chosen_by"].get<std::string>() +
               "\n";
   }
+  if (g.contains("association_withdrawals"))
+    text += "geo: " + std::to_string(g["association_withdrawals"].get<int>()) +
+            " association(s) the GNSS fixes chose withdrawn when they no longer backed "
+            "them; the last time: " +
+            g["association_last_withdrawal"].get<std::string>() + "\n";
   if (g.contains("rmse_m")) {
     text +=
         "Table 9 (geo-positioning error, m)   RMSE     mean      max      min       SD\n";

@@ -19,10 +19,13 @@ using testing::ToSlam;
 using testing::TrueEnuFromSlam;
 using testing::TTower35kv;
 
+// A civilian receiver's fix: it reports 2.5 m horizontal, 5 m vertical.
 GnssFix Fix(double t_s, const Eigen::Vector3d& enu_m) {
   GnssFix fix;
   fix.t_ns = SecondsToNs(t_s);
   fix.enu_m = enu_m;
+  fix.accuracy_horizontal_m = 2.5;
+  fix.accuracy_vertical_m = 5.0;
   return fix;
 }
 
@@ -37,23 +40,22 @@ Eigen::Vector3d Orbit(double t_s) {
 
 // Keyframes every 0.3 s over `duration_s`, in the SLAM frame of `enu_from_slam`;
 // fixes at 5 Hz of the antenna 0.15 m above the camera at `camera_enu(t)`,
-// with a civilian receiver's constant offset and 5 cm of white noise.
+// with a civilian receiver's constant offset (2.1 sigma of what it reports)
+// and 5 cm of white noise.
 template <typename Track>
 GnssEvidence Evidence(const Sim3d& enu_from_slam, double duration_s, Track camera_enu,
-                      uint64_t seed = 1) {
+                      uint64_t seed = 1,
+                      const Eigen::Vector3d& offset = Eigen::Vector3d(3.1, -4.2, 5.0)) {
   GnssEvidence e;
   const Sim3d slam_from_enu = enu_from_slam.Inverse();
   for (double t = 0.05; t <= duration_s; t += 0.3)
     e.camera_world.push_back({SecondsToNs(t), slam_from_enu * Orbit(t)});
   Rng rng(seed);
-  const Eigen::Vector3d offset(3.1, -4.2, 5.0);
   for (int k = 0; k * 0.2 <= duration_s; ++k) {
-    GnssFix fix;
-    fix.t_ns = SecondsToNs(k * 0.2);
     const Eigen::Vector3d noise(rng.Normal(0, 0.05), rng.Normal(0, 0.05),
                                 rng.Normal(0, 0.05));
-    fix.enu_m = camera_enu(k * 0.2) + Eigen::Vector3d(0, 0, 0.15) + offset + noise;
-    e.fixes.push_back(fix);
+    e.fixes.push_back(
+        Fix(k * 0.2, camera_enu(k * 0.2) + Eigen::Vector3d(0, 0, 0.15) + offset + noise));
   }
   return e;
 }
@@ -215,7 +217,7 @@ TEST(GnssPrior, OnlyASymmetryOfTheWholeSurveyIsLeftToTheFixes) {
                                kTolerance));
 }
 
-TEST(GnssPrior, TrackDisagreementRemovesTheOffsetAndInterpolates) {
+TEST(GnssPrior, FitTrackRemovesTheOffsetAndInterpolates) {
   // A straight line at constant speed: fixes at 5 Hz interpolate exactly
   // onto keyframes between them; a constant offset costs nothing.
   const Sim3d identity;
@@ -225,32 +227,85 @@ TEST(GnssPrior, TrackDisagreementRemovesTheOffsetAndInterpolates) {
     e.fixes.push_back(Fix(0.2 * k, line(0.2 * k) + Eigen::Vector3d(4, 5, 6)));
   for (double t = 0.07; t < 10.0; t += 0.31)
     e.camera_world.push_back({SecondsToNs(t), line(t)});
-  int used = 0;
   const GnssPriorOptions options;
-  EXPECT_NEAR(TrackDisagreement(identity, e, options, &used), 0.0, 1e-9);
-  EXPECT_EQ(used, static_cast<int>(e.camera_world.size()));
+  const TrackFit fit = FitTrack(identity, e, options);
+  EXPECT_NEAR(fit.rms_m, 0.0, 1e-9);
+  EXPECT_EQ(fit.used, static_cast<int>(e.camera_world.size()));
+  EXPECT_LT((fit.offset_m - Eigen::Vector3d(4, 5, 6)).norm(), 1e-9);
+  // Beyond the 0.5 m lever arm: (|(4, 5)| - 0.5) / 2.5 and (6 - 0.5) / 5.
+  EXPECT_NEAR(fit.offset_sigmas, std::hypot((std::hypot(4.0, 5.0) - 0.5) / 2.5, 1.1),
+              1e-9);
+  EXPECT_EQ(Disagreement(fit, options), "");
 
   // A hole in the fixes longer than max_fix_gap_s: the positions in it do
   // not count.
   GnssEvidence holed = e;
   holed.fixes.erase(holed.fixes.begin() + 10, holed.fixes.begin() + 20);  // 2.0-3.8 s
-  TrackDisagreement(identity, holed, options, &used);
   int outside = 0;
   for (const StampedPoint& c : e.camera_world)
     outside += NsToSeconds(c.t_ns) <= 1.8 || NsToSeconds(c.t_ns) >= 4.0;
-  EXPECT_EQ(used, outside);
+  EXPECT_EQ(FitTrack(identity, holed, options).used, outside);
 
   // A track scaled by 1.1 about its start disagrees by about a tenth of its spread.
-  const double spread = TrackDisagreement(
-      Sim3d(0.0, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero()), e, options);
-  const double scaled = TrackDisagreement(
+  const double spread =
+      FitTrack(Sim3d(0.0, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero()), e,
+               options)
+          .rms_m;
+  const TrackFit scaled = FitTrack(
       Sim3d(1.1, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero()), e, options);
-  EXPECT_NEAR(scaled, 0.1 * spread, 1e-6 * spread);
+  EXPECT_NEAR(scaled.rms_m, 0.1 * spread, 1e-6 * spread);
+  EXPECT_EQ(Disagreement(scaled, options), "");  // 0.45 m: within max_rms_m
+  const TrackFit half_again = FitTrack(
+      Sim3d(1.5, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero()), e, options);
+  EXPECT_NE(Disagreement(half_again, options).find("m RMS from"), std::string::npos);
 
-  // Fewer positions than min_fixes: -1.
+  // Fewer positions than min_fixes: no fit.
   GnssEvidence few = e;
   few.camera_world.resize(options.min_fixes - 1);
-  EXPECT_EQ(TrackDisagreement(identity, few, options), -1.0);
+  EXPECT_EQ(FitTrack(identity, few, options).rms_m, -1.0);
+}
+
+TEST(GnssPrior, AnOffsetFarBeyondTheReportedAccuracyRulesTheTrackOut) {
+  const Sim3d identity;
+  GnssEvidence e;
+  const auto line = [](double t) { return Eigen::Vector3d(1.5 * t, -0.5 * t, 2.0); };
+  for (double t = 0.0; t < 10.0; t += 0.2) {
+    e.fixes.push_back(Fix(t, line(t)));
+    e.camera_world.push_back({SecondsToNs(t), line(t)});
+  }
+  const GnssPriorOptions options;
+  // 4 sigma is 10.5 m horizontally (with the 0.5 m lever arm) or 20.5 m up.
+  for (const auto& [offset, agrees] :
+       std::vector<std::pair<Eigen::Vector3d, bool>>{{{10.3, 0.0, 0.0}, true},
+                                                     {{10.7, 0.0, 0.0}, false},
+                                                     {{0.0, 0.0, -20.3}, true},
+                                                     {{0.0, 0.0, 20.7}, false},
+                                                     {{0.3, 0.3, 0.4}, true}}) {
+    GnssEvidence shifted = e;
+    for (GnssFix& f : shifted.fixes) f.enu_m += offset;
+    const TrackFit fit = FitTrack(identity, shifted, options);
+    EXPECT_EQ(Disagreement(fit, options).empty(), agrees) << offset.transpose();
+  }
+  // A receiver that reports no error at all allows the lever arm, nothing more.
+  GnssEvidence exact = e;
+  for (GnssFix& f : exact.fixes) {
+    f.accuracy_horizontal_m = f.accuracy_vertical_m = 0.0;
+    f.enu_m.z() += 0.4;
+  }
+  EXPECT_EQ(Disagreement(FitTrack(identity, exact, options), options), "");
+  for (GnssFix& f : exact.fixes) f.enu_m.z() += 0.2;
+  EXPECT_TRUE(std::isinf(FitTrack(identity, exact, options).offset_sigmas));
+}
+
+TEST(GnssPrior, DoesNotChooseATrackMetresBeyondTheReceiversAccuracy) {
+  // The right track's shape, but 25 m east of where the receiver says (10
+  // sigma): a map that is wrong as a whole. Ambiguous it stays.
+  ObjectMatch m = AmbiguousTTower();
+  const GnssEvidence far =
+      Evidence(TrueEnuFromSlam(), 10.0, Orbit, 1, Eigen::Vector3d(25.0, 0.0, 0.0));
+  EXPECT_FALSE(ResolveWithGnss(&m, far, TTower35kv(), kTolerance, GnssPriorOptions()));
+  EXPECT_TRUE(m.ambiguous);
+  EXPECT_NE(m.reason.find("off the fixes"), std::string::npos) << m.reason;
 }
 
 TEST(GnssLog, GivesTheFixesUpToATime) {

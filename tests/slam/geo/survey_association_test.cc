@@ -198,6 +198,8 @@ TEST(SurveyAssociation, GnssChoosesBetweenTheTTowersTwoAssignments) {
     GnssFix fix;
     fix.t_ns = SecondsToNs(0.25 * k);
     fix.enu_m = camera + Eigen::Vector3d(4.0, 0.0, 0.0);
+    fix.accuracy_horizontal_m = 2.5;
+    fix.accuracy_vertical_m = 5.0;
     gnss.fixes.push_back(fix);
     gnss.camera_world.push_back({fix.t_ns, slam_from_enu * camera});
   }
@@ -207,12 +209,59 @@ TEST(SurveyAssociation, GnssChoosesBetweenTheTTowersTwoAssignments) {
   EXPECT_EQ(helped.SurveyOfObject(SameId),
             (std::map<int, int>{{11, 0}, {12, 1}, {13, 2}}));
 
+  // While the track still fits the fixes, the choice holds.
+  EXPECT_FALSE(helped.Update(ids, slam, SameId, &gnss));
+  EXPECT_TRUE(helped.match().ok()) << helped.match().reason;
+  EXPECT_EQ(helped.withdrawals(), 0);
+
+  // The map breaks: its later keyframes land 6 m off a track that fits the
+  // fixes. The fixes no longer back the choice, which is withdrawn.
+  GnssEvidence broken = gnss;
+  for (size_t k = 20; k < broken.camera_world.size(); ++k) {
+    StampedPoint& c = broken.camera_world[k];
+    c.p = slam_from_enu * (TrueEnuFromSlam() * c.p + Eigen::Vector3d(0.0, 6.0, 0.0));
+  }
+  EXPECT_TRUE(helped.Update(ids, slam, SameId, &broken));
+  EXPECT_FALSE(helped.match().ok());
+  EXPECT_TRUE(helped.SurveyOfObject(SameId).empty());
+  EXPECT_EQ(helped.withdrawals(), 1);
+  EXPECT_NE(helped.last_withdrawal().find("m RMS from"), std::string::npos)
+      << helped.last_withdrawal();
+  EXPECT_NE(helped.match().reason.find("withdrawn"), std::string::npos);
+  // Once the track fits again, the fixes choose again.
+  EXPECT_FALSE(helped.Update(ids, slam, SameId, &gnss));
+  EXPECT_TRUE(helped.match().ok()) << helped.match().reason;
+
   // Disabled, the fixes are not used.
   GnssPriorOptions off;
   off.enabled = false;
   SurveyAssociation disabled(survey, "insulator", ObjectMatchingOptions(), off);
   disabled.Update(ids, slam, SameId, &gnss);
   EXPECT_TRUE(disabled.match().ambiguous);
+}
+
+// An association the positions made is not the fixes' to withdraw.
+TEST(SurveyAssociation, GnssDoesNotWithdrawWhatThePositionsChose) {
+  SurveyAssociation association(MiniatureSurvey(), "insulator", ObjectMatchingOptions());
+  const Objects objects;
+  association.Update(objects.ids, objects.slam, SameId);
+  ASSERT_TRUE(association.match().ok()) << association.match().reason;
+  // Fixes far off every track, and objects that fit nothing: the held
+  // association stays.
+  GnssEvidence elsewhere;
+  for (int k = 0; k < 40; ++k) {
+    GnssFix fix;
+    fix.t_ns = SecondsToNs(0.25 * k);
+    fix.enu_m = Eigen::Vector3d(3.0 * k, 0.0, 0.0);
+    fix.accuracy_horizontal_m = 2.5;
+    fix.accuracy_vertical_m = 5.0;
+    elsewhere.fixes.push_back(fix);
+    elsewhere.camera_world.push_back({fix.t_ns, Eigen::Vector3d(0.0, 0.1 * k, 0.0)});
+  }
+  const Points scattered = {{0, 0, 0}, {5, 1, 0}, {1, 9, 3}, {-4, 2, 7}};
+  EXPECT_FALSE(association.Update({21, 22, 23, 24}, scattered, SameId, &elsewhere));
+  EXPECT_TRUE(association.match().ok());
+  EXPECT_EQ(association.withdrawals(), 0);
 }
 
 }  // namespace
