@@ -69,6 +69,10 @@ semantic:                 # segmentation + semantic positioning threads (Section
   gnss_min_fixes: 10      # ... camera positions with a fix before it may choose
   gnss_max_rms_m: 0.6     # ... the chosen track's RMS from the fixes, offset removed
   gnss_margin_m: 1.0      # ... and every other track's, this much larger
+  gnss_max_offset_sigmas: 4.0  # ... and the track's mean offset from the fixes within
+                               #   this many of their reported 1-sigma accuracies;
+                               #   a choice is withdrawn when its track leaves them
+  gnss_max_lever_arm_m: 0.5    # ... beyond this antenna-to-camera distance
   geo_source: object_map  # object_map (Umeyama on all associated mapped objects, each
                           #   batch) | algorithm1 (the paper's per-batch fit + refit)
   geo_refit_after: 12     # Algorithm 1: continuous observations before the refit

@@ -109,6 +109,10 @@ void ReadSemantic(const YamlMap& m, SemanticOptions* o) {
       m.Number("gnss_max_rms_m", o->gnss_prior.max_rms_m, 1e-3, 1000.0);
   o->gnss_prior.margin_m =
       m.Number("gnss_margin_m", o->gnss_prior.margin_m, 1e-3, 1000.0);
+  o->gnss_prior.max_offset_sigmas =
+      m.Number("gnss_max_offset_sigmas", o->gnss_prior.max_offset_sigmas, 1e-3, 1000.0);
+  o->gnss_prior.max_lever_arm_m =
+      m.Number("gnss_max_lever_arm_m", o->gnss_prior.max_lever_arm_m, 0.0, 100.0);
   o->geo_source = ParseGeoSource(
       m.Choice("geo_source", GeoSourceName(o->geo_source), {"algorithm1", "object_map"}));
   // The refit takes the best `refit_best` of `refit_after` observations, all
