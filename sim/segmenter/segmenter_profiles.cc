@@ -95,11 +95,9 @@ SimulatedSegmenter::Options SimulatedSegmenter::Profile(const std::string& name)
   if (name == "segnet-paper") return SegnetPaper();
   if (name == "noisy") return Noisy();
   if (name == "poor") return Poor();
-  std::string names;
-  for (const std::string& n : ProfileNames()) names += (names.empty() ? "" : ", ") + n;
-  throw slam::InputError(
-      slam::InputLocation{"", 0, 0, "segmenter.profile"},
-      "unknown segmenter profile '" + name + "' (known: " + names + ")");
+  throw slam::InputError(slam::InputLocation{"", 0, 0, "segmenter.profile"},
+                         "unknown segmenter profile '" + name +
+                             "' (known: " + slam::JoinChoices(ProfileNames()) + ")");
 }
 
 }  // namespace ptisim::sim

@@ -29,14 +29,14 @@ GnssProfile GnssProfile::Named(const std::string& name, const std::string& flag)
     p.reported_horizontal_m = 2.5;
     p.reported_vertical_m = 5.0;
   } else if (name != "none") {
-    throw slam::InputError(
-        slam::InputLocation{flag, 0, 0, ""},
-        "'" + name + "' is not a GNSS profile; expected " + GnssProfileNames());
+    throw slam::InputError(slam::InputLocation{flag, 0, 0, ""},
+                           "'" + name + "' is not a GNSS profile; expected one of " +
+                               slam::JoinChoices(GnssProfileNames()));
   }
   return p;
 }
 
-std::string GnssProfileNames() { return "rtk, civilian or none"; }
+std::vector<std::string> GnssProfileNames() { return {"rtk", "civilian", "none"}; }
 
 Eigen::Vector3d AntennaLeverArm(const GnssOptions& options) {
   return {0.0, 0.0, options.antenna_above_camera_m};

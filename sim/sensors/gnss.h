@@ -38,7 +38,7 @@ struct GnssProfile {
 };
 
 // Names of the profiles, for help texts: "rtk, civilian or none".
-std::string GnssProfileNames();
+std::vector<std::string> GnssProfileNames();
 
 struct GnssOptions {
   GnssProfile profile = GnssProfile::Named("civilian");

@@ -19,4 +19,10 @@ std::string Format(const InputLocation& where, const std::string& what) {
 InputError::InputError(const InputLocation& where, const std::string& what)
     : std::runtime_error(Format(where, what)), where_(where) {}
 
+std::string JoinChoices(const std::vector<std::string>& choices) {
+  std::string s;
+  for (size_t i = 0; i < choices.size(); ++i) s += (i ? ", " : "") + choices[i];
+  return s;
+}
+
 }  // namespace ptisim::slam

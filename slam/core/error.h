@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace ptisim::slam {
 
@@ -25,5 +26,8 @@ class InputError : public std::runtime_error {
  private:
   InputLocation where_;
 };
+
+// "a, b, c": the choices an error or a help text lists.
+std::string JoinChoices(const std::vector<std::string>& choices);
 
 }  // namespace ptisim::slam

@@ -9,12 +9,6 @@
 namespace ptisim::slam {
 namespace {
 
-std::string Join(const std::vector<std::string>& items) {
-  std::string s;
-  for (size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + items[i];
-  return s;
-}
-
 std::string FormatNumber(double v) {
   std::ostringstream s;
   s << v;
@@ -99,8 +93,8 @@ void CheckOverridePrefixes(const std::vector<YamlOverride>& overrides,
     if (!read) {
       throw InputError(InputLocation{"--set", 0, 0, o.key},
                        "no input of this command has the field '" + o.key +
-                           "'; its keys start with " + Join(prefixes) + " (e.g. --set " +
-                           prefixes.front() + "FIELD=VALUE)");
+                           "'; its keys start with " + JoinChoices(prefixes) +
+                           " (e.g. --set " + prefixes.front() + "FIELD=VALUE)");
     }
   }
 }
@@ -233,7 +227,7 @@ std::string YamlMap::Choice(const std::string& key, const std::string& fallback,
   for (const std::string& c : choices) {
     if (v == c) return v;
   }
-  Fail(key, "'" + v + "' is not one of: " + Join(choices));
+  Fail(key, "'" + v + "' is not one of: " + JoinChoices(choices));
 }
 
 std::vector<double> YamlMap::Numbers(const std::string& key) const {
@@ -303,7 +297,7 @@ void YamlMap::Finish() const {
     const std::string key = kv.first.as<std::string>();
     if (read_keys_->count(key) == 0) {
       std::vector<std::string> known(read_keys_->begin(), read_keys_->end());
-      Fail(key, "unknown field (known here: " + Join(known) + ")");
+      Fail(key, "unknown field (known here: " + JoinChoices(known) + ")");
     }
   }
 }

@@ -43,12 +43,17 @@ const char* AlignmentName(Alignment alignment) {
   return "?";
 }
 
+std::vector<std::string> AlignmentNames() {
+  return {AlignmentName(Alignment::kNone), AlignmentName(Alignment::kSe3),
+          AlignmentName(Alignment::kSim3)};
+}
+
 Alignment ParseAlignment(const std::string& text, const std::string& field) {
   for (Alignment a : {Alignment::kNone, Alignment::kSe3, Alignment::kSim3}) {
     if (text == AlignmentName(a)) return a;
   }
-  throw InputError(field + ": unknown alignment '" + text +
-                   "'; expected none, se3 or sim3");
+  throw InputError(field + ": unknown alignment '" + text + "'; expected one of " +
+                   JoinChoices(AlignmentNames()));
 }
 
 std::optional<Sim3d> AlignPositions(const std::vector<Eigen::Vector3d>& estimate,

@@ -22,7 +22,9 @@ enum class Alignment {
 
 // "none", "se3" or "sim3".
 const char* AlignmentName(Alignment alignment);
-// Parses "none|se3|sim3"; throws InputError naming `field` for other text.
+// {"none", "se3", "sim3"}.
+std::vector<std::string> AlignmentNames();
+// Parses one of AlignmentNames(); throws InputError naming `field` for other text.
 Alignment ParseAlignment(const std::string& text, const std::string& field = "alignment");
 
 // Minimum matched points AlignPositions needs for se3 and sim3.

@@ -8,11 +8,17 @@
 
 namespace ptisim::slam {
 
+std::vector<std::string> PipelineModeNames() {
+  return {PipelineModeName(PipelineMode::kLockstep),
+          PipelineModeName(PipelineMode::kRealtime)};
+}
+
 PipelineMode ParsePipelineMode(const std::string& name) {
-  if (name == "lockstep") return PipelineMode::kLockstep;
-  if (name == "realtime") return PipelineMode::kRealtime;
+  for (PipelineMode mode : {PipelineMode::kLockstep, PipelineMode::kRealtime})
+    if (name == PipelineModeName(mode)) return mode;
   throw InputError(InputLocation{"", 0, 0, "mode"},
-                   "unknown mode '" + name + "' (expected lockstep or realtime)");
+                   "unknown mode '" + name + "' (expected one of " +
+                       JoinChoices(PipelineModeNames()) + ")");
 }
 
 const char* PipelineModeName(PipelineMode mode) {

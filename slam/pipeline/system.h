@@ -39,7 +39,8 @@
 namespace ptisim::slam {
 
 enum class PipelineMode { kLockstep, kRealtime };
-PipelineMode ParsePipelineMode(const std::string& name);  // "lockstep" | "realtime"
+std::vector<std::string> PipelineModeNames();             // "lockstep", "realtime"
+PipelineMode ParsePipelineMode(const std::string& name);  // one of PipelineModeNames()
 const char* PipelineModeName(PipelineMode mode);
 
 struct SystemOptions {

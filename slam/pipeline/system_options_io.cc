@@ -138,7 +138,7 @@ SystemOptions LoadSystemOptions(const std::string& path,
       path.empty() ? YamlMap::Parse("{}", "<built-in SLAM defaults>", overrides, "slam.")
                    : YamlMap::Load(path, overrides, "slam.");
   SystemOptions o;
-  o.mode = ParsePipelineMode(root.Choice("mode", "lockstep", {"lockstep", "realtime"}));
+  o.mode = ParsePipelineMode(root.Choice("mode", "lockstep", PipelineModeNames()));
   const uint64_t seed = static_cast<uint64_t>(root.Int("seed", 1, 0, 1 << 30));
   o.tracker.two_view.seed = seed;
   o.loop.seed = seed;

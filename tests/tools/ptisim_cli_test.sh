@@ -116,6 +116,16 @@ check "eval missing file exits 2" run 2 eval --estimate "$tmp/none.txt" --truth 
 check "eval missing file named" contains "none.txt"
 check "eval bad --align exits 2" run 2 eval --estimate "$tmp/est.txt" --truth "$tmp/truth.txt" --align sim4
 check "eval bad --align named" contains "--align"
+check "eval --help" run 0 eval --help
+check "eval --help lists the alignments" contains "{none,se3,sim3}"
+check "run --help" run 0 run --help
+check "run --help lists the modes" contains "{lockstep,realtime}"
+check "run --help lists the segmenters" contains "{perfect,segnet-paper,noisy,poor}"
+check "run --help lists the GNSS profiles" contains "{rtk,civilian,none}"
+check "campaign --help lists the modes" run 0 campaign --help
+check "campaign --help lists them" contains "{lockstep,realtime}"
+check "bad campaign --segmenter exits 2" run 2 campaign --count 1 --segmenter best --out "$tmp/camp_bad"
+check "bad campaign --segmenter named" contains "--segmenter"
 check "eval no overlap exits 2" run 2 eval --estimate "$tmp/late.txt" --truth "$tmp/truth.txt"
 check "eval no overlap gives both ranges" contains "1000.000-1001.950 s"
 

@@ -16,6 +16,7 @@
 #include "slam/core/text_file.h"
 #include "slam/eval/association.h"
 #include "slam/eval/report.h"
+#include "slam/eval/trajectory_alignment.h"
 #include "slam/eval/trajectory_error.h"
 #include "tools/ptisim/common.h"
 
@@ -99,7 +100,8 @@ void AddEvalCommand(CLI::App* app) {
       ->required();
   cmd->add_option("--truth", o->truth, "ground-truth trajectory, TUM format")->required();
   cmd->add_option("--align", o->align,
-                  "alignment before comparing: sim3 (monocular scale), se3 or none")
+                  "alignment before comparing (sim3 for monocular scale)")
+      ->check(CLI::IsMember(slam::AlignmentNames()))
       ->capture_default_str();
   cmd->add_option("--max-dt-ms", o->max_dt_ms,
                   "largest timestamp difference for matching poses, ms")

@@ -15,10 +15,12 @@
 #include <set>
 #include <thread>
 
+#include "sim/segmenter/segmenter.h"
 #include "slam/core/error.h"
 #include "slam/core/json_text.h"
 #include "slam/core/output_dir.h"
 #include "slam/core/text_file.h"
+#include "slam/pipeline/system.h"
 #include "tools/ptisim/campaign.h"
 #include "tools/ptisim/common.h"
 #include "tools/ptisim/run_report.h"
@@ -385,10 +387,12 @@ void AddSweepOptions(CLI::App* cmd, SweepCliOptions* o) {
   cmd->add_flag("--resume", o->resume,
                 "continue the same sweep in --out: run only the jobs without a report");
   if (!campaign) cmd->add_option("--scene", o->scene, "scene YAML of every job");
-  cmd->add_option("--mode", o->mode, "lockstep or realtime, every job");
+  cmd->add_option("--mode", o->mode, "pipeline mode of every job")
+      ->check(CLI::IsMember(slam::PipelineModeNames()));
   cmd->add_option("--config", o->config, "SLAM settings YAML of every job");
   if (!campaign) cmd->add_option("--size", o->size, "image size WxH of every job");
-  cmd->add_option("--segmenter", o->segmenter, "simulated segmenter of every job");
+  cmd->add_option("--segmenter", o->segmenter, "simulated segmenter profile of every job")
+      ->check(CLI::IsMember(sim::SimulatedSegmenter::ProfileNames()));
   cmd->add_option("--frames", o->frames, "only the first K frames of every job (0: all)")
       ->check(CLI::NonNegativeNumber);
 }

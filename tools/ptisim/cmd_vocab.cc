@@ -221,10 +221,6 @@ struct VocabExportOptions {
 };
 
 void RunExport(const VocabExportOptions& o) {
-  if (o.format != "dbow2") {
-    throw slam::InputError(slam::InputLocation{"--format", 0, 0, ""},
-                           "'" + o.format + "' is not a format; expected dbow2");
-  }
   slam::CheckWritableFile({o.out, o.force, {o.vocabulary}});
   const std::shared_ptr<const slam::Vocabulary> vocabulary = LoadVocabulary(o.vocabulary);
   slam::WriteTextFile(o.out, vocabulary->Dbow2Text());
@@ -281,7 +277,8 @@ void AddVocabCommand(CLI::App* app) {
       "export",
       "Write a vocabulary in another system's format (DBoW2 text: ORB-SLAM2/3)");
   exp->add_option("file", e->vocabulary, "vocabulary file (default: the shipped one)");
-  exp->add_option("--format", e->format, "dbow2 (ORB-SLAM2/3's ORBvoc.txt layout)")
+  exp->add_option("--format", e->format, "dbow2: ORB-SLAM2/3's ORBvoc.txt layout")
+      ->check(CLI::IsMember({"dbow2"}))
       ->capture_default_str();
   exp->add_option("--out", e->out, "file to write")->required();
   exp->add_flag("--force", e->force, "replace an existing file");

@@ -21,12 +21,12 @@ void SimulationOptions::AddTo(CLI::App* app) {
   app->add_option("--spp", samples_per_pixel, "samples per pixel (> 1 adds motion blur)")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
-  app->add_option("--segmenter", segmenter,
-                  "simulated segmenter profile (perfect, segnet-paper, noisy, poor)")
+  app->add_option("--segmenter", segmenter, "simulated segmenter profile")
+      ->check(CLI::IsMember(sim::SimulatedSegmenter::ProfileNames()))
       ->capture_default_str();
   app->add_option("--gnss", gnss,
-                  "GNSS receiver profile (" + sim::GnssProfileNames() +
-                      "): gnss.csv, and Table 2's GPS rows")
+                  "GNSS receiver profile: gnss.csv, and Table 2's GPS rows")
+      ->check(CLI::IsMember(sim::GnssProfileNames()))
       ->capture_default_str();
 }
 
