@@ -153,6 +153,21 @@ struct Renderer::Impl {
   void RenderTile(const Scene& scene, const Options& options, const FrameContext& frame,
                   int x0, int y0, int x1, int y1, RenderedFrame* out,
                   cv::Mat* specular) const;
+  // The frame's tiles, in parallel unless options.num_threads is 1.
+  void RenderTiles(const Scene& scene, const Options& options, const FrameContext& frame,
+                   RenderedFrame* out, cv::Mat* specular) const;
+  // RenderTile's steps for sample `s`: camera rays through the tile's pixels
+  // (packets of 16); their hits resolved, with shadow rays towards the sun
+  // (visibility) and mirror rays queued; the mirror rays traced and shaded
+  // (reflected, traced); and, from sample 0, the ground-truth layers.
+  void TracePrimaries(const Options& options, const FrameContext& frame, int s,
+                      TileScratch* t) const;
+  void ResolvePrimaries(const Scene& scene, const Options& options,
+                        const FrameContext& frame, int s, TileScratch* t) const;
+  void TraceMirrors(const Scene& scene, const Options& options, const FrameContext& frame,
+                    TileScratch* t) const;
+  void WriteTruth(const Scene& scene, const FrameContext& frame, const TileScratch& t,
+                  RenderedFrame* out) const;
   void Occluded(std::vector<RTCRay>* rays) const {
     OccludedPackets16(bvh.handle(), rays);
   }
@@ -287,218 +302,228 @@ Renderer::~Renderer() = default;
   return diffuse + specular;
 }
 
-void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
-                                const FrameContext& frame, int x0, int y0, int x1, int y1,
-                                RenderedFrame* out, cv::Mat* specular_image) const {
-  const RenderRequest& req = *frame.request;
-  const int w = x1 - x0, n = w * (y1 - y0);
-  const int spp = options.samples_per_pixel;
-  const uint64_t seed = options.seed;
-  // Per-thread scratch, reused across tiles and frames (no allocation in the
-  // steady state).
-  thread_local TileScratch scratch;
-  scratch.Reset(n);
-  // Pixels in 4x4 blocks, so each packet of 16 camera rays is coherent.
-  std::vector<int>& px = scratch.pixel_x;
-  std::vector<int>& py = scratch.pixel_y;
-  px.clear();
-  py.clear();
+namespace {
+
+// The tile's pixels in 4x4 blocks, so each packet of 16 camera rays is coherent.
+void BlockOrder(int x0, int y0, int x1, int y1, std::vector<int>* px,
+                std::vector<int>* py) {
+  px->clear();
+  py->clear();
   for (int by = y0; by < y1; by += 4) {
     for (int bx = x0; bx < x1; bx += 4) {
       for (int y = by; y < std::min(by + 4, y1); ++y) {
         for (int x = bx; x < std::min(bx + 4, x1); ++x) {
-          px.push_back(x);
-          py.push_back(y);
+          px->push_back(x);
+          py->push_back(y);
         }
       }
     }
   }
-  std::vector<RTCRayHit>& primary = scratch.primary;
-  std::vector<RTCRayHit>& mirror = scratch.mirror;
-  std::vector<RTCRay>& shadow = scratch.shadow;
-  std::vector<RTCRay>& mirror_shadow = scratch.mirror_shadow;
-  std::vector<SurfaceHit>& hits = scratch.hits;
-  std::vector<SurfaceHit>& mirror_hits = scratch.mirror_hits;
-  std::vector<int>& shadow_owner = scratch.shadow_owner;
-  std::vector<int>& mirror_owner = scratch.mirror_owner;
-  std::vector<int>& mirror_shadow_owner = scratch.mirror_shadow_owner;
-  std::vector<Rgb>& accum = scratch.accum;
-  std::vector<Rgb>& spec_accum = scratch.spec_accum;
-  std::vector<float>& visibility = scratch.visibility;
-  std::vector<float>& mirror_vis = scratch.mirror_vis;
-  std::vector<Rgb>& reflected = scratch.reflected;
-  std::vector<uint8_t>& traced = scratch.traced;
+}
 
-  // A jittered direction towards the solar disc (soft shadows). The jitter
-  // is anchored to the surface point, on a grid as fine as the pixel
-  // footprint, so penumbrae dither the same way frame after frame instead of
-  // flickering (which would breed unstable features for SLAM).
-  const auto sun_sample = [&](const SurfaceHit& h, int sample) -> const Vector3f& {
-    const float footprint = std::max(h.distance * frame.pixel_angle, 1e-4f);
-    const int level = std::ilogb(footprint);  // floor(log2): cells of 2^level metres
-    const float inv_cell = std::ldexp(1.0f, -level);
-    const auto cell = [&](int k) {
-      return static_cast<uint64_t>(
-          static_cast<int64_t>(std::floor(h.position[k] * inv_cell)));
-    };
-    const uint64_t key = slam::Mix64(seed ^ (cell(0) * 0x9E3779B97F4A7C15ULL) ^
-                                     (cell(1) * 0xC2B2AE3D27D4EB4FULL) ^
-                                     (cell(2) * 0x165667B19E3779F9ULL) ^
-                                     (static_cast<uint64_t>(level + 128) << 8) ^ sample);
-    return frame.sun_samples[key & (kDiscSamples - 1)];
+// A jittered direction towards the solar disc (soft shadows). The jitter is
+// anchored to the surface point, on a grid as fine as the pixel footprint,
+// so penumbrae dither the same way frame after frame instead of flickering
+// (which would breed unstable features for SLAM).
+const Vector3f& SunSample(const FrameContext& frame, uint64_t seed, const SurfaceHit& h,
+                          int sample) {
+  const float footprint = std::max(h.distance * frame.pixel_angle, 1e-4f);
+  const int level = std::ilogb(footprint);  // floor(log2): cells of 2^level metres
+  const float inv_cell = std::ldexp(1.0f, -level);
+  const auto cell = [&](int k) {
+    return static_cast<uint64_t>(
+        static_cast<int64_t>(std::floor(h.position[k] * inv_cell)));
   };
+  const uint64_t key =
+      slam::Mix64(seed ^ (cell(0) * 0x9E3779B97F4A7C15ULL) ^
+                  (cell(1) * 0xC2B2AE3D27D4EB4FULL) ^ (cell(2) * 0x165667B19E3779F9ULL) ^
+                  (static_cast<uint64_t>(level + 128) << 8) ^ sample);
+  return frame.sun_samples[key & (kDiscSamples - 1)];
+}
 
+}  // namespace
+
+void Renderer::Impl::TracePrimaries(const Options& options, const FrameContext& frame,
+                                    int s, TileScratch* t) const {
+  const RenderRequest& req = *frame.request;
+  const int spp = options.samples_per_pixel;
+  const Eigen::Matrix3f& rot = frame.world_from_cam_rotation[s];
+  const Vector3f& centre = frame.camera_centre[s];
+  const int n = static_cast<int>(t->pixel_x.size());
+  for (int i = 0; i < n; ++i) {
+    const int x = t->pixel_x[i], y = t->pixel_y[i];
+    Vector3f d_cam;
+    if (spp == 1) {
+      d_cam = (*frame.ray_grid)[static_cast<size_t>(y) * req.camera.width + x];
+    } else {
+      const double jx = slam::HashUniform(options.seed, req.frame_index,
+                                          y * req.camera.width + x, 2 * s);
+      const double jy = slam::HashUniform(options.seed, req.frame_index,
+                                          y * req.camera.width + x, 2 * s + 1);
+      const Eigen::Vector2d pixel(x + frame.pixel_offset[s].x() + (jx - 0.5) / spp,
+                                  y + frame.pixel_offset[s].y() + (jy - 0.5) / spp);
+      d_cam = req.camera.CamFromImg(pixel).cast<float>();
+    }
+    // Grid rays are unit already; jittered ones are normalised here.
+    InitRay(&t->primary[i], centre,
+            spp == 1 ? Vector3f(rot * d_cam) : Vector3f((rot * d_cam).normalized()), 0.0f,
+            kInf);
+  }
+  IntersectPackets16(bvh.handle(), &t->primary);
+}
+
+void Renderer::Impl::ResolvePrimaries(const Scene& scene, const Options& options,
+                                      const FrameContext& frame, int s,
+                                      TileScratch* t) const {
+  const int n = static_cast<int>(t->pixel_x.size());
+  t->shadow.clear();
+  t->shadow_owner.clear();
+  t->mirror.clear();
+  t->mirror_owner.clear();
+  for (int i = 0; i < n; ++i) {
+    t->hits[i] =
+        Resolve(scene, t->primary[i], frame.pixel_angle, options.texture_lod_bias);
+    const SurfaceHit& h = t->hits[i];
+    if (!h.valid) continue;
+    const float eps = 1e-4f * std::max(1.0f, h.distance);
+    const Vector3f origin = h.position + eps * h.geometric_normal;
+    if (options.shadows && h.normal.dot(frame.sky.sun_dir) > 0.0f) {
+      RTCRayHit tmp;
+      InitRay(&tmp, origin, SunSample(frame, options.seed, h, s), 0.0f, kInf);
+      t->shadow.push_back(tmp.ray);
+      t->shadow_owner.push_back(i);
+    }
+    if (options.specular_bounces > 0 &&
+        h.surface.alpha < options.mirror_roughness * options.mirror_roughness) {
+      const Vector3f r = (2.0f * h.normal.dot(h.view) * h.normal - h.view).normalized();
+      RTCRayHit tmp;
+      InitRay(&tmp, origin, r, 0.0f, kInf);
+      t->mirror.push_back(tmp);
+      t->mirror_owner.push_back(i);
+    }
+  }
+  Occluded(&t->shadow);
+  t->visibility.assign(n, options.shadows ? 0.0f : 1.0f);
+  for (size_t k = 0; k < t->shadow.size(); ++k) {
+    // -inf marks occluded; clouds dim what the geometry lets through.
+    const int owner = t->shadow_owner[k];
+    t->visibility[owner] = t->shadow[k].tfar < 0.0f
+                               ? 0.0f
+                               : frame.sky.CloudTransmittance(t->hits[owner].position);
+  }
+}
+
+void Renderer::Impl::TraceMirrors(const Scene& scene, const Options& options,
+                                  const FrameContext& frame, TileScratch* t) const {
+  const int n = static_cast<int>(t->pixel_x.size());
+  t->reflected.assign(n, Rgb::Zero());
+  t->traced.assign(n, 0);
+  if (t->mirror.empty()) return;
+  Intersect(&t->mirror, false);
+  t->mirror_hits.resize(t->mirror.size());
+  t->mirror_shadow.clear();
+  t->mirror_shadow_owner.clear();
+  for (size_t k = 0; k < t->mirror.size(); ++k) {
+    const SurfaceHit& owner = t->hits[t->mirror_owner[k]];
+    // Footprint grows with total path length; approximate with the sum.
+    t->mirror_hits[k] =
+        Resolve(scene, t->mirror[k],
+                frame.pixel_angle *
+                    (1.0f + owner.distance / std::max(t->mirror[k].ray.tfar, 1e-3f)),
+                options.texture_lod_bias);
+    const SurfaceHit& h = t->mirror_hits[k];
+    if (h.valid && options.shadows && h.normal.dot(frame.sky.sun_dir) > 0.0f) {
+      RTCRayHit tmp;
+      InitRay(&tmp, h.position + 1e-4f * std::max(1.0f, h.distance) * h.geometric_normal,
+              frame.sky.sun_dir, 0.0f, kInf);
+      t->mirror_shadow.push_back(tmp.ray);
+      t->mirror_shadow_owner.push_back(static_cast<int>(k));
+    }
+  }
+  Occluded(&t->mirror_shadow);
+  t->mirror_vis.assign(t->mirror.size(), options.shadows ? 0.0f : 1.0f);
+  for (size_t k = 0; k < t->mirror_shadow.size(); ++k) {
+    const int owner = t->mirror_shadow_owner[k];
+    t->mirror_vis[owner] =
+        t->mirror_shadow[k].tfar < 0.0f
+            ? 0.0f
+            : frame.sky.CloudTransmittance(t->mirror_hits[owner].position);
+  }
+  for (size_t k = 0; k < t->mirror.size(); ++k) {
+    const int owner = t->mirror_owner[k];
+    const SurfaceHit& h = t->mirror_hits[k];
+    const Vector3f dir(t->mirror[k].ray.dir_x, t->mirror[k].ray.dir_y,
+                       t->mirror[k].ray.dir_z);
+    t->reflected[owner] =
+        h.valid ? Light(frame.sky, h, t->mirror_vis[k], Rgb::Zero(), false, nullptr)
+                : frame.sky.Radiance(dir.normalized(), false);
+    t->traced[owner] = 1;
+  }
+}
+
+void Renderer::Impl::WriteTruth(const Scene& scene, const FrameContext& frame,
+                                const TileScratch& t, RenderedFrame* out) const {
+  const Vector3f optical_axis = frame.world_from_cam_rotation[0].col(2);
+  for (size_t i = 0; i < t.pixel_x.size(); ++i) {
+    const int x = t.pixel_x[i], y = t.pixel_y[i];
+    const SurfaceHit& h = t.hits[i];
+    if (!h.valid) {
+      out->depth.at<float>(y, x) = kInf;
+      out->instance.at<uint16_t>(y, x) = 0;
+      out->object_class.at<uint8_t>(y, x) = 0;
+      out->normal.at<cv::Vec3f>(y, x) = cv::Vec3f(0, 0, 0);
+      continue;
+    }
+    const Mesh& mesh = scene.meshes[h.geom];
+    const Vector3f dir(t.primary[i].ray.dir_x, t.primary[i].ray.dir_y,
+                       t.primary[i].ray.dir_z);
+    out->depth.at<float>(y, x) = h.distance * dir.dot(optical_axis);
+    out->instance.at<uint16_t>(y, x) =
+        static_cast<uint16_t>(std::min<uint32_t>(mesh.instance_id, 65535));
+    out->object_class.at<uint8_t>(y, x) = static_cast<uint8_t>(mesh.object_class);
+    out->normal.at<cv::Vec3f>(y, x) = cv::Vec3f(h.normal.x(), h.normal.y(), h.normal.z());
+  }
+}
+
+void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
+                                const FrameContext& frame, int x0, int y0, int x1, int y1,
+                                RenderedFrame* out, cv::Mat* specular_image) const {
+  const int n = (x1 - x0) * (y1 - y0);
+  const int spp = options.samples_per_pixel;
+  // Per-thread scratch, reused across tiles and frames (no allocation in the
+  // steady state).
+  thread_local TileScratch scratch;
+  scratch.Reset(n);
+  BlockOrder(x0, y0, x1, y1, &scratch.pixel_x, &scratch.pixel_y);
   for (int s = 0; s < spp; ++s) {
-    const Eigen::Matrix3f& rot = frame.world_from_cam_rotation[s];
-    const Vector3f& centre = frame.camera_centre[s];
-    // Primary rays through the shared camera model.
+    TracePrimaries(options, frame, s, &scratch);
+    // Resolve hits; shadow rays give the sun's visibility; one specular
+    // bounce shades what the mirror rays see (with its own shadow rays) as
+    // the reflected radiance.
+    ResolvePrimaries(scene, options, frame, s, &scratch);
+    TraceMirrors(scene, options, frame, &scratch);
     for (int i = 0; i < n; ++i) {
-      const int x = px[i], y = py[i];
-      Vector3f d_cam;
-      if (spp == 1) {
-        d_cam = (*frame.ray_grid)[static_cast<size_t>(y) * req.camera.width + x];
-      } else {
-        const double jx =
-            slam::HashUniform(seed, req.frame_index, y * req.camera.width + x, 2 * s);
-        const double jy =
-            slam::HashUniform(seed, req.frame_index, y * req.camera.width + x, 2 * s + 1);
-        const Eigen::Vector2d pixel(x + frame.pixel_offset[s].x() + (jx - 0.5) / spp,
-                                    y + frame.pixel_offset[s].y() + (jy - 0.5) / spp);
-        d_cam = req.camera.CamFromImg(pixel).cast<float>();
-      }
-      // Grid rays are unit already; jittered ones are normalised here.
-      InitRay(&primary[i], centre,
-              spp == 1 ? Vector3f(rot * d_cam) : Vector3f((rot * d_cam).normalized()),
-              0.0f, kInf);
-    }
-    IntersectPackets16(bvh.handle(), &primary);
-
-    // Resolve hits; queue shadow rays and mirror rays.
-    shadow.clear();
-    shadow_owner.clear();
-    mirror.clear();
-    mirror_owner.clear();
-    for (int i = 0; i < n; ++i) {
-      hits[i] = Resolve(scene, primary[i], frame.pixel_angle, options.texture_lod_bias);
-      const SurfaceHit& h = hits[i];
-      if (!h.valid) continue;
-      const float eps = 1e-4f * std::max(1.0f, h.distance);
-      const Vector3f origin = h.position + eps * h.geometric_normal;
-      if (options.shadows && h.normal.dot(frame.sky.sun_dir) > 0.0f) {
-        RTCRayHit tmp;
-        InitRay(&tmp, origin, sun_sample(h, s), 0.0f, kInf);
-        shadow.push_back(tmp.ray);
-        shadow_owner.push_back(i);
-      }
-      if (options.specular_bounces > 0 &&
-          h.surface.alpha < options.mirror_roughness * options.mirror_roughness) {
-        const Vector3f r = (2.0f * h.normal.dot(h.view) * h.normal - h.view).normalized();
-        RTCRayHit tmp;
-        InitRay(&tmp, origin, r, 0.0f, kInf);
-        mirror.push_back(tmp);
-        mirror_owner.push_back(i);
-      }
-    }
-    Occluded(&shadow);
-    visibility.assign(n, options.shadows ? 0.0f : 1.0f);
-    for (size_t k = 0; k < shadow.size(); ++k) {
-      // -inf marks occluded; clouds dim what the geometry lets through.
-      const int owner = shadow_owner[k];
-      visibility[owner] = shadow[k].tfar < 0.0f
-                              ? 0.0f
-                              : frame.sky.CloudTransmittance(hits[owner].position);
-    }
-
-    // One specular bounce: shade what the mirror rays see (with its own
-    // shadow rays), then use it as the reflected radiance.
-    reflected.assign(n, Rgb::Zero());
-    traced.assign(n, 0);
-    if (!mirror.empty()) {
-      Intersect(&mirror, false);
-      mirror_hits.resize(mirror.size());
-      mirror_shadow.clear();
-      mirror_shadow_owner.clear();
-      for (size_t k = 0; k < mirror.size(); ++k) {
-        const SurfaceHit& owner = hits[mirror_owner[k]];
-        // Footprint grows with total path length; approximate with the sum.
-        mirror_hits[k] =
-            Resolve(scene, mirror[k],
-                    frame.pixel_angle *
-                        (1.0f + owner.distance / std::max(mirror[k].ray.tfar, 1e-3f)),
-                    options.texture_lod_bias);
-        const SurfaceHit& h = mirror_hits[k];
-        if (h.valid && options.shadows && h.normal.dot(frame.sky.sun_dir) > 0.0f) {
-          RTCRayHit tmp;
-          InitRay(&tmp,
-                  h.position + 1e-4f * std::max(1.0f, h.distance) * h.geometric_normal,
-                  frame.sky.sun_dir, 0.0f, kInf);
-          mirror_shadow.push_back(tmp.ray);
-          mirror_shadow_owner.push_back(static_cast<int>(k));
-        }
-      }
-      Occluded(&mirror_shadow);
-      mirror_vis.assign(mirror.size(), options.shadows ? 0.0f : 1.0f);
-      for (size_t k = 0; k < mirror_shadow.size(); ++k) {
-        const int owner = mirror_shadow_owner[k];
-        mirror_vis[owner] =
-            mirror_shadow[k].tfar < 0.0f
-                ? 0.0f
-                : frame.sky.CloudTransmittance(mirror_hits[owner].position);
-      }
-      for (size_t k = 0; k < mirror.size(); ++k) {
-        const int owner = mirror_owner[k];
-        const SurfaceHit& h = mirror_hits[k];
-        const Vector3f dir(mirror[k].ray.dir_x, mirror[k].ray.dir_y, mirror[k].ray.dir_z);
-        reflected[owner] =
-            h.valid ? Light(frame.sky, h, mirror_vis[k], Rgb::Zero(), false, nullptr)
-                    : frame.sky.Radiance(dir.normalized(), false);
-        traced[owner] = 1;
-      }
-    }
-
-    for (int i = 0; i < n; ++i) {
-      const SurfaceHit& h = hits[i];
+      const SurfaceHit& h = scratch.hits[i];
       if (!h.valid) {
-        const Vector3f dir(primary[i].ray.dir_x, primary[i].ray.dir_y,
-                           primary[i].ray.dir_z);
-        accum[i] += frame.sky.Radiance(dir, true);
+        const RTCRay& ray = scratch.primary[i].ray;
+        scratch.accum[i] +=
+            frame.sky.Radiance(Vector3f(ray.dir_x, ray.dir_y, ray.dir_z), true);
         continue;
       }
       Rgb spec;
-      accum[i] += Light(frame.sky, h, visibility[i], reflected[i], traced[i] != 0, &spec);
-      spec_accum[i] += spec;
+      scratch.accum[i] += Light(frame.sky, h, scratch.visibility[i], scratch.reflected[i],
+                                scratch.traced[i] != 0, &spec);
+      scratch.spec_accum[i] += spec;
     }
-
     // Ground truth from the first (centre, mid-exposure) sample.
-    if (s != 0) continue;
-    for (int i = 0; i < n; ++i) {
-      const int x = px[i], y = py[i];
-      const SurfaceHit& h = hits[i];
-      if (!h.valid) {
-        out->depth.at<float>(y, x) = kInf;
-        out->instance.at<uint16_t>(y, x) = 0;
-        out->object_class.at<uint8_t>(y, x) = 0;
-        out->normal.at<cv::Vec3f>(y, x) = cv::Vec3f(0, 0, 0);
-        continue;
-      }
-      const Mesh& mesh = scene.meshes[h.geom];
-      const Vector3f dir(primary[i].ray.dir_x, primary[i].ray.dir_y,
-                         primary[i].ray.dir_z);
-      const Vector3f optical_axis = rot.col(2);
-      out->depth.at<float>(y, x) = h.distance * dir.dot(optical_axis);
-      out->instance.at<uint16_t>(y, x) =
-          static_cast<uint16_t>(std::min<uint32_t>(mesh.instance_id, 65535));
-      out->object_class.at<uint8_t>(y, x) = static_cast<uint8_t>(mesh.object_class);
-      out->normal.at<cv::Vec3f>(y, x) =
-          cv::Vec3f(h.normal.x(), h.normal.y(), h.normal.z());
-    }
+    if (s == 0) WriteTruth(scene, frame, scratch, out);
   }
   const float inv = 1.0f / spp;
   for (int i = 0; i < n; ++i) {
-    const int x = px[i], y = py[i];
-    const Rgb c = accum[i] * inv + frame.veil;
+    const int x = scratch.pixel_x[i], y = scratch.pixel_y[i];
+    const Rgb c = scratch.accum[i] * inv + frame.veil;
     out->radiance.at<cv::Vec3f>(y, x) = cv::Vec3f(c.x(), c.y(), c.z());
-    const Rgb sp = spec_accum[i] * inv;
+    const Rgb sp = scratch.spec_accum[i] * inv;
     specular_image->at<float>(y, x) = (sp.x() + sp.y() + sp.z()) / 3.0f;
   }
 }
@@ -532,14 +557,17 @@ std::shared_ptr<const std::vector<Vector3f>> Renderer::Impl::RayGrid(
   return ray_grid;
 }
 
-void Renderer::Render(const RenderRequest& req, RenderedFrame* out_frame) const {
-  RenderedFrame& out = *out_frame;
+namespace {
+
+// What every tile of a frame shares: sky, sun disc samples, the camera pose
+// of each sample over the exposure with its pixel offset, the veiling glare.
+// The ray grid is left to the caller.
+FrameContext PrepareFrame(const RenderRequest& req, const Renderer::Options& options) {
   const slam::Camera& cam = req.camera;
-  PTISIM_CHECK(cam.Check()) << "invalid camera";
-  const int spp = options_.samples_per_pixel;
+  const int spp = options.samples_per_pixel;
   FrameContext frame{&req, SkyModel(req.sun_sky), {}, {}, {}, nullptr, 0.0f,
                      {},   Vector3f::Zero()};
-  frame.sky.cloud_seed = slam::Mix64(options_.seed ^ 0xC10D5ULL);
+  frame.sky.cloud_seed = slam::Mix64(options.seed ^ 0xC10D5ULL);
   frame.pixel_angle = static_cast<float>(1.0 / std::max(cam.fx, cam.fy));
   {
     const Vector3f t1 = AnyPerpendicular(frame.sky.sun_dir);
@@ -565,16 +593,73 @@ void Renderer::Render(const RenderRequest& req, RenderedFrame* out_frame) const 
     frame.pixel_offset.emplace_back(spp == 1 ? 0.0f : ((s % side) + 0.5f) / side - 0.5f,
                                     spp == 1 ? 0.0f : ((s / side) + 0.5f) / side - 0.5f);
   }
-  if (spp == 1) frame.ray_grid = impl_->RayGrid(cam);
   // Veiling glare: light scattered inside the lens when the sun is near the view.
-  {
-    const Vector3f axis = frame.world_from_cam_rotation[0].col(2);
-    const float cos_angle = axis.dot(frame.sky.sun_dir);
-    const float half_fov = std::atan(0.5f * cam.width / static_cast<float>(cam.fx));
-    const float start = std::cos(std::min(half_fov + 0.45f, 3.0f));
-    const float t = std::clamp((cos_angle - start) / (1.0f - start), 0.0f, 1.0f);
-    frame.veil = frame.sky.sun_irradiance * (req.sun_sky.veiling_glare * t * t);
+  const Vector3f axis = frame.world_from_cam_rotation[0].col(2);
+  const float cos_angle = axis.dot(frame.sky.sun_dir);
+  const float half_fov = std::atan(0.5f * cam.width / static_cast<float>(cam.fx));
+  const float start = std::cos(std::min(half_fov + 0.45f, 3.0f));
+  const float t = std::clamp((cos_angle - start) / (1.0f - start), 0.0f, 1.0f);
+  frame.veil = frame.sky.sun_irradiance * (req.sun_sky.veiling_glare * t * t);
+  return frame;
+}
+
+// Glints: a specular highlight brighter than `threshold` that dominates the
+// pixel's radiance.
+void MarkGlints(const cv::Mat& specular, const cv::Mat& radiance, float threshold,
+                int num_threads, cv::Mat* glint) {
+  ParallelRows(radiance.rows, num_threads, [&](int y) {
+    const float* sp = specular.ptr<float>(y);
+    const cv::Vec3f* rad = radiance.ptr<cv::Vec3f>(y);
+    uint8_t* g = glint->ptr<uint8_t>(y);
+    for (int x = 0; x < radiance.cols; ++x) {
+      const float total = (rad[x][0] + rad[x][1] + rad[x][2]) * (1.0f / 3.0f);
+      g[x] = (sp[x] > threshold && sp[x] > 0.5f * total) ? 255 : 0;
+    }
+  });
+}
+
+}  // namespace
+
+void Renderer::Impl::RenderTiles(const Scene& scene, const Options& options,
+                                 const FrameContext& frame, RenderedFrame* out,
+                                 cv::Mat* specular) const {
+  const slam::Camera& cam = frame.request->camera;
+  const int ts = options.tile_size;
+  const int tiles_x = (cam.width + ts - 1) / ts, tiles_y = (cam.height + ts - 1) / ts;
+  const auto run_tile = [&](int tx, int ty) {
+    RenderTile(scene, options, frame, tx * ts, ty * ts,
+               std::min(cam.width, (tx + 1) * ts), std::min(cam.height, (ty + 1) * ts),
+               out, specular);
+  };
+  if (options.num_threads == 1) {
+    for (int ty = 0; ty < tiles_y; ++ty) {
+      for (int tx = 0; tx < tiles_x; ++tx) run_tile(tx, ty);
+    }
+    return;
   }
+  const auto body = [&] {
+    tbb::parallel_for(tbb::blocked_range2d<int>(0, tiles_y, 1, 0, tiles_x, 1),
+                      [&](const tbb::blocked_range2d<int>& r) {
+                        for (int ty = r.rows().begin(); ty < r.rows().end(); ++ty) {
+                          for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx)
+                            run_tile(tx, ty);
+                        }
+                      });
+  };
+  if (options.num_threads > 0) {
+    tbb::task_arena arena(options.num_threads);
+    arena.execute(body);
+  } else {
+    body();
+  }
+}
+
+void Renderer::Render(const RenderRequest& req, RenderedFrame* out_frame) const {
+  RenderedFrame& out = *out_frame;
+  const slam::Camera& cam = req.camera;
+  PTISIM_CHECK(cam.Check()) << "invalid camera";
+  FrameContext frame = PrepareFrame(req, options_);
+  if (options_.samples_per_pixel == 1) frame.ray_grid = impl_->RayGrid(cam);
 
   out.t_ns = req.t_ns;
   out.world_from_cam = req.world_from_cam;
@@ -586,55 +671,18 @@ void Renderer::Render(const RenderRequest& req, RenderedFrame* out_frame) const 
   out.normal.create(cam.height, cam.width, CV_32FC3);
   out.glint.create(cam.height, cam.width, CV_8UC1);
   // Per-pixel specular radiance for the glint mask; kept per calling thread
-  // (lambdas below must use the pointer: a thread_local named inside them
+  // (the tile workers get the pointer: a thread_local named inside them
   // would be the worker thread's own).
   thread_local cv::Mat specular_buffer;
   specular_buffer.create(cam.height, cam.width, CV_32FC1);
   cv::Mat& specular = specular_buffer;
-
-  const int ts = options_.tile_size;
-  const int tiles_x = (cam.width + ts - 1) / ts, tiles_y = (cam.height + ts - 1) / ts;
-  const auto run_tile = [&](int tx, int ty) {
-    impl_->RenderTile(scene_, options_, frame, tx * ts, ty * ts,
-                      std::min(cam.width, (tx + 1) * ts),
-                      std::min(cam.height, (ty + 1) * ts), &out, &specular);
-  };
-  if (options_.num_threads == 1) {
-    for (int ty = 0; ty < tiles_y; ++ty) {
-      for (int tx = 0; tx < tiles_x; ++tx) run_tile(tx, ty);
-    }
-  } else {
-    const auto body = [&] {
-      tbb::parallel_for(tbb::blocked_range2d<int>(0, tiles_y, 1, 0, tiles_x, 1),
-                        [&](const tbb::blocked_range2d<int>& r) {
-                          for (int ty = r.rows().begin(); ty < r.rows().end(); ++ty) {
-                            for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx)
-                              run_tile(tx, ty);
-                          }
-                        });
-    };
-    if (options_.num_threads > 0) {
-      tbb::task_arena arena(options_.num_threads);
-      arena.execute(body);
-    } else {
-      body();
-    }
-  }
+  impl_->RenderTiles(scene_, options_, frame, &out, &specular);
 
   out.metered_gain = sensor_.MeteredGain(out.radiance);
   const double gain = req.exposure_gain > 0.0 ? req.exposure_gain : out.metered_gain;
   sensor_.Apply(out.radiance, gain, options_.seed, req.frame_index, &out);
-  // Glints: a specular highlight brighter than the threshold that dominates.
-  const float threshold = options_.glint_threshold / static_cast<float>(gain);
-  ParallelRows(cam.height, options_.num_threads, [&](int y) {
-    const float* sp = specular.ptr<float>(y);
-    const cv::Vec3f* rad = out.radiance.ptr<cv::Vec3f>(y);
-    uint8_t* g = out.glint.ptr<uint8_t>(y);
-    for (int x = 0; x < cam.width; ++x) {
-      const float total = (rad[x][0] + rad[x][1] + rad[x][2]) * (1.0f / 3.0f);
-      g[x] = (sp[x] > threshold && sp[x] > 0.5f * total) ? 255 : 0;
-    }
-  });
+  MarkGlints(specular, out.radiance, options_.glint_threshold / static_cast<float>(gain),
+             options_.num_threads, &out.glint);
 }
 
 std::optional<double> Renderer::CastRay(const Eigen::Vector3d& origin,

@@ -439,18 +439,12 @@ double Sensor::MeteredGain(const cv::Mat& radiance) const {
   return options_.target_grey / std::exp2(mean);
 }
 
-cv::Mat Sensor::Glare(const cv::Mat& radiance, double exposure_gain,
-                      Scratch* scratch) const {
-  const bool bloom = options_.bloom_strength > 0.0;
-  const bool streak = options_.streak_strength > 0.0;
-  if (!bloom && !streak) return {};
+bool Sensor::BrightPass(const cv::Mat& radiance, float gain, Scratch* scratch) const {
   const int w = radiance.cols, h = radiance.rows;
   const int hw = (w + 1) / 2, hh = (h + 1) / 2;
   const Vignette vignette(w, h, vignetting_k2_);
-  const float gain = static_cast<float>(exposure_gain);
   const float threshold = static_cast<float>(options_.bloom_threshold);
   Scratch& ws = *scratch;
-
   // Bright pass at half resolution: 2x2 mean of the light above threshold.
   // Vignetting only darkens, so a row whose brightest value is under the
   // threshold at full gain is skipped after one max scan: the usual case.
@@ -497,38 +491,50 @@ cv::Mat Sensor::Glare(const cv::Mat& radiance, double exposure_gain,
       row_has_light[j] = Max(dst, 3 * hw, 0.0f) > 0.0f;
     }
   });
-  if (std::find(row_has_light.begin(), row_has_light.end(), 1) == row_has_light.end()) {
+  return std::find(row_has_light.begin(), row_has_light.end(), 1) != row_has_light.end();
+}
+
+void Sensor::Bloom(int w, Scratch* scratch) const {
+  Scratch& ws = *scratch;
+  // Multi-scale Gaussian pyramid: equal energy in each octave gives the
+  // heavy-tailed (~1/r^2) glare PSF of a real lens, for the cost of a few
+  // small pyrDown/pyrUp. The coarsest level's sigma is ~bloom_radius.
+  const double radius_px = options_.bloom_radius * w;
+  const int wanted = std::max(1, static_cast<int>(std::ceil(std::log2(radius_px))));
+  ws.levels.resize(wanted);
+  ws.sums.resize(wanted);
+  ws.levels[0] = ws.bright;
+  int num_levels = 1;
+  while (num_levels < wanted && ws.levels[num_levels - 1].cols >= 4 &&
+         ws.levels[num_levels - 1].rows >= 4) {
+    cv::pyrDown(ws.levels[num_levels - 1], ws.levels[num_levels]);
+    ++num_levels;
+  }
+  // sums[k] = levels[k] + up(sums[k + 1]); each level is its own buffer, so
+  // nothing is reallocated from one frame to the next.
+  const cv::Mat* acc = &ws.levels[num_levels - 1];
+  for (int k = num_levels - 2; k >= 0; --k) {
+    cv::pyrUp(*acc, ws.up, ws.levels[k].size());
+    cv::add(ws.up, ws.levels[k], ws.sums[k]);
+    acc = &ws.sums[k];
+  }
+  // Each level carries the whole bright energy once, hence / num_levels.
+  acc->convertTo(ws.glare, CV_32F, options_.bloom_strength / num_levels);
+}
+
+cv::Mat Sensor::Glare(const cv::Mat& radiance, double exposure_gain,
+                      Scratch* scratch) const {
+  const bool bloom = options_.bloom_strength > 0.0;
+  const bool streak = options_.streak_strength > 0.0;
+  if (!bloom && !streak) return {};
+  Scratch& ws = *scratch;
+  if (!BrightPass(radiance, static_cast<float>(exposure_gain), scratch)) {
     return {};  // the common case: nothing bright enough, no glare work at all
   }
-
+  const int hw = ws.bright.cols, hh = ws.bright.rows;
   ws.glare.create(hh, hw, CV_32FC3);
   ws.glare.setTo(0.0);
-  if (bloom) {
-    // Multi-scale Gaussian pyramid: equal energy in each octave gives the
-    // heavy-tailed (~1/r^2) glare PSF of a real lens, for the cost of a few
-    // small pyrDown/pyrUp. The coarsest level's sigma is ~bloom_radius.
-    const double radius_px = options_.bloom_radius * w;
-    const int wanted = std::max(1, static_cast<int>(std::ceil(std::log2(radius_px))));
-    ws.levels.resize(wanted);
-    ws.sums.resize(wanted);
-    ws.levels[0] = ws.bright;
-    int num_levels = 1;
-    while (num_levels < wanted && ws.levels[num_levels - 1].cols >= 4 &&
-           ws.levels[num_levels - 1].rows >= 4) {
-      cv::pyrDown(ws.levels[num_levels - 1], ws.levels[num_levels]);
-      ++num_levels;
-    }
-    // sums[k] = levels[k] + up(sums[k + 1]); each level is its own buffer, so
-    // nothing is reallocated from one frame to the next.
-    const cv::Mat* acc = &ws.levels[num_levels - 1];
-    for (int k = num_levels - 2; k >= 0; --k) {
-      cv::pyrUp(*acc, ws.up, ws.levels[k].size());
-      cv::add(ws.up, ws.levels[k], ws.sums[k]);
-      acc = &ws.sums[k];
-    }
-    // Each level carries the whole bright energy once, hence / num_levels.
-    acc->convertTo(ws.glare, CV_32F, options_.bloom_strength / num_levels);
-  }
+  if (bloom) Bloom(radiance.cols, scratch);
   if (streak) {
     const float a = static_cast<float>(std::exp(-1.0 / (options_.streak_length * hw)));
     ExpBlur(ws.bright, a, true, &ws.horizontal, &ws.forward);

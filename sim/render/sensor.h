@@ -103,6 +103,12 @@ class Sensor {
   // Half-resolution glare (bloom + streaks) in exposed units, already scaled by
   // the strengths, in scratch's buffers; empty when no pixel exceeds the threshold.
   cv::Mat Glare(const cv::Mat& radiance, double exposure_gain, Scratch* scratch) const;
+  // Glare's steps. The bright pass: the exposed light above the threshold,
+  // as 2x2 means at half resolution, into scratch->bright; false when there
+  // is none. Bloom: the multi-scale pyramid of it (for an image `width`
+  // wide) into scratch->glare.
+  bool BrightPass(const cv::Mat& radiance, float gain, Scratch* scratch) const;
+  void Bloom(int width, Scratch* scratch) const;
 
   Options options_;
   // k^2 of the vignetting falloff 1 / (1 + k^2 r^2)^2, r = 1 at the corners.

@@ -213,37 +213,40 @@ bool LoopCloser::ComputeSim3(KeyframeId current,
   return false;
 }
 
-void LoopCloser::CorrectLoop(KeyframeId current) {
+LoopCloser::LoopCorrection LoopCloser::CorrectNeighbourhood(KeyframeId current) {
   map_->UpdateConnections(current);
   Keyframe* kf = map_->keyframe(current);
   // Connected keyframes get the correction of the current one, carried by
   // their relative pose (ORB-SLAM's CorrectLoop).
   std::vector<KeyframeId> connected = kf->BestCovisible(-1);
   connected.push_back(current);
-  std::map<KeyframeId, Sim3d> corrected, uncorrected;
+  LoopCorrection c;
   const Rigid3d world_from_current = kf->cam_from_world.Inverse();
   for (KeyframeId id : connected) {
     const Keyframe* k = map_->keyframe(id);
-    uncorrected[id] = ToSim3(k->cam_from_world);
-    corrected[id] = id == current ? current_from_world_
-                                  : ToSim3(k->cam_from_world * world_from_current) *
-                                        current_from_world_;
+    c.uncorrected[id] = ToSim3(k->cam_from_world);
+    c.corrected[id] = id == current ? current_from_world_
+                                    : ToSim3(k->cam_from_world * world_from_current) *
+                                          current_from_world_;
   }
-  std::map<PointId, KeyframeId> corrected_by;
-  for (const auto& [id, s_corrected] : corrected) {
+  for (const auto& [id, s_corrected] : c.corrected) {
     const Sim3d world_from_corrected = s_corrected.Inverse();
     for (PointId pid : map_->keyframe(id)->points) {
       MapPoint* p = pid == kNoId ? nullptr : map_->point(pid);
-      if (p == nullptr || corrected_by.count(pid) != 0) continue;
-      p->position = world_from_corrected * (uncorrected[id] * p->position);
-      corrected_by[pid] = id;
+      if (p == nullptr || c.corrected_by.count(pid) != 0) continue;
+      p->position = world_from_corrected * (c.uncorrected[id] * p->position);
+      c.corrected_by[pid] = id;
     }
   }
-  for (const auto& [id, s_corrected] : corrected)
+  for (const auto& [id, s_corrected] : c.corrected)
     map_->keyframe(id)->cam_from_world = ToRigid(s_corrected);
-  for (const auto& [pid, id] : corrected_by) map_->UpdatePointStatistics(pid);
+  for (const auto& [pid, id] : c.corrected_by) map_->UpdatePointStatistics(pid);
+  return c;
+}
 
-  // Fuse the loop's points into the current keyframe and its neighbours.
+std::map<KeyframeId, std::set<KeyframeId>> LoopCloser::FuseLoopPoints(
+    KeyframeId current, const LoopCorrection& c) {
+  Keyframe* kf = map_->keyframe(current);
   for (size_t i = 0; i < loop_matches_.size(); ++i) {
     const PointId loop_point = loop_matches_[i];
     if (loop_point == kNoId || map_->point(loop_point) == nullptr) continue;
@@ -256,25 +259,30 @@ void LoopCloser::CorrectLoop(KeyframeId current) {
     }
   }
   std::map<KeyframeId, std::set<KeyframeId>> previous_neighbours;
-  for (const auto& [id, s] : corrected) {
+  for (const auto& [id, s] : c.corrected) {
     const std::vector<KeyframeId> before = map_->keyframe(id)->BestCovisible(-1);
     previous_neighbours[id] = std::set<KeyframeId>(before.begin(), before.end());
   }
-  for (const auto& [id, s] : corrected) {
+  for (const auto& [id, s] : c.corrected) {
     matcher_.Fuse(map_, id, loop_points_, 4.0, &s, /*prefer_incoming=*/true);
   }
   // New links created by the fusion: the loop connections.
   std::map<KeyframeId, std::set<KeyframeId>> loop_connections;
-  for (const auto& [id, s] : corrected) {
+  for (const auto& [id, s] : c.corrected) {
     map_->UpdateConnections(id);
     for (KeyframeId n : map_->keyframe(id)->BestCovisible(-1)) {
-      if (previous_neighbours[id].count(n) == 0 && corrected.count(n) == 0)
+      if (previous_neighbours[id].count(n) == 0 && c.corrected.count(n) == 0)
         loop_connections[id].insert(n);
     }
   }
+  return loop_connections;
+}
 
-  // Essential graph: spanning tree, loop edges, strong covisibility, and the
-  // new loop connections; the loop keyframe (and the first) held fixed.
+void LoopCloser::OptimizeEssentialGraph(
+    const LoopCorrection& c,
+    const std::map<KeyframeId, std::set<KeyframeId>>& loop_connections) {
+  // Spanning tree, loop edges, strong covisibility, and the new loop
+  // connections; the loop keyframe (and the first) held fixed.
   PoseGraph graph;
   std::map<KeyframeId, int> node;
   std::vector<KeyframeId> ids;
@@ -282,12 +290,12 @@ void LoopCloser::CorrectLoop(KeyframeId current) {
   for (const auto& [id, k] : map_->keyframes()) {
     node[id] = static_cast<int>(ids.size());
     ids.push_back(id);
-    auto c = corrected.find(id);
-    graph.cam_from_world.push_back(c != corrected.end() ? c->second
-                                                        : ToSim3(k.cam_from_world));
+    auto corrected = c.corrected.find(id);
+    graph.cam_from_world.push_back(
+        corrected != c.corrected.end() ? corrected->second : ToSim3(k.cam_from_world));
     graph.fixed.push_back(id == loop_keyframe_ || k.fixed);
-    auto u = uncorrected.find(id);
-    before.push_back(u != uncorrected.end() ? u->second : ToSim3(k.cam_from_world));
+    auto u = c.uncorrected.find(id);
+    before.push_back(u != c.uncorrected.end() ? u->second : ToSim3(k.cam_from_world));
   }
   auto add_edge = [&](KeyframeId a, KeyframeId b, bool use_corrected) {
     if (node.count(a) == 0 || node.count(b) == 0 || a == b) return;
@@ -322,8 +330,8 @@ void LoopCloser::CorrectLoop(KeyframeId current) {
   for (size_t n = 0; n < ids.size(); ++n)
     change[ids[n]] = {initial[n], graph.cam_from_world[n]};
   for (const auto& [pid, p] : map_->points()) {
-    auto by = corrected_by.find(pid);
-    const KeyframeId ref = by != corrected_by.end() ? by->second : p.reference_keyframe;
+    auto by = c.corrected_by.find(pid);
+    const KeyframeId ref = by != c.corrected_by.end() ? by->second : p.reference_keyframe;
     auto it = change.find(ref);
     if (it == change.end()) continue;
     map_->point(pid)->position =
@@ -333,7 +341,15 @@ void LoopCloser::CorrectLoop(KeyframeId current) {
     map_->keyframe(ids[n])->cam_from_world = ToRigid(graph.cam_from_world[n]);
   }
   for (const auto& [pid, p] : map_->points()) map_->UpdatePointStatistics(pid);
-  kf->loop_edges.insert(loop_keyframe_);
+}
+
+void LoopCloser::CorrectLoop(KeyframeId current) {
+  const LoopCorrection correction = CorrectNeighbourhood(current);
+  // Fuse the loop's points into the current keyframe and its neighbours.
+  const std::map<KeyframeId, std::set<KeyframeId>> loop_connections =
+      FuseLoopPoints(current, correction);
+  OptimizeEssentialGraph(correction, loop_connections);
+  map_->keyframe(current)->loop_edges.insert(loop_keyframe_);
   map_->keyframe(loop_keyframe_)->loop_edges.insert(current);
   map_->BumpGeneration();
 }

@@ -5,6 +5,7 @@
 // refinement), fusion of the loop's map points, pose-graph optimisation of the
 // essential graph over Sim(3) and a global bundle adjustment.
 
+#include <map>
 #include <set>
 #include <vector>
 
@@ -63,7 +64,23 @@ class LoopCloser {
   std::vector<KeyframeId> DetectCandidates(KeyframeId current);
   bool ComputeSim3(KeyframeId current, const std::vector<KeyframeId>& candidates,
                    Result* result);
+  // The loop's correction of the current keyframe's neighbourhood: its
+  // keyframes' poses before and after, and which keyframe moved each point.
+  struct LoopCorrection {
+    std::map<KeyframeId, Sim3d> corrected, uncorrected;  // cam_from_world
+    std::map<PointId, KeyframeId> corrected_by;
+  };
+  // CorrectLoop's steps: carry the current keyframe's correction to its
+  // covisible keyframes and their points (ORB-SLAM's CorrectLoop); fuse the
+  // loop's points into them, returning the new links (loop connections);
+  // optimise the essential graph and move every point with its keyframe.
   void CorrectLoop(KeyframeId current);
+  LoopCorrection CorrectNeighbourhood(KeyframeId current);
+  std::map<KeyframeId, std::set<KeyframeId>> FuseLoopPoints(KeyframeId current,
+                                                            const LoopCorrection& c);
+  void OptimizeEssentialGraph(
+      const LoopCorrection& c,
+      const std::map<KeyframeId, std::set<KeyframeId>>& loop_connections);
   void GlobalBundleAdjustment();
 
   Camera camera_;

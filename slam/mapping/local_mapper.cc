@@ -201,116 +201,131 @@ int LocalMapper::FuseWithNeighbours(KeyframeId current) {
 bool LocalMapper::LocalBundleAdjustment(KeyframeId current, bool* scale_anchored) {
   // Copy the local problem out under the lock, solve unlocked, write back if
   // no loop closure moved the map meanwhile.
-  BaProblem problem;
-  std::vector<KeyframeId> camera_ids;
-  std::vector<PointId> point_ids;
-  uint64_t generation = 0;
+  LocalProblem local;
   {
     auto lock = map_->Lock();
-    const Keyframe* kf = map_->keyframe(current);
-    if (kf == nullptr) return false;
-    generation = map_->generation();
-    std::map<KeyframeId, int> camera_index;
-    auto add_camera = [&](KeyframeId id, bool fixed) {
-      camera_index[id] = static_cast<int>(camera_ids.size());
-      camera_ids.push_back(id);
-      const Keyframe* k = map_->keyframe(id);
-      problem.cam_from_world.push_back(k->cam_from_world);
-      problem.camera_fixed.push_back(fixed || k->fixed);
-    };
-    add_camera(current, false);
-    for (KeyframeId n : kf->BestCovisible(-1)) {
-      if (map_->keyframe(n) != nullptr) add_camera(n, false);
-    }
-    // Sorted and unique (a vector: cheaper than a tree of thousands of nodes).
-    std::vector<PointId> points;
-    for (KeyframeId id : std::vector<KeyframeId>(camera_ids)) {
-      for (PointId p : map_->keyframe(id)->points) {
-        if (p != kNoId && map_->point(p) != nullptr) points.push_back(p);
-      }
-    }
-    std::sort(points.begin(), points.end());
-    points.erase(std::unique(points.begin(), points.end()), points.end());
-    // Keyframes that see local points but are not local are held fixed.
-    for (PointId pid : points) {
-      for (const auto& [obs_kf, index] : map_->point(pid)->observations) {
-        if (camera_index.count(obs_kf) == 0) add_camera(obs_kf, true);
-      }
-    }
-    size_t fixed_count = 0, fixed_index = 0;
-    for (size_t c = 0; c < camera_ids.size(); ++c) {
-      if (!problem.camera_fixed[c]) continue;
-      ++fixed_count;
-      fixed_index = c;
-    }
-    if (fixed_count == 0) {
-      fixed_index = camera_ids.size() - 1;
-      problem.camera_fixed[fixed_index] = true;
-      fixed_count = 1;
-    }
-    // When the only fixed keyframe is the map's first (at the origin), no
-    // keyframe outside the window sees its points (in practice the window
-    // is the whole map), and it can shrink or grow as a whole. The oldest
-    // free keyframe other than the new one then keeps its distance to the
-    // origin, which fixes only that scale freedom: the anchored and free
-    // solutions have the same reprojection RMS (within 1e-4 px over 123
-    // such BAs of the checkpoint plan), but free, the anchor keyframe's
-    // distance to the origin fell by 43 % over that plan's first 125
-    // keyframes (4 % over keyframes 50-125). Anchoring from 30 keyframes on
-    // took its ATE from 0.435 to 0.218 m (from 26 on: 0.199 m, 34: 0.302 m,
-    // 40: 0.429 m); anchoring young maps as well (from 1: 0.217 m there)
-    // was worse under rapid rotation and for the orbit's geo error (README,
-    // "The scale anchor").
-    const int min_keyframes = options_.scale_anchor_min_keyframes;
-    if (min_keyframes > 0 && camera_ids.size() >= static_cast<size_t>(min_keyframes) &&
-        fixed_count == 1 && map_->keyframe(camera_ids[fixed_index])->fixed) {
-      for (size_t c = 1; c < camera_ids.size(); ++c) {
-        // A keyframe almost at the origin would hold nothing (the first
-        // keyframe's median depth is 1 map unit).
-        if (problem.camera_fixed[c] ||
-            problem.cam_from_world[c].translation.norm() < kMinAnchorDistance)
-          continue;
-        if (problem.scale_anchor < 0 ||
-            camera_ids[c] < camera_ids[static_cast<size_t>(problem.scale_anchor)])
-          problem.scale_anchor = static_cast<int>(c);
-      }
-    }
-    for (PointId pid : points) {
-      const MapPoint* p = map_->point(pid);
-      const int index = static_cast<int>(point_ids.size());
-      point_ids.push_back(pid);
-      problem.points_world.push_back(p->position);
-      for (const auto& [obs_kf, kp] : p->observations) {
-        const Keyframe* k = map_->keyframe(obs_kf);
-        problem.observations.push_back(
-            {camera_index.at(obs_kf), index, k->features.pixels[static_cast<size_t>(kp)],
-             map_->pyramid().inv_sigma2[k->features.level(kp)]});
-      }
+    if (!CopyLocalProblem(current, &local)) return false;
+  }
+  if (local.problem.observations.empty()) return false;
+  const BaSummary summary = BundleAdjust(options_.ba, camera_, &local.problem);
+  auto lock = map_->Lock();
+  if (map_->generation() != local.generation) return false;
+  *scale_anchored = local.problem.scale_anchor >= 0;
+  WriteBack(local, summary);
+  return true;
+}
+
+bool LocalMapper::CopyLocalProblem(KeyframeId current, LocalProblem* local) const {
+  const Keyframe* kf = map_->keyframe(current);
+  if (kf == nullptr) return false;
+  BaProblem& problem = local->problem;
+  std::vector<KeyframeId>& camera_ids = local->camera_ids;
+  local->generation = map_->generation();
+  std::map<KeyframeId, int> camera_index;
+  auto add_camera = [&](KeyframeId id, bool fixed) {
+    camera_index[id] = static_cast<int>(camera_ids.size());
+    camera_ids.push_back(id);
+    const Keyframe* k = map_->keyframe(id);
+    problem.cam_from_world.push_back(k->cam_from_world);
+    problem.camera_fixed.push_back(fixed || k->fixed);
+  };
+  add_camera(current, false);
+  for (KeyframeId n : kf->BestCovisible(-1)) {
+    if (map_->keyframe(n) != nullptr) add_camera(n, false);
+  }
+  // Sorted and unique (a vector: cheaper than a tree of thousands of nodes).
+  std::vector<PointId> points;
+  for (KeyframeId id : std::vector<KeyframeId>(camera_ids)) {
+    for (PointId p : map_->keyframe(id)->points) {
+      if (p != kNoId && map_->point(p) != nullptr) points.push_back(p);
     }
   }
-  if (problem.observations.empty()) return false;
-  const BaSummary summary = BundleAdjust(options_.ba, camera_, &problem);
-  auto lock = map_->Lock();
-  if (map_->generation() != generation) return false;
-  *scale_anchored = problem.scale_anchor >= 0;
+  std::sort(points.begin(), points.end());
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  // Keyframes that see local points but are not local are held fixed.
+  for (PointId pid : points) {
+    for (const auto& [obs_kf, index] : map_->point(pid)->observations) {
+      if (camera_index.count(obs_kf) == 0) add_camera(obs_kf, true);
+    }
+  }
+  AnchorScale(local);
+  for (PointId pid : points) {
+    const MapPoint* p = map_->point(pid);
+    const int index = static_cast<int>(local->point_ids.size());
+    local->point_ids.push_back(pid);
+    problem.points_world.push_back(p->position);
+    for (const auto& [obs_kf, kp] : p->observations) {
+      const Keyframe* k = map_->keyframe(obs_kf);
+      problem.observations.push_back({camera_index.at(obs_kf), index,
+                                      k->features.pixels[static_cast<size_t>(kp)],
+                                      map_->pyramid().inv_sigma2[k->features.level(kp)]});
+    }
+  }
+  return true;
+}
+
+// When the only fixed keyframe is the map's first (at the origin), no
+// keyframe outside the window sees its points (in practice the window
+// is the whole map), and it can shrink or grow as a whole. The oldest
+// free keyframe other than the new one then keeps its distance to the
+// origin, which fixes only that scale freedom: the anchored and free
+// solutions have the same reprojection RMS (within 1e-4 px over 123
+// such BAs of the checkpoint plan), but free, the anchor keyframe's
+// distance to the origin fell by 43 % over that plan's first 125
+// keyframes (4 % over keyframes 50-125). Anchoring from 30 keyframes on
+// took its ATE from 0.435 to 0.218 m (from 26 on: 0.199 m, 34: 0.302 m,
+// 40: 0.429 m); anchoring young maps as well (from 1: 0.217 m there)
+// was worse under rapid rotation and for the orbit's geo error (README,
+// "The scale anchor").
+void LocalMapper::AnchorScale(LocalProblem* local) const {
+  BaProblem& problem = local->problem;
+  const std::vector<KeyframeId>& camera_ids = local->camera_ids;
+  size_t fixed_count = 0, fixed_index = 0;
   for (size_t c = 0; c < camera_ids.size(); ++c) {
+    if (!problem.camera_fixed[c]) continue;
+    ++fixed_count;
+    fixed_index = c;
+  }
+  if (fixed_count == 0) {
+    fixed_index = camera_ids.size() - 1;
+    problem.camera_fixed[fixed_index] = true;
+    fixed_count = 1;
+  }
+  const int min_keyframes = options_.scale_anchor_min_keyframes;
+  if (min_keyframes <= 0 || camera_ids.size() < static_cast<size_t>(min_keyframes) ||
+      fixed_count != 1 || !map_->keyframe(camera_ids[fixed_index])->fixed)
+    return;
+  for (size_t c = 1; c < camera_ids.size(); ++c) {
+    // A keyframe almost at the origin would hold nothing (the first
+    // keyframe's median depth is 1 map unit).
+    if (problem.camera_fixed[c] ||
+        problem.cam_from_world[c].translation.norm() < kMinAnchorDistance)
+      continue;
+    if (problem.scale_anchor < 0 ||
+        camera_ids[c] < camera_ids[static_cast<size_t>(problem.scale_anchor)])
+      problem.scale_anchor = static_cast<int>(c);
+  }
+}
+
+void LocalMapper::WriteBack(const LocalProblem& local, const BaSummary& summary) {
+  const BaProblem& problem = local.problem;
+  for (size_t c = 0; c < local.camera_ids.size(); ++c) {
     if (problem.camera_fixed[c]) continue;
-    if (Keyframe* k = map_->keyframe(camera_ids[c]))
+    if (Keyframe* k = map_->keyframe(local.camera_ids[c]))
       k->cam_from_world = problem.cam_from_world[c];
   }
   for (size_t o = 0; o < problem.observations.size(); ++o) {
     if (summary.inlier[o]) continue;
     const BaObservation& obs = problem.observations[o];
-    map_->EraseObservation(point_ids[static_cast<size_t>(obs.point)],
-                           camera_ids[static_cast<size_t>(obs.camera)]);
+    map_->EraseObservation(local.point_ids[static_cast<size_t>(obs.point)],
+                           local.camera_ids[static_cast<size_t>(obs.camera)]);
   }
-  for (size_t k = 0; k < point_ids.size(); ++k) {
-    if (MapPoint* p = map_->point(point_ids[k])) {
+  for (size_t k = 0; k < local.point_ids.size(); ++k) {
+    if (MapPoint* p = map_->point(local.point_ids[k])) {
       p->position = problem.points_world[k];
-      map_->UpdatePointStatistics(point_ids[k]);
+      map_->UpdatePointStatistics(local.point_ids[k]);
     }
   }
-  return true;
 }
 
 int LocalMapper::CullRedundantKeyframes(KeyframeId current) {

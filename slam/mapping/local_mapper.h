@@ -4,6 +4,7 @@
 // points with covisible neighbours, fuse duplicates, run local bundle
 // adjustment (Ceres) and cull redundant keyframes (the 90 % rule).
 
+#include <cstdint>
 #include <list>
 #include <vector>
 
@@ -69,6 +70,21 @@ class LocalMapper {
   // True when it ran and its result was kept; `scale_anchored` tells whether
   // it held the map's scale.
   bool LocalBundleAdjustment(KeyframeId current, bool* scale_anchored);
+  // The local window's BA problem as copied out of the map.
+  struct LocalProblem {
+    BaProblem problem;
+    std::vector<KeyframeId> camera_ids;  // per problem camera
+    std::vector<PointId> point_ids;      // per problem point
+    uint64_t generation = 0;             // the map's when copied
+  };
+  // Under the map's lock: `current`, its covisible keyframes and their
+  // points, with the keyframes that also see those points held fixed; false
+  // when `current` is gone.
+  bool CopyLocalProblem(KeyframeId current, LocalProblem* local) const;
+  // Fixes one keyframe if none is, and sets the scale anchor (see the .cc).
+  void AnchorScale(LocalProblem* local) const;
+  // Under the map's lock: the solved poses and points, outliers unobserved.
+  void WriteBack(const LocalProblem& local, const BaSummary& summary);
   int CullRedundantKeyframes(KeyframeId current);
 
   Camera camera_;

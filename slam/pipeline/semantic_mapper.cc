@@ -194,21 +194,7 @@ void SemanticMapper::RunBatch() {
   // centroid away (our reading; the grid still groups the pixels into objects
   // and bridges the voids).
   const std::vector<GridRoi> rois = ExtractGridRois(ref.mask, options_.roi);
-  cv::Mat segmented = ref.mask != 0;
-  if (options_.segment_margin_px > 0) {
-    const int k = 2 * options_.segment_margin_px + 1;
-    cv::dilate(segmented, segmented, cv::getStructuringElement(cv::MORPH_RECT, {k, k}));
-  }
-  cv::Mat roi_union = cv::Mat::zeros(ref.mask.size(), CV_8UC1);
-  for (const GridRoi& roi : rois) {
-    if (!roi.touches_border) roi_union.setTo(255, roi.mask);
-  }
-  cv::Mat depth_mask;
-  if (options_.segment_margin_px >= 0) {
-    cv::bitwise_and(roi_union, segmented, depth_mask);
-  } else {
-    depth_mask = roi_union;  // the whole RoI cells
-  }
+  const cv::Mat depth_mask = DepthMask(ref, rois);
   const Stopwatch depth_clock;
   const std::vector<double> prior = PriorDepths(ref, rois, depth_mask);
   std::vector<DepthPixel> pixels;
@@ -224,51 +210,7 @@ void SemanticMapper::RunBatch() {
   const Stopwatch positioning_clock;
   std::vector<BatchObject> batch_objects;
   std::vector<size_t> record_of;  // batch object -> record.objects index
-  for (size_t roi_index = 0; roi_index < rois.size(); ++roi_index) {
-    const GridRoi& roi = rois[roi_index];
-    BatchObjectRecord r;
-    r.roi_centre_px = roi.centre_px;
-    r.roi_cells = static_cast<int>(roi.cells.size());
-    r.touches_border = roi.touches_border;
-    if (roi.touches_border) {
-      record.objects.push_back(r);
-      continue;
-    }
-    std::vector<Eigen::Vector3d> points;
-    for (const DepthPixel& p : pixels) {
-      if (roi.mask.at<uint8_t>(p.pixel.y(), p.pixel.x()) != 0)
-        points.push_back(p.point_ref);
-    }
-    // Our addition to Section 3.2.2: strings that overlap in the image share
-    // a RoI; their clouds lie apart in depth and are positioned separately.
-    std::vector<std::vector<Eigen::Vector3d>> clusters =
-        SplitClusters(points, options_.cluster_tolerance_x_depth * prior[roi_index],
-                      options_.positioning.min_points, options_.min_cluster_share);
-    if (clusters.empty()) {
-      r.depth_points = static_cast<int>(points.size());
-      record.objects.push_back(r);
-      continue;
-    }
-    for (std::vector<Eigen::Vector3d>& cluster : clusters) {
-      BatchObjectRecord c = r;
-      c.depth_points = static_cast<int>(cluster.size());
-      for (const Eigen::Vector3d& p : cluster) c.raw_centroid_ref += p;
-      c.raw_centroid_ref /= static_cast<double>(cluster.size());
-      if (std::optional<PositionedObject> o =
-              PositionObject(cluster, options_.positioning)) {
-        c.weight = static_cast<int>(o->inliers.size());
-        c.centroid_ref = o->centroid;
-        BatchObject b;
-        b.centroid_ref = o->centroid;
-        b.points_ref = std::move(o->inliers);
-        b.roi = roi;
-        b.weight = c.weight;
-        batch_objects.push_back(std::move(b));
-        record_of.push_back(record.objects.size());
-      }
-      record.objects.push_back(c);
-    }
-  }
+  PositionRois(rois, pixels, prior, &record, &batch_objects, &record_of);
   record.positioning_ms = positioning_clock.ElapsedMs();
 
   // Association and fusion (Section 3.2.3, eq. 2-3), after re-expressing the
@@ -289,6 +231,78 @@ void SemanticMapper::RunBatch() {
   UpdateGeo(record, world_from_reference);
   record.total_ms = total.ElapsedMs();
   batches_.push_back(std::move(record));
+}
+
+cv::Mat SemanticMapper::DepthMask(const WindowKeyframe& ref,
+                                  const std::vector<GridRoi>& rois) const {
+  cv::Mat segmented = ref.mask != 0;
+  if (options_.segment_margin_px > 0) {
+    const int k = 2 * options_.segment_margin_px + 1;
+    cv::dilate(segmented, segmented, cv::getStructuringElement(cv::MORPH_RECT, {k, k}));
+  }
+  cv::Mat roi_union = cv::Mat::zeros(ref.mask.size(), CV_8UC1);
+  for (const GridRoi& roi : rois) {
+    if (!roi.touches_border) roi_union.setTo(255, roi.mask);
+  }
+  cv::Mat depth_mask;
+  if (options_.segment_margin_px >= 0) {
+    cv::bitwise_and(roi_union, segmented, depth_mask);
+  } else {
+    depth_mask = roi_union;  // the whole RoI cells
+  }
+  return depth_mask;
+}
+
+void SemanticMapper::PositionRois(const std::vector<GridRoi>& rois,
+                                  const std::vector<DepthPixel>& pixels,
+                                  const std::vector<double>& prior, BatchRecord* record,
+                                  std::vector<BatchObject>* batch_objects,
+                                  std::vector<size_t>* record_of) const {
+  for (size_t roi_index = 0; roi_index < rois.size(); ++roi_index) {
+    const GridRoi& roi = rois[roi_index];
+    BatchObjectRecord r;
+    r.roi_centre_px = roi.centre_px;
+    r.roi_cells = static_cast<int>(roi.cells.size());
+    r.touches_border = roi.touches_border;
+    if (roi.touches_border) {
+      record->objects.push_back(r);
+      continue;
+    }
+    std::vector<Eigen::Vector3d> points;
+    for (const DepthPixel& p : pixels) {
+      if (roi.mask.at<uint8_t>(p.pixel.y(), p.pixel.x()) != 0)
+        points.push_back(p.point_ref);
+    }
+    // Our addition to Section 3.2.2: strings that overlap in the image share
+    // a RoI; their clouds lie apart in depth and are positioned separately.
+    std::vector<std::vector<Eigen::Vector3d>> clusters =
+        SplitClusters(points, options_.cluster_tolerance_x_depth * prior[roi_index],
+                      options_.positioning.min_points, options_.min_cluster_share);
+    if (clusters.empty()) {
+      r.depth_points = static_cast<int>(points.size());
+      record->objects.push_back(r);
+      continue;
+    }
+    for (std::vector<Eigen::Vector3d>& cluster : clusters) {
+      BatchObjectRecord c = r;
+      c.depth_points = static_cast<int>(cluster.size());
+      for (const Eigen::Vector3d& p : cluster) c.raw_centroid_ref += p;
+      c.raw_centroid_ref /= static_cast<double>(cluster.size());
+      if (std::optional<PositionedObject> o =
+              PositionObject(cluster, options_.positioning)) {
+        c.weight = static_cast<int>(o->inliers.size());
+        c.centroid_ref = o->centroid;
+        BatchObject b;
+        b.centroid_ref = o->centroid;
+        b.points_ref = std::move(o->inliers);
+        b.roi = roi;
+        b.weight = c.weight;
+        batch_objects->push_back(std::move(b));
+        record_of->push_back(record->objects.size());
+      }
+      record->objects.push_back(c);
+    }
+  }
 }
 
 // d_ini of eq. 5 per RoI (our choice): the paper fixes it at 3 m for its

@@ -188,6 +188,18 @@ class SemanticMapper {
   std::vector<double> PriorDepths(const WindowKeyframe& reference,
                                   const std::vector<GridRoi>& rois,
                                   const cv::Mat& depth_mask) const;
+  // The pixels whose depth a batch restores: the segmented area of the
+  // reference's RoIs not touching the border (see RunBatch).
+  cv::Mat DepthMask(const WindowKeyframe& reference,
+                    const std::vector<GridRoi>& rois) const;
+  // Within-batch positioning per RoI (Section 3.2.2): each RoI's record
+  // (one per depth cluster) into `record`, and the positioned objects with
+  // the index of their record in `record_of`.
+  void PositionRois(const std::vector<GridRoi>& rois,
+                    const std::vector<DepthPixel>& pixels,
+                    const std::vector<double>& prior, BatchRecord* record,
+                    std::vector<BatchObject>* batch_objects,
+                    std::vector<size_t>* record_of) const;
   ObjectMap::PoseLookup Lookup() const;
   void StartGeo();  // a fresh association and Algorithm 1, with a survey
   void UpdateGeo(const BatchRecord& record, const Rigid3d& world_from_reference);

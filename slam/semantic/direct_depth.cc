@@ -347,6 +347,86 @@ std::vector<DepthPixel> EstimateDepths(const Camera& camera, const DepthView& re
   return EstimateDepths(camera, reference, later, mask, prior, options, stats);
 }
 
+namespace {
+
+// One later view's epipolar search for every selected pixel, fused into
+// its inverse-depth estimate (eq. 8); counts into `stats`.
+void SearchView(const Camera& camera, const View& view, const DirectDepthOptions& options,
+                double pixel_angle, Selection* selection, DirectDepthStats* stats) {
+  const int block_size = options.block_px * options.block_px;
+  // Pixels are independent: searched in parallel stripes, each pixel's
+  // result the same on any thread count (deterministic).
+  std::atomic<int> searched{0}, matches{0};
+  const int count = static_cast<int>(selection->pixels.size());
+  cv::parallel_for_(
+      cv::Range(0, count),
+      [&](const cv::Range& range) {
+        std::vector<double> scores;
+        scores.reserve(2 * (camera.width + camera.height));
+        int stripe_searched = 0, stripe_matches = 0;
+        for (int i = range.start; i < range.end; ++i) {
+          PixelState& state = selection->pixels[i];
+          if (options.give_up_after_misses > 0 && state.observations == 0 &&
+              state.misses >= options.give_up_after_misses) {
+            continue;
+          }
+          const double sigma = std::sqrt(state.variance);
+          const double rho_lo = std::max(0.0, state.mu - options.search_sigmas * sigma);
+          const double rho_hi = state.mu + options.search_sigmas * sigma;
+          double rho = 0.0;
+          const SearchResult result = SearchEpipolar(
+              camera, view, state, selection->blocks.data() + i * block_size, rho_lo,
+              rho_hi, options, &scores, &rho);
+          if (result == SearchResult::kNotSearched) continue;
+          ++stripe_searched;
+          if (result != SearchResult::kMatch) {
+            ++state.misses;
+            continue;
+          }
+          ++stripe_matches;
+          // Eq. 8 in inverse range, then to inverse z: 1/z = |ray| / range.
+          const double ray_norm = state.ray.norm();
+          const double sigma_obs =
+              ray_norm * DisparityInverseRangeSigma(state.ray / ray_norm, ray_norm / rho,
+                                                    view.cur_centre_ref, pixel_angle);
+          const InverseDepthGaussian fused =
+              FuseInverseDepth({state.mu, state.variance}, {rho, sigma_obs * sigma_obs});
+          state.mu = fused.mean;
+          state.variance = fused.variance;
+          ++state.observations;
+        }
+        searched += stripe_searched;
+        matches += stripe_matches;
+      },
+      16);
+  stats->searched += searched;
+  stats->matches += matches;
+}
+
+// The estimates to keep, as points in the reference camera.
+std::vector<DepthPixel> Trusted(const Selection& selection,
+                                const DirectDepthOptions& options) {
+  // Sec. 3.2.1, last paragraph: drop untrustworthy estimates.
+  std::vector<DepthPixel> out;
+  for (const PixelState& state : selection.pixels) {
+    const double sigma = std::sqrt(state.variance);
+    if (state.observations < options.min_observations || !(sigma <= state.max_sigma) ||
+        !(state.mu > 0.0)) {
+      continue;
+    }
+    DepthPixel pixel;
+    pixel.pixel = state.pixel;
+    pixel.inverse_depth = state.mu;
+    pixel.sigma = sigma;
+    pixel.observations = state.observations;
+    pixel.point_ref = state.ray / state.mu;
+    out.push_back(pixel);
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<DepthPixel> EstimateDepths(const Camera& camera, const DepthView& reference,
                                        const std::vector<DepthView>& later,
                                        const cv::Mat& mask, const cv::Mat& prior_depth,
@@ -370,7 +450,6 @@ std::vector<DepthPixel> EstimateDepths(const Camera& camera, const DepthView& re
       selection.pixels.empty() ? 1.0 : 1.0 / selection.pixels[0].mu;
   s.selected = int(selection.pixels.size());
 
-  const int block_size = options.block_px * options.block_px;
   const double pixel_angle = 2.0 * std::atan(1.0 / (camera.fx + camera.fy));
   const Rigid3d world_from_ref = reference.cam_from_world.Inverse();
   View view;
@@ -382,71 +461,10 @@ std::vector<DepthPixel> EstimateDepths(const Camera& camera, const DepthView& re
     // No baseline, no depth (a pure rotation carries no parallax).
     if (!(view.cur_centre_ref.norm() > 1e-9 * depth_scale)) continue;
     later_view.gray.convertTo(view.image, CV_32F, 1.0, -kGreyOffset);
-    // Pixels are independent: searched in parallel stripes, each pixel's
-    // result the same on any thread count (deterministic).
-    std::atomic<int> searched{0}, matches{0};
-    const int count = static_cast<int>(selection.pixels.size());
-    cv::parallel_for_(
-        cv::Range(0, count),
-        [&](const cv::Range& range) {
-          std::vector<double> scores;
-          scores.reserve(2 * (camera.width + camera.height));
-          int stripe_searched = 0, stripe_matches = 0;
-          for (int i = range.start; i < range.end; ++i) {
-            PixelState& state = selection.pixels[i];
-            if (options.give_up_after_misses > 0 && state.observations == 0 &&
-                state.misses >= options.give_up_after_misses) {
-              continue;
-            }
-            const double sigma = std::sqrt(state.variance);
-            const double rho_lo = std::max(0.0, state.mu - options.search_sigmas * sigma);
-            const double rho_hi = state.mu + options.search_sigmas * sigma;
-            double rho = 0.0;
-            const SearchResult result = SearchEpipolar(
-                camera, view, state, selection.blocks.data() + i * block_size, rho_lo,
-                rho_hi, options, &scores, &rho);
-            if (result == SearchResult::kNotSearched) continue;
-            ++stripe_searched;
-            if (result != SearchResult::kMatch) {
-              ++state.misses;
-              continue;
-            }
-            ++stripe_matches;
-            // Eq. 8 in inverse range, then to inverse z: 1/z = |ray| / range.
-            const double ray_norm = state.ray.norm();
-            const double sigma_obs = ray_norm * DisparityInverseRangeSigma(
-                                                    state.ray / ray_norm, ray_norm / rho,
-                                                    view.cur_centre_ref, pixel_angle);
-            const InverseDepthGaussian fused = FuseInverseDepth(
-                {state.mu, state.variance}, {rho, sigma_obs * sigma_obs});
-            state.mu = fused.mean;
-            state.variance = fused.variance;
-            ++state.observations;
-          }
-          searched += stripe_searched;
-          matches += stripe_matches;
-        },
-        16);
-    s.searched += searched;
-    s.matches += matches;
+    SearchView(camera, view, options, pixel_angle, &selection, &s);
   }
 
-  // Sec. 3.2.1, last paragraph: drop untrustworthy estimates.
-  std::vector<DepthPixel> out;
-  for (const PixelState& state : selection.pixels) {
-    const double sigma = std::sqrt(state.variance);
-    if (state.observations < options.min_observations || !(sigma <= state.max_sigma) ||
-        !(state.mu > 0.0)) {
-      continue;
-    }
-    DepthPixel pixel;
-    pixel.pixel = state.pixel;
-    pixel.inverse_depth = state.mu;
-    pixel.sigma = sigma;
-    pixel.observations = state.observations;
-    pixel.point_ref = state.ray / state.mu;
-    out.push_back(pixel);
-  }
+  std::vector<DepthPixel> out = Trusted(selection, options);
   s.kept = int(out.size());
   return out;
 }

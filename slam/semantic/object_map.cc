@@ -171,11 +171,10 @@ ObjectMap::BatchResult ObjectMap::AddBatch(uint64_t batch, uint64_t reference_ke
   BatchResult result;
   result.object_ids.assign(n, 0);
   std::vector<bool> assigned(n, false);
-  const auto observation_of = [&](int i) {
-    return ObjectObservation{
-        batch, reference_keyframe, objects[i].centroid_ref, objects[i].weight,
-        MeanDistance(objects[i].centroid_ref, objects[i].points_ref)};
-  };
+  std::vector<ObjectObservation> observations;
+  for (const BatchObject& object : objects)
+    observations.push_back({batch, reference_keyframe, object.centroid_ref, object.weight,
+                            MeanDistance(object.centroid_ref, object.points_ref)});
 
   // 1. Known objects: associate (Sec. 3.2.3) and fuse (eq. 2-3).
   std::vector<Eigen::Vector3d> targets;
@@ -183,36 +182,86 @@ ObjectMap::BatchResult ObjectMap::AddBatch(uint64_t batch, uint64_t reference_ke
   std::vector<Match> compatible;
   const std::vector<Match> fused =
       Associate(targets, ref_from_world, camera, objects, assigned, &compatible);
-  // A mapped object that passed both gates for a batch object fused into
-  // another, and took no batch object itself, is a second copy of that object
-  // (our addition): it merges into the earlier of the two after this batch.
-  std::vector<std::pair<int, int>> copies;  // (id kept, id merged away)
-  {
-    std::vector<int> target_of_object(objects.size(), -1);
-    std::vector<bool> target_fused(objects_.size(), false);
-    for (const Match& match : fused) {
-      target_of_object[match.object] = match.target;
-      target_fused[match.target] = true;
-    }
-    for (const Match& pair : compatible) {
-      const int other = target_of_object[pair.object];
-      if (other < 0 || other == pair.target || target_fused[pair.target]) continue;
-      const int a = objects_[other].id, b = objects_[pair.target].id;
-      copies.push_back({std::min(a, b), std::max(a, b)});
-    }
-  }
+  const std::vector<std::pair<int, int>> copies =
+      CopiesOf(fused, compatible, objects.size());
   for (const Match& match : fused) {
     MappedObject& object = objects_[match.target];
-    object.observations.push_back(observation_of(match.object));
+    object.observations.push_back(observations[match.object]);
     Fuse(object.observations, &object.centroid_world, &object.weight);
     assigned[match.object] = true;
     result.object_ids[match.object] = object.id;
     ++result.fused;
   }
+  CountVisibility(fused, ref_from_world, camera);
 
-  // Visibility bookkeeping of the objects that existed before this batch; an
-  // object observed now counts as visible and found wherever it projects, so
-  // it is never culled in a batch that observed it.
+  // 2. Candidates seen in the previous batch, by the same rule against their
+  // fused position. Sec. 3.2.3 asks for three *consecutive* batches, so a
+  // candidate that missed a batch (or whose batch index is not the previous
+  // one) cannot be extended; it is dropped below and a re-sighting starts a new
+  // candidate.
+  std::vector<int> candidate_of_object(n, -1);
+  targets.clear();
+  std::vector<int> target_candidate;
+  for (size_t c = 0; c < candidates_.size(); ++c) {
+    if (candidates_[c].last_batch + 1 != batch) continue;
+    targets.push_back(candidates_[c].centroid_world);
+    target_candidate.push_back(static_cast<int>(c));
+  }
+  for (const Match& match :
+       Associate(targets, ref_from_world, camera, objects, assigned)) {
+    Candidate& candidate = candidates_[target_candidate[match.target]];
+    candidate.observations.push_back(observations[match.object]);
+    Fuse(candidate.observations, &candidate.centroid_world, &candidate.weight);
+    candidate.last_batch = batch;
+    ++candidate.batches;
+    assigned[match.object] = true;
+    candidate_of_object[match.object] = target_candidate[match.target];
+  }
+
+  // 3. Unmatched objects start candidates ("temporarily recorded as potential
+  // new objects").
+  for (int i = 0; i < n; ++i) {
+    if (assigned[i]) continue;
+    Candidate candidate;
+    candidate.observations.push_back(observations[i]);
+    Fuse(candidate.observations, &candidate.centroid_world, &candidate.weight);
+    candidate.last_batch = batch;
+    candidate.batches = 1;
+    candidate_of_object[i] = static_cast<int>(candidates_.size());
+    candidates_.push_back(std::move(candidate));
+  }
+
+  PromoteCandidates(batch, candidate_of_object, &result);
+  MergeCopies(copies);
+  MergeDuplicates();
+  for (int& id : result.object_ids) id = CurrentId(id);
+  ForgetUnreferencedKeyframes();
+  return result;
+}
+
+std::vector<std::pair<int, int>> ObjectMap::CopiesOf(const std::vector<Match>& fused,
+                                                     const std::vector<Match>& compatible,
+                                                     size_t batch_objects) const {
+  std::vector<std::pair<int, int>> copies;  // (id kept, id merged away)
+  std::vector<int> target_of_object(batch_objects, -1);
+  std::vector<bool> target_fused(objects_.size(), false);
+  for (const Match& match : fused) {
+    target_of_object[match.object] = match.target;
+    target_fused[match.target] = true;
+  }
+  for (const Match& pair : compatible) {
+    const int other = target_of_object[pair.object];
+    if (other < 0 || other == pair.target || target_fused[pair.target]) continue;
+    const int a = objects_[other].id, b = objects_[pair.target].id;
+    copies.push_back({std::min(a, b), std::max(a, b)});
+  }
+  return copies;
+}
+
+void ObjectMap::CountVisibility(const std::vector<Match>& fused,
+                                const Rigid3d& ref_from_world, const Camera& camera) {
+  // An object observed now counts as visible and found wherever it
+  // projects, so it is never culled in a batch that observed it.
   std::vector<bool> observed(objects_.size(), false);
   for (const Match& match : fused) observed[match.target] = true;
   for (size_t k = 0; k < objects_.size(); ++k) {
@@ -236,53 +285,18 @@ ObjectMap::BatchResult ObjectMap::AddBatch(uint64_t batch, uint64_t reference_ke
     objects_.erase(std::remove_if(objects_.begin(), objects_.end(), unfound),
                    objects_.end());
   }
+}
 
-  // 2. Candidates seen in the previous batch, by the same rule against their
-  // fused position. Sec. 3.2.3 asks for three *consecutive* batches, so a
-  // candidate that missed a batch (or whose batch index is not the previous
-  // one) cannot be extended; it is dropped below and a re-sighting starts a new
-  // candidate.
-  std::vector<int> candidate_of_object(n, -1);
-  targets.clear();
-  std::vector<int> target_candidate;
-  for (size_t c = 0; c < candidates_.size(); ++c) {
-    if (candidates_[c].last_batch + 1 != batch) continue;
-    targets.push_back(candidates_[c].centroid_world);
-    target_candidate.push_back(static_cast<int>(c));
-  }
-  for (const Match& match :
-       Associate(targets, ref_from_world, camera, objects, assigned)) {
-    Candidate& candidate = candidates_[target_candidate[match.target]];
-    candidate.observations.push_back(observation_of(match.object));
-    Fuse(candidate.observations, &candidate.centroid_world, &candidate.weight);
-    candidate.last_batch = batch;
-    ++candidate.batches;
-    assigned[match.object] = true;
-    candidate_of_object[match.object] = target_candidate[match.target];
-  }
-
-  // 3. Unmatched objects start candidates ("temporarily recorded as potential
-  // new objects").
-  for (int i = 0; i < n; ++i) {
-    if (assigned[i]) continue;
-    Candidate candidate;
-    candidate.observations.push_back(observation_of(i));
-    Fuse(candidate.observations, &candidate.centroid_world, &candidate.weight);
-    candidate.last_batch = batch;
-    candidate.batches = 1;
-    candidate_of_object[i] = static_cast<int>(candidates_.size());
-    candidates_.push_back(std::move(candidate));
-  }
-
-  // 4. Confirm candidates seen in confirm_batches consecutive batches (ids in
-  // input order), drop those not seen in this batch.
+void ObjectMap::PromoteCandidates(uint64_t batch,
+                                  const std::vector<int>& candidate_of_object,
+                                  BatchResult* result) {
   std::vector<bool> promoted(candidates_.size(), false);
-  for (int i = 0; i < n; ++i) {
+  for (size_t i = 0; i < candidate_of_object.size(); ++i) {
     const int c = candidate_of_object[i];
     if (c < 0) continue;
     Candidate& candidate = candidates_[c];
     if (candidate.batches < options_.confirm_batches) {
-      ++result.candidates;
+      ++result->candidates;
       continue;
     }
     MappedObject object;
@@ -292,8 +306,8 @@ ObjectMap::BatchResult ObjectMap::AddBatch(uint64_t batch, uint64_t reference_ke
     object.observations = std::move(candidate.observations);
     objects_.push_back(std::move(object));
     promoted[c] = true;
-    result.object_ids[i] = objects_.back().id;
-    ++result.created;
+    result->object_ids[i] = objects_.back().id;
+    ++result->created;
   }
   std::vector<Candidate> alive;
   for (size_t c = 0; c < candidates_.size(); ++c) {
@@ -302,6 +316,9 @@ ObjectMap::BatchResult ObjectMap::AddBatch(uint64_t batch, uint64_t reference_ke
     }
   }
   candidates_ = std::move(alive);
+}
+
+void ObjectMap::MergeCopies(const std::vector<std::pair<int, int>>& copies) {
   const auto index_of = [&](int id) {
     for (size_t k = 0; k < objects_.size(); ++k)
       if (objects_[k].id == id) return static_cast<int>(k);
@@ -311,10 +328,9 @@ ObjectMap::BatchResult ObjectMap::AddBatch(uint64_t batch, uint64_t reference_ke
     const int i = index_of(CurrentId(keep)), j = index_of(CurrentId(drop));
     if (i >= 0 && j >= 0 && i != j) MergeInto(std::min(i, j), std::max(i, j));
   }
-  MergeDuplicates();
-  for (int& id : result.object_ids) id = CurrentId(id);
+}
 
-  // Forget poses of keyframes no observation refers to any more.
+void ObjectMap::ForgetUnreferencedKeyframes() {
   std::set<uint64_t> referenced;
   for (const MappedObject& object : objects_) {
     for (const ObjectObservation& o : object.observations)
@@ -328,7 +344,6 @@ ObjectMap::BatchResult ObjectMap::AddBatch(uint64_t batch, uint64_t reference_ke
   for (auto it = world_from_keyframe_.begin(); it != world_from_keyframe_.end();) {
     it = referenced.count(it->first) > 0 ? std::next(it) : world_from_keyframe_.erase(it);
   }
-  return result;
 }
 
 void ObjectMap::Refresh(const PoseLookup& lookup) {

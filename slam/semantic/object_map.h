@@ -14,6 +14,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -180,6 +181,24 @@ class ObjectMap {
   // weight shaped by depth_sigma_ratio) and weight sum.
   void Fuse(const std::vector<ObjectObservation>& observations,
             Eigen::Vector3d* centroid_world, double* weight) const;
+  // AddBatch's steps. A mapped object that passed both gates for a batch
+  // object fused into another, and took no batch object itself, is a second
+  // copy of that object (our addition): CopiesOf gives those pairs (id kept,
+  // id merged away), which merge after the batch (MergeCopies).
+  std::vector<std::pair<int, int>> CopiesOf(const std::vector<Match>& fused,
+                                            const std::vector<Match>& compatible,
+                                            size_t batch_objects) const;
+  // Visibility bookkeeping of the objects that existed before this batch,
+  // and the culling of those in view long and never found (cull_unfound_batches).
+  void CountVisibility(const std::vector<Match>& fused, const Rigid3d& ref_from_world,
+                       const Camera& camera);
+  // 4. Candidates seen in confirm_batches consecutive batches become objects
+  // (ids in batch-object order); those not seen in `batch` are dropped.
+  void PromoteCandidates(uint64_t batch, const std::vector<int>& candidate_of_object,
+                         BatchResult* result);
+  void MergeCopies(const std::vector<std::pair<int, int>>& copies);
+  // Forgets poses of keyframes no observation refers to any more.
+  void ForgetUnreferencedKeyframes();
   // Re-fuses every mapped object and candidate from the keyframe poses.
   void RefuseAll();
   // Merges mapped objects lying inside a larger one (see merge_radius_ratio; the later

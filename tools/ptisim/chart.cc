@@ -73,11 +73,14 @@ void Chart::Points(std::vector<cv::Point2d> points, cv::Scalar rgb, std::string 
 
 void Chart::Marker(double x, cv::Scalar rgb) { markers_.push_back({x, rgb}); }
 
-cv::Mat Chart::Render() const {
-  cv::Mat image(size_, CV_8UC3, kPaper);
-  cv::putText(image, title_, {12, 22}, kFont, 0.55, kInk, 1, cv::LINE_AA);
-  const cv::Rect plot(70, 44, size_.width - 90, size_.height - 100);
+cv::Point Chart::Axes::ToPx(const cv::Point2d& p) const {
+  return cv::Point(
+      static_cast<int>(std::lround(plot.x + (p.x - x_lo) / (x_hi - x_lo) * plot.width)),
+      static_cast<int>(std::lround(plot.y + plot.height -
+                                   (p.y - y_lo) / (y_hi - y_lo) * plot.height)));
+}
 
+bool Chart::FitAxes(Axes* axes) const {
   Range x, y;
   for (const Series& s : series_) {
     for (const cv::Point2d& p : s.points) {
@@ -86,17 +89,13 @@ cv::Mat Chart::Render() const {
       y.Add(p.y);
     }
   }
-  if (x.empty() || y.empty()) {
-    cv::putText(image, "no data",
-                {plot.x + plot.width / 2 - 30, plot.y + plot.height / 2}, kFont, 0.6,
-                kInk, 1, cv::LINE_AA);
-    return image;
-  }
+  if (x.empty() || y.empty()) return false;
   for (const auto& [mx, colour] : markers_) x.Add(mx);
   if (y_from_zero_) y.lo = std::min(y.lo, 0.0);
   x.Pad();
   y.Pad();
   if (y_from_zero_ && y.lo < 0 && y.lo > -0.2 * (y.hi - y.lo)) y.lo = 0.0;
+  const cv::Rect& plot = axes->plot;
   if (equal_aspect_) {
     // Widen the narrower range so a unit has one length in pixels.
     const double sx = (x.hi - x.lo) / plot.width, sy = (y.hi - y.lo) / plot.height;
@@ -110,41 +109,45 @@ cv::Mat Chart::Render() const {
       x.hi += grow;
     }
   }
-  const auto to_px = [&](const cv::Point2d& p) {
-    return cv::Point(
-        static_cast<int>(std::lround(plot.x + (p.x - x.lo) / (x.hi - x.lo) * plot.width)),
-        static_cast<int>(std::lround(plot.y + plot.height -
-                                     (p.y - y.lo) / (y.hi - y.lo) * plot.height)));
-  };
+  axes->x_lo = x.lo;
+  axes->x_hi = x.hi;
+  axes->y_lo = y.lo;
+  axes->y_hi = y.hi;
+  return true;
+}
 
-  // Grid and ticks.
-  const double x_step = TickStep(x.hi - x.lo, 8), y_step = TickStep(y.hi - y.lo, 6);
-  for (double t = std::ceil(x.lo / x_step) * x_step; t <= x.hi; t += x_step) {
-    const int px = to_px({t, y.lo}).x;
-    cv::line(image, {px, plot.y}, {px, plot.y + plot.height}, kGrid, 1);
+void Chart::DrawFrame(const Axes& axes, cv::Mat* image) const {
+  const cv::Rect& plot = axes.plot;
+  const double x_step = TickStep(axes.x_hi - axes.x_lo, 8);
+  const double y_step = TickStep(axes.y_hi - axes.y_lo, 6);
+  for (double t = std::ceil(axes.x_lo / x_step) * x_step; t <= axes.x_hi; t += x_step) {
+    const int px = axes.ToPx({t, axes.y_lo}).x;
+    cv::line(*image, {px, plot.y}, {px, plot.y + plot.height}, kGrid, 1);
     const std::string text = TickText(t, x_step);
-    cv::putText(image, text, {px - 4 * static_cast<int>(text.size()), plot.br().y + 16},
+    cv::putText(*image, text, {px - 4 * static_cast<int>(text.size()), plot.br().y + 16},
                 kFont, kTextScale, kInk, 1, cv::LINE_AA);
   }
-  for (double t = std::ceil(y.lo / y_step) * y_step; t <= y.hi; t += y_step) {
-    const int py = to_px({x.lo, t}).y;
-    cv::line(image, {plot.x, py}, {plot.x + plot.width, py}, kGrid, 1);
+  for (double t = std::ceil(axes.y_lo / y_step) * y_step; t <= axes.y_hi; t += y_step) {
+    const int py = axes.ToPx({axes.x_lo, t}).y;
+    cv::line(*image, {plot.x, py}, {plot.x + plot.width, py}, kGrid, 1);
     const std::string text = TickText(t, y_step);
-    cv::putText(image, text, {plot.x - 8 - 8 * static_cast<int>(text.size()), py + 4},
+    cv::putText(*image, text, {plot.x - 8 - 8 * static_cast<int>(text.size()), py + 4},
                 kFont, kTextScale, kInk, 1, cv::LINE_AA);
   }
-  cv::rectangle(image, plot, kInk, 1);
-  cv::putText(image, x_label_,
+  cv::rectangle(*image, plot, kInk, 1);
+  cv::putText(*image, x_label_,
               {plot.x + plot.width / 2 - 4 * static_cast<int>(x_label_.size()),
                size_.height - 14},
               kFont, 0.5, kInk, 1, cv::LINE_AA);
-  cv::putText(image, y_label_, {12, 38}, kFont, 0.45, kInk, 1, cv::LINE_AA);
+  cv::putText(*image, y_label_, {12, 38}, kFont, 0.45, kInk, 1, cv::LINE_AA);
+}
 
-  // Data, clipped to the plot.
-  cv::Mat area = image(plot);
+void Chart::DrawData(const Axes& axes, cv::Mat* image) const {
+  const cv::Rect& plot = axes.plot;
+  cv::Mat area = (*image)(plot);
   const cv::Point origin = plot.tl();
   for (const auto& [mx, colour] : markers_) {
-    const int px = to_px({mx, y.lo}).x - origin.x;
+    const int px = axes.ToPx({mx, axes.y_lo}).x - origin.x;
     cv::line(area, {px, 0}, {px, plot.height}, colour, 1);
   }
   for (const Series& s : series_) {
@@ -159,19 +162,21 @@ cv::Mat Chart::Render() const {
           flush();
           continue;
         }
-        run.push_back(to_px(p) - origin);
+        run.push_back(axes.ToPx(p) - origin);
       }
       flush();
     } else {
       for (const cv::Point2d& p : s.points) {
         if (std::isfinite(p.y))
-          cv::circle(area, to_px(p) - origin, s.size, s.rgb, -1, cv::LINE_AA);
+          cv::circle(area, axes.ToPx(p) - origin, s.size, s.rgb, -1, cv::LINE_AA);
       }
     }
   }
+}
 
-  // Legend, in the plot corner whose box hides the fewest data pixels (top
-  // right on ties), so it never covers the end of a curve it could avoid.
+// The legend goes in the plot corner whose box hides the fewest data pixels
+// (top right on ties), so it never covers the end of a curve it could avoid.
+void Chart::DrawLegend(const Axes& axes, cv::Mat* image) const {
   std::vector<const Series*> labelled;
   int text_width = 0;
   for (const Series& s : series_) {
@@ -180,7 +185,9 @@ cv::Mat Chart::Render() const {
     text_width = std::max(text_width,
                           cv::getTextSize(s.label, kFont, kTextScale, 1, nullptr).width);
   }
-  if (labelled.empty()) return image;
+  if (labelled.empty()) return;
+  const cv::Rect& plot = axes.plot;
+  const cv::Mat area = (*image)(plot);
   constexpr int kRow = 18, kInset = 4, kSwatch = 36;
   const cv::Size box(text_width + kSwatch + 8,
                      kRow * static_cast<int>(labelled.size()) + 6);
@@ -202,21 +209,39 @@ cv::Mat Chart::Render() const {
     const int hidden = cv::countNonZero(data_mask(candidate));
     if (hidden < fewest) {
       fewest = hidden;
-      legend = candidate + origin;
+      legend = candidate + plot.tl();
     }
   }
-  cv::rectangle(image, legend, kPaper, -1);
+  cv::rectangle(*image, legend, kPaper, -1);
   for (size_t row = 0; row < labelled.size(); ++row) {
     const Series& s = *labelled[row];
     const cv::Point at(legend.x + kSwatch - 4,
                        legend.y + kRow * static_cast<int>(row + 1));
     if (s.line) {
-      cv::line(image, {at.x - 26, at.y - 4}, {at.x - 6, at.y - 4}, s.rgb, 2, cv::LINE_AA);
+      cv::line(*image, {at.x - 26, at.y - 4}, {at.x - 6, at.y - 4}, s.rgb, 2,
+               cv::LINE_AA);
     } else {
-      cv::circle(image, {at.x - 16, at.y - 4}, 4, s.rgb, -1, cv::LINE_AA);
+      cv::circle(*image, {at.x - 16, at.y - 4}, 4, s.rgb, -1, cv::LINE_AA);
     }
-    cv::putText(image, s.label, at, kFont, kTextScale, kInk, 1, cv::LINE_AA);
+    cv::putText(*image, s.label, at, kFont, kTextScale, kInk, 1, cv::LINE_AA);
   }
+}
+
+cv::Mat Chart::Render() const {
+  cv::Mat image(size_, CV_8UC3, kPaper);
+  cv::putText(image, title_, {12, 22}, kFont, 0.55, kInk, 1, cv::LINE_AA);
+  Axes axes;
+  axes.plot = cv::Rect(70, 44, size_.width - 90, size_.height - 100);
+  if (!FitAxes(&axes)) {
+    cv::putText(
+        image, "no data",
+        {axes.plot.x + axes.plot.width / 2 - 30, axes.plot.y + axes.plot.height / 2},
+        kFont, 0.6, kInk, 1, cv::LINE_AA);
+    return image;
+  }
+  DrawFrame(axes, &image);
+  DrawData(axes, &image);
+  DrawLegend(axes, &image);
   return image;
 }
 

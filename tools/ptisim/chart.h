@@ -40,6 +40,19 @@ class Chart {
     bool line = true;
     int size = 2;  // thickness or radius
   };
+  // The plot's rectangle in the image and the data ranges it spans.
+  struct Axes {
+    cv::Rect plot;
+    double x_lo = 0.0, x_hi = 1.0, y_lo = 0.0, y_hi = 1.0;
+    cv::Point ToPx(const cv::Point2d& p) const;  // data units -> image pixels
+  };
+  // The ranges of the data and markers, padded, from zero, equal aspect as
+  // asked; false when there is no finite point.
+  bool FitAxes(Axes* axes) const;
+  void DrawFrame(const Axes& axes, cv::Mat* image) const;   // grid, ticks, labels
+  void DrawData(const Axes& axes, cv::Mat* image) const;    // markers, series, clipped
+  void DrawLegend(const Axes& axes, cv::Mat* image) const;  // in the emptiest corner
+
   std::string title_, x_label_, y_label_;
   cv::Size size_;
   std::vector<Series> series_;

@@ -105,6 +105,67 @@ void AddRenderInTurnFlag(CLI::App* cmd, bool* flag) {
                 "its own (slower; per-module times without the contention)");
 }
 
+// What the flight gave besides the system's own state.
+struct FlownRun {
+  std::vector<sim::LightingRecord> light;  // per frame
+  std::vector<double> render_frame_ms;
+  double wall_s = 0.0;
+};
+
+// Renders `frames` frames (ahead on a thread, unless `render_in_turn`) and
+// gives the system each admitted frame with its mask and the fixes before
+// it; the truth and visibility record every frame.
+FlownRun FlyAndTrack(Simulation* simulation, int frames, bool render_in_turn,
+                     const std::vector<slam::GnssFix>& fixes,
+                     HandedMaskSegmenter* segmenter, CameraClock* clock,
+                     InsulatorVisibility* visibility, SemanticTruth* truth,
+                     slam::System* system) {
+  FlownRun flown;
+  GnssFeed gnss_feed(fixes);
+  const auto start = std::chrono::steady_clock::now();
+  RenderAhead rendering(simulation, frames, 1,
+                        render_in_turn ? 0 : RenderAhead::kDefaultDepth);
+  while (std::optional<RenderAhead::Item> item = rendering.Next()) {
+    const SimulatedFrame& s = item->simulated;
+    const sim::RenderedFrame& frame = item->frame;
+    flown.render_frame_ms.push_back(item->render_ms);
+    truth->poses.push_back({s.poses.t_ns, s.poses.world_from_cam});
+    flown.light.push_back(s.lighting);
+    visibility->Add(frame.instance);
+    if (!clock->Admit(s.poses.t_ns)) continue;
+    // The grey image a sequence on disk would give (RGB PNG read as Rec.601
+    // luma), so `render` + `slam` and `run` see the same pixels.
+    cv::Mat gray;
+    cv::cvtColor(frame.rgb, gray, cv::COLOR_RGB2GRAY);
+    segmenter->Offer(s.poses.t_ns, s.segmentation);
+    gnss_feed.Until(s.poses.t_ns, system);
+    const slam::Stopwatch track_clock;
+    system->Track(gray, s.poses.t_ns);
+    clock->Tracked(track_clock.ElapsedMs());
+  }
+  system->Finish();
+  flown.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return flown;
+}
+
+// report.json's `configuration`: what the run was asked for.
+nlohmann::json RunConfiguration(const RunCliOptions& o, const Simulation& simulation,
+                                const slam::SystemOptions& options, int frames) {
+  return {{"scene", simulation.options().scene.scene},
+          {"plan", o.sim.plan},
+          {"lighting", o.sim.lighting},
+          {"seed", o.sim.scene.seed},
+          {"set", o.sim.scene.sets},
+          {"size", o.sim.size},
+          {"segmenter", o.sim.segmenter},
+          {"gnss", o.sim.gnss},
+          {"config", o.slam.config},
+          {"mode", slam::PipelineModeName(options.mode)},
+          {"frames", frames},
+          {"render_in_turn", o.render_in_turn}};
+}
+
 void Run(RunCliOptions o) {
   CheckSets(o.sim.scene.sets, kRunSetPrefixes);
   slam::SystemOptions options = o.slam.Load(o.sim.scene.sets);
@@ -136,46 +197,10 @@ void Run(RunCliOptions o) {
       frames > 0 ? simulation.GnssFixes(slam::NsToSeconds(
                        simulation.trajectory().FrameTimestampNs(frames - 1)))
                  : std::vector<slam::GnssFix>();
-  GnssFeed gnss_feed(fixes);
-  std::vector<sim::LightingRecord> light;
-  std::vector<double> render_frame_ms;
-  const auto start = std::chrono::steady_clock::now();
-  RenderAhead rendering(&simulation, frames, 1,
-                        o.render_in_turn ? 0 : RenderAhead::kDefaultDepth);
-  while (std::optional<RenderAhead::Item> item = rendering.Next()) {
-    const SimulatedFrame& s = item->simulated;
-    const sim::RenderedFrame& frame = item->frame;
-    render_frame_ms.push_back(item->render_ms);
-    truth.poses.push_back({s.poses.t_ns, s.poses.world_from_cam});
-    light.push_back(s.lighting);
-    visibility.Add(frame.instance);
-    if (!clock.Admit(s.poses.t_ns)) continue;
-    // The grey image a sequence on disk would give (RGB PNG read as Rec.601
-    // luma), so `render` + `slam` and `run` see the same pixels.
-    cv::Mat gray;
-    cv::cvtColor(frame.rgb, gray, cv::COLOR_RGB2GRAY);
-    segmenter->Offer(s.poses.t_ns, s.segmentation);
-    gnss_feed.Until(s.poses.t_ns, &system);
-    const slam::Stopwatch track_clock;
-    system.Track(gray, s.poses.t_ns);
-    clock.Tracked(track_clock.ElapsedMs());
-  }
-  system.Finish();
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  FlownRun flown = FlyAndTrack(&simulation, frames, o.render_in_turn, fixes,
+                               segmenter.get(), &clock, &visibility, &truth, &system);
   slam::WriteTumTrajectory(out.Path("groundtruth.txt"), truth.poses);
-  nlohmann::json config{{"scene", simulation.options().scene.scene},
-                        {"plan", o.sim.plan},
-                        {"lighting", o.sim.lighting},
-                        {"seed", o.sim.scene.seed},
-                        {"set", o.sim.scene.sets},
-                        {"size", o.sim.size},
-                        {"segmenter", o.sim.segmenter},
-                        {"gnss", o.sim.gnss},
-                        {"config", o.slam.config},
-                        {"mode", slam::PipelineModeName(options.mode)},
-                        {"frames", frames},
-                        {"render_in_turn", o.render_in_turn}};
+  const nlohmann::json config = RunConfiguration(o, simulation, options, frames);
   nlohmann::json report = WriteSlamResults(system, out.staging(), truth.poses, config);
   std::string gnss_table;
   if (simulation.gnss_options().profile.enabled() && !truth.poses.empty()) {
@@ -192,15 +217,16 @@ void Run(RunCliOptions o) {
   // Seen whole in at least a second of flight.
   truth.visible = visibility.Visible(static_cast<int>(simulation.fps()));
   WriteSemanticResults(system, out.staging(), survey, &truth, &report);
-  slam::WriteTextFile(out.Path("lighting.csv"), sim::LightingCsv(light));
-  AddFailureLight(light, &report);  // which light broke a failed run
-  const double render_ms_mean = slam::Summarize(render_frame_ms).mean;
+  slam::WriteTextFile(out.Path("lighting.csv"), sim::LightingCsv(flown.light));
+  AddFailureLight(flown.light, &report);  // which light broke a failed run
+  const double render_ms_mean = slam::Summarize(flown.render_frame_ms).mean;
   report["timing"]["render_ms_mean"] = render_ms_mean;
-  report["timing"]["wall_s"] = wall_s;
-  report["timing"]["render_ms"] = TimingJson(render_frame_ms);
+  report["timing"]["wall_s"] = flown.wall_s;
+  report["timing"]["render_ms"] = TimingJson(flown.render_frame_ms);
   report["timing"]["peak_rss_mib"] = PeakRssMib();
   slam::WriteTextFile(out.Path("report.json"), slam::JsonText(report));
-  WriteRunReport(out.staging(), report, PlotInputs(system, truth, std::move(light)));
+  WriteRunReport(out.staging(), report,
+                 PlotInputs(system, truth, std::move(flown.light)));
   out.Commit();
   PrintSlamSummary(report, report.value("ate_table", ""));
   std::printf("%s", gnss_table.c_str());
@@ -208,7 +234,7 @@ void Run(RunCliOptions o) {
   if (o.bench)
     std::printf("%s", FormatBenchTable(report, frames / simulation.fps()).c_str());
   std::printf("wrote %s: %d frames in %.1f s (rendering %.1f ms/frame)\n",
-              o.slam.out.c_str(), frames, wall_s, render_ms_mean);
+              o.slam.out.c_str(), frames, flown.wall_s, render_ms_mean);
 }
 
 }  // namespace

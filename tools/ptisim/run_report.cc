@@ -50,31 +50,39 @@ RunPlotInputs PlotInputs(const slam::System& system, const SemanticTruth& truth,
   return plots;
 }
 
-void WriteRunReport(const std::string& dir, const nlohmann::json& report,
-                    const RunPlotInputs& in) {
-  std::vector<Eigen::Vector3d> truth, estimate, objects, insulators;
-  for (const slam::StampedPose& p : in.truth)
-    truth.push_back(p.world_from_cam.translation);
-  for (const slam::TruthObject& t : in.insulators) insulators.push_back(t.position);
-  std::map<slam::TimestampNs, Eigen::Vector3d> truth_at;
-  for (const slam::StampedPose& p : in.truth)
-    truth_at[p.t_ns] = p.world_from_cam.translation;
-  const slam::TimestampNs t0 = in.truth.empty() ? 0 : in.truth.front().t_ns;
-  std::vector<cv::Point2d> error_cm;
-  if (in.truth_from_estimate) {
-    for (const slam::StampedPose& p : in.estimate) {
-      const Eigen::Vector3d e = *in.truth_from_estimate * p.world_from_cam.translation;
-      estimate.push_back(e);
-      const auto t = truth_at.find(p.t_ns);
-      if (t != truth_at.end())
-        error_cm.push_back(
-            {slam::NsToSeconds(p.t_ns - t0), 100.0 * (e - t->second).norm()});
-    }
-    for (const Eigen::Vector3d& o : in.objects_slam)
-      objects.push_back(*in.truth_from_estimate * o);
-  }
+namespace {
 
-  // Top (east, north) and side (east, up) views.
+// A run's positions for its plots, the estimate Sim(3)-aligned to the truth.
+struct RunPlotPoints {
+  std::vector<Eigen::Vector3d> truth, estimate, objects, insulators;
+  std::vector<cv::Point2d> error_cm;  // (t since the first true pose, s; ATE, cm)
+};
+
+RunPlotPoints PlotPoints(const RunPlotInputs& in) {
+  RunPlotPoints p;
+  for (const slam::StampedPose& pose : in.truth)
+    p.truth.push_back(pose.world_from_cam.translation);
+  for (const slam::TruthObject& t : in.insulators) p.insulators.push_back(t.position);
+  if (!in.truth_from_estimate) return p;
+  std::map<slam::TimestampNs, Eigen::Vector3d> truth_at;
+  for (const slam::StampedPose& pose : in.truth)
+    truth_at[pose.t_ns] = pose.world_from_cam.translation;
+  const slam::TimestampNs t0 = in.truth.empty() ? 0 : in.truth.front().t_ns;
+  for (const slam::StampedPose& pose : in.estimate) {
+    const Eigen::Vector3d e = *in.truth_from_estimate * pose.world_from_cam.translation;
+    p.estimate.push_back(e);
+    const auto t = truth_at.find(pose.t_ns);
+    if (t != truth_at.end())
+      p.error_cm.push_back(
+          {slam::NsToSeconds(pose.t_ns - t0), 100.0 * (e - t->second).norm()});
+  }
+  for (const Eigen::Vector3d& o : in.objects_slam)
+    p.objects.push_back(*in.truth_from_estimate * o);
+  return p;
+}
+
+// trajectory_top.png (east, north) and trajectory_side.png (east, up).
+void WriteTrajectoryViews(const std::string& dir, const RunPlotPoints& p) {
   const struct {
     const char* file;
     const char* title;
@@ -87,47 +95,74 @@ void WriteRunReport(const std::string& dir, const nlohmann::json& report,
   for (const auto& v : views) {
     Chart chart(v.title, "east, m", v.y_label);
     chart.EqualAspect();
-    chart.Line(Project(truth, 0, v.b), kTruthGrey, "truth", 3);
-    chart.Line(Project(estimate, 0, v.b), kEstimateBlue, "estimate", 1);
-    chart.Points(Project(insulators, 0, v.b), kInsulatorBlack, "insulators (truth)", 4);
-    chart.Points(Project(objects, 0, v.b), kObjectRed, "mapped objects", 3);
+    chart.Line(Project(p.truth, 0, v.b), kTruthGrey, "truth", 3);
+    chart.Line(Project(p.estimate, 0, v.b), kEstimateBlue, "estimate", 1);
+    chart.Points(Project(p.insulators, 0, v.b), kInsulatorBlack, "insulators (truth)", 4);
+    chart.Points(Project(p.objects, 0, v.b), kObjectRed, "mapped objects", 3);
     slam::WriteImage(dir + "/" + v.file, chart.Render());
   }
+}
 
+// ate_over_time.png, with the lighting steps marked.
+void WriteAteOverTime(const std::string& dir, const RunPlotPoints& p,
+                      const std::vector<sim::LightingRecord>& light) {
   Chart ate("ATE over time (Sim(3)-aligned; orange lines: light steps)", "t, s",
             "position error, cm");
   ate.YFromZero();
-  ate.Line(error_cm, kEstimateBlue, "error", 1);
-  const std::vector<double> events = LightingEvents(in.light);
+  ate.Line(p.error_cm, kEstimateBlue, "error", 1);
+  const std::vector<double> events = LightingEvents(light);
   for (double t : events) ate.Marker(t, kEventOrange);
   if (!events.empty())
     ate.Points({}, kEventOrange, std::to_string(events.size()) + " light steps");
   slam::WriteImage(dir + "/ate_over_time.png", ate.Render());
+}
 
-  // Object error per batch, one colour per mapped object.
-  const nlohmann::json& objects_json = report.value("objects", nlohmann::json::object());
-  const bool has_batches = objects_json.contains("factors");
-  if (has_batches) {
-    std::map<int, std::vector<cv::Point2d>> by_object;
-    for (const nlohmann::json& row : objects_json["factors"]["rows"])
-      by_object[row.value("object", 0)].push_back(
-          {row.value("t_s", 0.0), 100.0 * row.value("location_error_m", 0.0)});
-    Chart chart("Object error per batch (single-batch centroids against the truth)",
-                "reference keyframe t, s", "error, cm");
-    chart.YFromZero();
-    int i = 0;
-    for (const auto& [id, points] : by_object)
-      chart.Points(points, SeriesColour(i++), "object " + std::to_string(id), 4);
-    slam::WriteImage(dir + "/object_error.png", chart.Render());
-  }
+// object_error.png: the error per batch, one colour per mapped object.
+void WriteObjectErrorPlot(const std::string& dir, const nlohmann::json& objects_json) {
+  std::map<int, std::vector<cv::Point2d>> by_object;
+  for (const nlohmann::json& row : objects_json["factors"]["rows"])
+    by_object[row.value("object", 0)].push_back(
+        {row.value("t_s", 0.0), 100.0 * row.value("location_error_m", 0.0)});
+  Chart chart("Object error per batch (single-batch centroids against the truth)",
+              "reference keyframe t, s", "error, cm");
+  chart.YFromZero();
+  int i = 0;
+  for (const auto& [id, points] : by_object)
+    chart.Points(points, SeriesColour(i++), "object " + std::to_string(id), 4);
+  slam::WriteImage(dir + "/object_error.png", chart.Render());
+}
 
-  // report.md: the headline numbers and the plots.
+// report.md's rows on the object map and geo-positioning.
+std::string ObjectRows(const nlohmann::json& objects_json, const nlohmann::json& g) {
+  std::string md = "| objects mapped / visible | " +
+                   std::to_string(objects_json.value("mapped_visible", 0)) + " of " +
+                   std::to_string(objects_json.value("truth_visible", 0)) + ", " +
+                   std::to_string(objects_json.value("duplicates", 0)) + " duplicates, " +
+                   std::to_string(objects_json.value("ghosts", 0)) + " ghosts |\n";
+  md += "| fused object error RMSE | " + Number(objects_json, "rmse_m", 100, "%.2f cm") +
+        " |\n";
+  md += std::string("| automatic association | ") +
+        (g.value("association_correct", false) ? "right" : "wrong or incomplete") +
+        (g.contains("association_chosen_by") ? " (chosen by the GNSS fixes)" : "") +
+        " |\n";
+  md += "| geo error RMSE / max, online | " + Number(g, "rmse_m", 100, "%.2f cm") +
+        " / " + Number(g, "max_m", 100, "%.2f cm") +
+        " (from t = " + Number(g, "first_t_s", 1, "%.1f s") + ") |\n";
+  const nlohmann::json& final_geo = g.value("final", nlohmann::json::object());
+  md += "| geo error RMSE / max, final transform | " +
+        Number(final_geo, "rmse_m", 100, "%.2f cm") + " / " +
+        Number(final_geo, "max_m", 100, "%.2f cm") + " |\n";
+  return md;
+}
+
+// report.md: the headline numbers and the plots.
+std::string RunReportMarkdown(const nlohmann::json& report) {
   const nlohmann::json& c = report.value("configuration", nlohmann::json::object());
   const nlohmann::json& t = report.value("tracking", nlohmann::json::object());
   const nlohmann::json ate_json =
       report.contains("ate") ? report["ate"].value("sim3", nlohmann::json::object())
                              : nlohmann::json::object();
-  const nlohmann::json& g = report.value("geo", nlohmann::json::object());
+  const nlohmann::json& objects_json = report.value("objects", nlohmann::json::object());
   std::string md = "# PTI-Sim run report\n\n";
   md += "plan `" + c.value("plan", std::string("-")) + "`, lighting `" +
         c.value("lighting", std::string("-")) + "`, seed " +
@@ -149,26 +184,8 @@ void WriteRunReport(const std::string& dir, const nlohmann::json& report,
       "| loops closed | " +
       std::to_string(report.value("loops", nlohmann::json::object()).value("closed", 0)) +
       " |\n";
-  if (objects_json.contains("count")) {
-    md += "| objects mapped / visible | " +
-          std::to_string(objects_json.value("mapped_visible", 0)) + " of " +
-          std::to_string(objects_json.value("truth_visible", 0)) + ", " +
-          std::to_string(objects_json.value("duplicates", 0)) + " duplicates, " +
-          std::to_string(objects_json.value("ghosts", 0)) + " ghosts |\n";
-    md += "| fused object error RMSE | " +
-          Number(objects_json, "rmse_m", 100, "%.2f cm") + " |\n";
-    md += std::string("| automatic association | ") +
-          (g.value("association_correct", false) ? "right" : "wrong or incomplete") +
-          (g.contains("association_chosen_by") ? " (chosen by the GNSS fixes)" : "") +
-          " |\n";
-    md += "| geo error RMSE / max, online | " + Number(g, "rmse_m", 100, "%.2f cm") +
-          " / " + Number(g, "max_m", 100, "%.2f cm") +
-          " (from t = " + Number(g, "first_t_s", 1, "%.1f s") + ") |\n";
-    const nlohmann::json& final_geo = g.value("final", nlohmann::json::object());
-    md += "| geo error RMSE / max, final transform | " +
-          Number(final_geo, "rmse_m", 100, "%.2f cm") + " / " +
-          Number(final_geo, "max_m", 100, "%.2f cm") + " |\n";
-  }
+  if (objects_json.contains("count"))
+    md += ObjectRows(objects_json, report.value("geo", nlohmann::json::object()));
   const nlohmann::json& timing = report.value("timing", nlohmann::json::object());
   md +=
       "| track median | " +
@@ -177,8 +194,21 @@ void WriteRunReport(const std::string& dir, const nlohmann::json& report,
   md +=
       "\n![top view](trajectory_top.png)\n![side view](trajectory_side.png)\n"
       "![ATE over time](ate_over_time.png)\n";
-  if (has_batches) md += "![object error per batch](object_error.png)\n";
-  slam::WriteTextFile(dir + "/report.md", md);
+  if (objects_json.contains("factors"))
+    md += "![object error per batch](object_error.png)\n";
+  return md;
+}
+
+}  // namespace
+
+void WriteRunReport(const std::string& dir, const nlohmann::json& report,
+                    const RunPlotInputs& in) {
+  const RunPlotPoints points = PlotPoints(in);
+  WriteTrajectoryViews(dir, points);
+  WriteAteOverTime(dir, points, in.light);
+  const nlohmann::json& objects_json = report.value("objects", nlohmann::json::object());
+  if (objects_json.contains("factors")) WriteObjectErrorPlot(dir, objects_json);
+  slam::WriteTextFile(dir + "/report.md", RunReportMarkdown(report));
 }
 
 void WriteSweepReport(const std::string& dir, const MergeInput& input,

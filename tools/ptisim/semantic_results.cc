@@ -185,15 +185,12 @@ nlohmann::json FactorTable(const std::vector<slam::ObservationFactors>& rows,
   return table;
 }
 
-// Object errors (Tables 3, 4 and 6) and the association check.
-void EvaluateObjectMap(const slam::SemanticSnapshot& s,
-                       const std::optional<slam::Survey>& survey,
-                       const SemanticTruth& truth, const Eigen::Vector2d& image_centre_px,
-                       nlohmann::json* report) {
-  nlohmann::json& objects = (*report)["objects"];
-  objects["truth_visible"] = static_cast<int>(truth.visible.size());
-  if (!truth.truth_from_slam) return;
-  const slam::Sim3d& align = *truth.truth_from_slam;
+// Each mapped object against its nearest true insulator (Table 4):
+// objects.per_object and the error summary. Returns object id -> the true
+// instance it was scored as (0: a ghost).
+std::map<int, int> ScoreMappedObjects(const slam::SemanticSnapshot& s,
+                                      const SemanticTruth& truth,
+                                      const slam::Sim3d& align, nlohmann::json* objects) {
   std::vector<std::pair<int, Eigen::Vector3d>> estimated;
   for (const slam::ObjectSnapshot& o : s.objects)
     estimated.push_back({o.object.id, align * o.object.centroid_world});
@@ -217,22 +214,29 @@ void EvaluateObjectMap(const slam::SemanticSnapshot& s,
     if (r.truth_instance != 0 && !r.duplicate && truth.visible.count(r.truth_instance))
       ++mapped_visible;
   }
-  objects["per_object"] = rows;
-  objects["mapped_visible"] = mapped_visible;
-  objects["duplicates"] = e.duplicates;
-  objects["ghosts"] = e.ghosts;
+  (*objects)["per_object"] = rows;
+  (*objects)["mapped_visible"] = mapped_visible;
+  (*objects)["duplicates"] = e.duplicates;
+  (*objects)["ghosts"] = e.ghosts;
   if (e.error.count > 0) {
     // The error's own count (true insulators scored, the closest estimate of
     // each) goes to "scored": it replaced `count`, the mapped objects, before.
     nlohmann::json error = slam::ToJson(e.error, "m");
     error["scored"] = error["count"];
     error.erase("count");
-    objects.update(error);
+    objects->update(error);
   }
+  return truth_of_object;
+}
 
-  // Per batch: each fused batch observation against its object's truth; the
-  // unfiltered centroid beside the filtered one (Table 3), and what the
-  // error goes with (Table 6).
+// Per batch: each fused batch observation against its object's truth; the
+// unfiltered centroid beside the filtered one (Table 3), and what the error
+// goes with (Table 6).
+void ScoreBatchObservations(const slam::SemanticSnapshot& s, const SemanticTruth& truth,
+                            const slam::Sim3d& align,
+                            const std::map<int, int>& truth_of_object,
+                            const Eigen::Vector2d& image_centre_px,
+                            nlohmann::json* objects) {
   std::map<int, Eigen::Vector3d> truth_position;
   for (const slam::TruthObject& t : truth.insulators)
     truth_position[t.instance] = t.position;
@@ -275,29 +279,48 @@ void EvaluateObjectMap(const slam::SemanticSnapshot& s,
       points_after += r.weight;
     }
   }
-  (*report)["objects"]["per_batch"] = Stats(filtered, "m");
-  (*report)["objects"]["filter"] = {{"unfiltered", Stats(unfiltered, "m")},
-                                    {"filtered", Stats(filtered, "m")},
-                                    {"points_before", points_before},
-                                    {"points_after", points_after}};
-  (*report)["objects"]["factors"] = FactorTable(factors, factor_t_s, factor_object);
+  (*objects)["per_batch"] = Stats(filtered, "m");
+  (*objects)["filter"] = {{"unfiltered", Stats(unfiltered, "m")},
+                          {"filtered", Stats(filtered, "m")},
+                          {"points_before", points_before},
+                          {"points_after", points_after}};
+  (*objects)["factors"] = FactorTable(factors, factor_t_s, factor_object);
+}
 
-  // Automatic association: right when every associated object names its
-  // true instance.
-  nlohmann::json& geo = (*report)["geo"];
+// Automatic association: right when every associated object names its true
+// instance.
+void ScoreAssociation(const slam::SemanticSnapshot& s,
+                      const std::optional<slam::Survey>& survey,
+                      const std::map<int, int>& truth_of_object, nlohmann::json* geo) {
   bool correct = s.match.ok() && survey.has_value();
   int right = 0, pairs = 0;
   for (const slam::ObjectSnapshot& o : s.objects) {
     if (!survey || o.survey_index < 0) continue;
     ++pairs;
-    const bool ok =
-        truth_of_object[o.object.id] == survey->objects[o.survey_index].instance;
+    const auto t = truth_of_object.find(o.object.id);
+    const bool ok = (t == truth_of_object.end() ? 0 : t->second) ==
+                    survey->objects[o.survey_index].instance;
     right += ok ? 1 : 0;
     correct = correct && ok;
   }
   correct = correct && pairs >= 3;
-  geo["association_correct"] = correct;
-  geo["association_right_pairs"] = right;
+  (*geo)["association_correct"] = correct;
+  (*geo)["association_right_pairs"] = right;
+}
+
+// Object errors (Tables 3, 4 and 6) and the association check.
+void EvaluateObjectMap(const slam::SemanticSnapshot& s,
+                       const std::optional<slam::Survey>& survey,
+                       const SemanticTruth& truth, const Eigen::Vector2d& image_centre_px,
+                       nlohmann::json* report) {
+  nlohmann::json& objects = (*report)["objects"];
+  objects["truth_visible"] = static_cast<int>(truth.visible.size());
+  if (!truth.truth_from_slam) return;
+  const slam::Sim3d& align = *truth.truth_from_slam;
+  const std::map<int, int> truth_of_object =
+      ScoreMappedObjects(s, truth, align, &objects);
+  ScoreBatchObservations(s, truth, align, truth_of_object, image_centre_px, &objects);
+  ScoreAssociation(s, survey, truth_of_object, &(*report)["geo"]);
 }
 
 // Objects, geo and semantic timings into `report`; evaluation with a truth.
@@ -504,8 +527,10 @@ void WriteSemanticResults(const slam::System& system, const std::string& dir,
   AddSemanticReport(system, s, enu, survey, truth, report);
 }
 
-std::string FormatSemanticTables(const nlohmann::json& report) {
-  if (!report.contains("objects")) return "";
+namespace {
+
+// The object lines: counts, Tables 4 and 3, and Table 6's factors.
+std::string FormatObjectTables(const nlohmann::json& report) {
   const nlohmann::json& o = report["objects"];
   std::string text;
   text += "objects: " + std::to_string(o.value("count", 0)) + " mapped";
@@ -553,6 +578,12 @@ std::string FormatSemanticTables(const nlohmann::json& report) {
   }
   if (o.contains("factors") && !o["factors"]["rows"].empty())
     text += FormatFactorTable(o["factors"]);
+  return text;
+}
+
+// The association lines and Table 9.
+std::string FormatGeoTables(const nlohmann::json& report) {
+  std::string text;
   const nlohmann::json& g = report.value("geo", nlohmann::json::object());
   if (g.contains("association_correct")) {
     text += std::string("geo: automatic association ") +
@@ -593,6 +624,12 @@ std::string FormatSemanticTables(const nlohmann::json& report) {
     text += row("  paper (object-based)        ", paper.rmse_m, paper.mean_m, paper.max_m,
                 paper.min_m, paper.sd_m);
   }
+  return text;
+}
+
+// Table 8's semantic timings beside the paper's.
+std::string FormatSemanticTimings(const nlohmann::json& report) {
+  std::string text;
   const nlohmann::json& t = report["timing"];
   if (t.contains("semantic_batch_ms") && t["semantic_batch_ms"].contains("median")) {
     text += "Table 8 (ms, median): track " +
@@ -607,6 +644,14 @@ std::string FormatSemanticTables(const nlohmann::json& report) {
             Fmt("%.0f", slam::paper::kTable8.semantic_positioning_ms) + "\n";
   }
   return text;
+}
+
+}  // namespace
+
+std::string FormatSemanticTables(const nlohmann::json& report) {
+  if (!report.contains("objects")) return "";
+  return FormatObjectTables(report) + FormatGeoTables(report) +
+         FormatSemanticTimings(report);
 }
 
 }  // namespace ptisim::tools
