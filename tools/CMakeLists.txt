@@ -11,7 +11,7 @@ ptisim_add_executable(ptisim
   SRCS ptisim/main.cc ptisim/cmd_snapshot.cc ptisim/cmd_views.cc
        ptisim/cmd_export_gltf.cc ptisim/cmd_objects.cc ptisim/cmd_render.cc
        ptisim/cmd_eval.cc ptisim/cmd_vocab.cc ptisim/cmd_slam.cc ptisim/cmd_run.cc
-       ptisim/cmd_sweep.cc
+       ptisim/cmd_sweep.cc ptisim/cmd_docs.cc
   LINK ptisim_tool_common slam_frontend slam_bow TBB::tbb)
 target_compile_definitions(ptisim PRIVATE PTISIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(PTISIM_SANITIZE)

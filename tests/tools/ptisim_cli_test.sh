@@ -13,6 +13,10 @@ for cmd in snapshot views export-gltf objects render; do
   check "help $cmd mentions --out" contains "--out"
 done
 
+# docs/cli.md is generated from the flag definitions and must be current.
+check "docs cli" run 0 docs cli
+check "docs/cli.md is current (regenerate: ptisim docs cli > docs/cli.md)" same "$tmp/out" docs/cli.md
+
 # A malformed scene: file, line and field named, exit 2, nothing written.
 printf 'name: bad\ntower:\n  body_height_m: 2.0\n  panels: lots\n' >"$tmp/bad.yaml"
 check "malformed scene exits 2" run 2 snapshot --scene "$tmp/bad.yaml" --from "3 0 1.5" --look-at "0 0 1" --out "$tmp/o1"

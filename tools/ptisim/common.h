@@ -106,5 +106,6 @@ void AddSlamCommand(CLI::App* app);
 void AddRunCommand(CLI::App* app);
 void AddBenchCommand(CLI::App* app);   // run + the Table 8 layout
 void AddSweepCommands(CLI::App* app);  // sweep, stress, merge
+void AddDocsCommand(CLI::App* app);    // docs cli (docs/cli.md)
 
 }  // namespace ptisim::tools

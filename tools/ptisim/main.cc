@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   ptisim::tools::AddRunCommand(&app);
   ptisim::tools::AddBenchCommand(&app);
   ptisim::tools::AddSweepCommands(&app);
+  ptisim::tools::AddDocsCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
