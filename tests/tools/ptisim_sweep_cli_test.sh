@@ -82,6 +82,13 @@ check "the drawn key is named" contains "plan.radius_m=3"
 check "campaign refuses an unknown family" run 2 campaign --family giant --out "$tmp/cbad2"
 check "campaign takes no --size (it draws it)" run 2 campaign --size 320x240 --out "$tmp/cbad3"
 check "nothing written on bad campaign input" test ! -e "$tmp/cbad1" -a ! -e "$tmp/cbad2" -a ! -e "$tmp/cbad3"
+# run's own flags reach every job, checked as run checks them.
+check "run flags pass to every job" run 0 campaign --count 2 --campaign-seed 3 --hfov 60 --spp 2 --gnss rtk --mode realtime --render-in-turn --out "$tmp/cflags" --emit-jobs "$tmp/cflags.txt"
+check "each job line carries them" test "$(grep -c -- "--mode realtime.*--hfov 60 --spp 2 --gnss rtk --render-in-turn" "$tmp/cflags.txt")" -eq 2
+check "a bad --hfov for the jobs exits 2" run 2 sweep --seeds 1 --hfov 500 --out "$tmp/sbadhfov"
+check "a bad --hfov is named" contains "--hfov"
+check "a bad --gnss for the jobs exits 2" run 2 stress --runs 1 --gnss gps --out "$tmp/sbadgnss"
+check "nothing written for bad job flags" test ! -e "$tmp/sbadhfov" -a ! -e "$tmp/sbadgnss"
 check "12 miniature scenarios are valid runs" run 0 campaign --count 12 --campaign-seed 3 --out "$tmp/cmini" --emit-jobs "$tmp/cmini.txt"
 check "12 job lines" test "$(wc -l <"$tmp/cmini.txt")" -eq 12
 check "the scenario is on the line" grep -q -- "--set plan.radius_m=.*--set plan.direction=.*--seed" "$tmp/cmini.txt"

@@ -99,12 +99,6 @@ std::string FormatBenchTable(const nlohmann::json& report, double flight_s) {
   return text;
 }
 
-void AddRenderInTurnFlag(CLI::App* cmd, bool* flag) {
-  cmd->add_flag("--render-in-turn", *flag,
-                "render each frame in the SLAM's thread instead of ahead on a thread of "
-                "its own (slower; per-module times without the contention)");
-}
-
 // What the flight gave besides the system's own state.
 struct FlownRun {
   std::vector<sim::LightingRecord> light;  // per frame

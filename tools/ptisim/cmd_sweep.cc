@@ -48,8 +48,9 @@ struct SweepCliOptions {
   std::string emit_jobs;
   std::string out;
   bool force = false, resume = false;
-  // Passed to every job unchanged.
-  std::string scene, mode, config, size, segmenter;
+  // Passed to every job unchanged ("" or false: run's default).
+  std::string scene, mode, config, size, segmenter, hfov, spp, gnss, vocabulary;
+  bool render_in_turn = false;
   int frames = 0;
 };
 
@@ -66,6 +67,11 @@ std::vector<std::string> FixedArgs(const SweepCliOptions& o) {
   add("--config", o.config);
   add("--size", o.size);
   add("--segmenter", o.segmenter);
+  add("--hfov", o.hfov);
+  add("--spp", o.spp);
+  add("--gnss", o.gnss);
+  add("--vocabulary", o.vocabulary);
+  if (o.render_in_turn) args.push_back("--render-in-turn");
   if (o.frames > 0) add("--frames", std::to_string(o.frames));
   return args;
 }
@@ -386,13 +392,17 @@ void AddSweepOptions(CLI::App* cmd, SweepCliOptions* o) {
   cmd->add_flag("--force", o->force, "replace an existing sweep folder or jobs file");
   cmd->add_flag("--resume", o->resume,
                 "continue the same sweep in --out: run only the jobs without a report");
+  // `ptisim run`'s own flags, checked as run checks them, for every job.
   if (!campaign) cmd->add_option("--scene", o->scene, "scene YAML of every job");
-  cmd->add_option("--mode", o->mode, "pipeline mode of every job")
-      ->check(CLI::IsMember(slam::PipelineModeNames()));
+  AddModeFlag(cmd, &o->mode);
   cmd->add_option("--config", o->config, "SLAM settings YAML of every job");
+  cmd->add_option("--vocabulary", o->vocabulary, "vocabulary file of every job");
   if (!campaign) cmd->add_option("--size", o->size, "image size WxH of every job");
-  cmd->add_option("--segmenter", o->segmenter, "simulated segmenter profile of every job")
-      ->check(CLI::IsMember(sim::SimulatedSegmenter::ProfileNames()));
+  AddHfovFlag(cmd, &o->hfov);
+  AddSppFlag(cmd, &o->spp);
+  AddSegmenterFlag(cmd, &o->segmenter);
+  AddGnssFlag(cmd, &o->gnss);
+  AddRenderInTurnFlag(cmd, &o->render_in_turn);
   cmd->add_option("--frames", o->frames, "only the first K frames of every job (0: all)")
       ->check(CLI::NonNegativeNumber);
 }

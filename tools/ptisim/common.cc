@@ -166,12 +166,8 @@ sim::Scene BuildSceneLogged(const sim::SceneSpec& spec, uint64_t seed) {
 
 void RenderCliOptions::AddTo(CLI::App* app) {
   app->add_option("--size", size, "image size WxH")->capture_default_str();
-  app->add_option("--hfov", hfov_deg, "horizontal field of view, degrees")
-      ->check(FiniteRange(5.0, 170.0, "deg"))
-      ->capture_default_str();
-  app->add_option("--spp", samples_per_pixel, "samples per pixel (anti-aliasing)")
-      ->check(CLI::Range(1, 256))
-      ->capture_default_str();
+  AddHfovFlag(app, &hfov_deg)->capture_default_str();
+  AddSppFlag(app, &samples_per_pixel)->capture_default_str();
   app->add_flag("--no-shadows", no_shadows, "skip sun shadow rays");
   app->add_option("--bounces", specular_bounces, "specular bounces (0 or 1)")
       ->check(CLI::Range(0, 1))

@@ -12,8 +12,11 @@
 #include "sim/render/renderer.h"
 #include "sim/scene/scene.h"
 #include "sim/scene/scene_spec.h"
+#include "sim/segmenter/segmenter.h"
+#include "sim/sensors/gnss.h"
 #include "slam/core/camera.h"
 #include "slam/core/yaml_reader.h"
+#include "slam/pipeline/system.h"
 
 namespace ptisim::tools {
 
@@ -28,6 +31,46 @@ std::string DefaultScenePath();
 CLI::Validator FiniteRange(double min, double max, const std::string& unit = "");
 // A CLI11 check for seeds: a whole number in [0, 2^64) ("-1" would wrap).
 extern const CLI::Validator kSeedCheck;
+
+// One definition of each flag that several commands take: its name, check
+// and help. `value` is the option's own type, or a std::string where a
+// command passes the flag on to every `ptisim run` job (sweep, stress,
+// campaign), so the job's value is checked before any job starts.
+template <typename T>
+CLI::Option* AddHfovFlag(CLI::App* app, T* value) {
+  return app->add_option("--hfov", *value, "horizontal field of view, degrees")
+      ->check(FiniteRange(5.0, 170.0, "deg"));
+}
+template <typename T>
+CLI::Option* AddSppFlag(CLI::App* app, T* value) {
+  return app
+      ->add_option("--spp", *value,
+                   "samples per pixel: anti-aliasing, and in a flight motion blur")
+      ->check(CLI::Range(1, 256));
+}
+template <typename T>
+CLI::Option* AddSegmenterFlag(CLI::App* app, T* value) {
+  return app->add_option("--segmenter", *value, "simulated segmenter profile")
+      ->check(CLI::IsMember(sim::SimulatedSegmenter::ProfileNames()));
+}
+template <typename T>
+CLI::Option* AddGnssFlag(CLI::App* app, T* value) {
+  return app
+      ->add_option("--gnss", *value,
+                   "GNSS receiver profile: gnss.csv, and Table 2's GPS rows")
+      ->check(CLI::IsMember(sim::GnssProfileNames()));
+}
+inline CLI::Option* AddRenderInTurnFlag(CLI::App* app, bool* flag) {
+  return app->add_flag(
+      "--render-in-turn", *flag,
+      "render each frame in the SLAM's thread instead of ahead on a thread "
+      "of its own (slower; per-module times without the contention)");
+}
+template <typename T>
+CLI::Option* AddModeFlag(CLI::App* app, T* value) {
+  return app->add_option("--mode", *value, "pipeline mode: lockstep is deterministic")
+      ->check(CLI::IsMember(slam::PipelineModeNames()));
+}
 
 // Parses "WxH" (e.g. 640x480); throws InputError naming `option`.
 void ParseSize(const std::string& text, const std::string& option, int* width,

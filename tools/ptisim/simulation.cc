@@ -15,19 +15,10 @@ void SimulationOptions::AddTo(CLI::App* app) {
                   "lighting scenario YAML (scenes/lighting/*.yaml)")
       ->capture_default_str();
   app->add_option("--size", size, "image size WxH")->capture_default_str();
-  app->add_option("--hfov", hfov_deg, "horizontal field of view, degrees")
-      ->check(FiniteRange(5.0, 170.0, "deg"))
-      ->capture_default_str();
-  app->add_option("--spp", samples_per_pixel, "samples per pixel (> 1 adds motion blur)")
-      ->check(CLI::Range(1, 64))
-      ->capture_default_str();
-  app->add_option("--segmenter", segmenter, "simulated segmenter profile")
-      ->check(CLI::IsMember(sim::SimulatedSegmenter::ProfileNames()))
-      ->capture_default_str();
-  app->add_option("--gnss", gnss,
-                  "GNSS receiver profile: gnss.csv, and Table 2's GPS rows")
-      ->check(CLI::IsMember(sim::GnssProfileNames()))
-      ->capture_default_str();
+  AddHfovFlag(app, &hfov_deg)->capture_default_str();
+  AddSppFlag(app, &samples_per_pixel)->capture_default_str();
+  AddSegmenterFlag(app, &segmenter)->capture_default_str();
+  AddGnssFlag(app, &gnss)->capture_default_str();
 }
 
 std::vector<std::string> SimulationOptions::InputPaths() const {

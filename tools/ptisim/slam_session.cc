@@ -15,8 +15,7 @@ namespace ptisim::tools {
 void SlamCommandOptions::AddTo(CLI::App* app) {
   app->add_option("--config", config,
                   "SLAM settings YAML (default: built-in, as scenes/slam/pti_slam.yaml)");
-  app->add_option("--mode", mode, "pipeline mode: lockstep is deterministic")
-      ->check(CLI::IsMember(slam::PipelineModeNames()));
+  AddModeFlag(app, &mode);
   app->add_option("--vocabulary", vocabulary,
                   "vocabulary file (default: the shipped one)");
   app->add_option("--frames", frames, "only the first K frames (0: all)")
