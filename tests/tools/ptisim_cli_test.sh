@@ -13,6 +13,12 @@ for cmd in snapshot views export-gltf objects render; do
   check "help $cmd mentions --out" contains "--out"
 done
 
+# Every long command can be kept quiet (its progress line shows on terminals only).
+for cmd in render run bench slam "vocab train"; do
+  check "help $cmd" run 0 $cmd --help
+  check "$cmd has --quiet" contains "--quiet"
+done
+
 # docs/cli.md is generated from the flag definitions and must be current.
 check "docs cli" run 0 docs cli
 check "docs/cli.md is current (regenerate: ptisim docs cli > docs/cli.md)" same "$tmp/out" docs/cli.md

@@ -27,6 +27,7 @@
 #include "slam/core/image_io.h"
 #include "slam/core/json_text.h"
 #include "tools/ptisim/common.h"
+#include "tools/ptisim/progress.h"
 #include "tools/ptisim/simulation.h"
 
 namespace ptisim::tools {
@@ -43,35 +44,6 @@ struct RenderOptions {
   std::string out;
   bool force = false;
   bool quiet = false;
-};
-
-// One progress line, rewritten in place on a terminal; silent otherwise
-// (CI logs get the summary only).
-class Progress {
- public:
-  Progress(int total, bool quiet)
-      : total_(total),
-        enabled_(!quiet && isatty(STDERR_FILENO) && std::getenv("CI") == nullptr),
-        start_(std::chrono::steady_clock::now()) {}
-  void Update(int done) {
-    if (!enabled_) return;
-    const double s = Seconds();
-    const double fps = done / std::max(s, 1e-9);
-    std::fprintf(stderr, "\rrender: frame %d/%d  %.1f frames/s  ETA %.0f s   ", done,
-                 total_, fps, (total_ - done) / std::max(fps, 1e-9));
-  }
-  void Finish() {
-    if (enabled_) std::fprintf(stderr, "\n");
-  }
-  double Seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_)
-        .count();
-  }
-
- private:
-  int total_;
-  bool enabled_;
-  std::chrono::steady_clock::time_point start_;
 };
 
 // The layouts of --format: a comma list of tum, euroc, rosbag; both (tum and
@@ -153,7 +125,7 @@ void Run(RenderOptions o) {
   sim::SequenceWriter writer({o.out, o.force, o.sim.InputPaths()}, writer_options,
                              camera);
 
-  Progress progress(frames, o.quiet);
+  const Progress progress("render", "frame", frames, o.quiet);
   tbb::task_group writing;  // frame k is written while frame k + 1 renders
   sim::RenderedFrame frame[2];
   std::vector<cv::Mat> thumbs;

@@ -22,6 +22,7 @@
 #include "slam/eval/trajectory_error.h"
 #include "tools/ptisim/common.h"
 #include "tools/ptisim/lighting_analysis.h"
+#include "tools/ptisim/progress.h"
 #include "tools/ptisim/run_report.h"
 #include "tools/ptisim/semantic_results.h"
 #include "tools/ptisim/simulation.h"
@@ -113,7 +114,7 @@ FlownRun FlyAndTrack(Simulation* simulation, int frames, bool render_in_turn,
                      const std::vector<slam::GnssFix>& fixes,
                      HandedMaskSegmenter* segmenter, CameraClock* clock,
                      InsulatorVisibility* visibility, SemanticTruth* truth,
-                     slam::System* system) {
+                     slam::System* system, const Progress& progress) {
   FlownRun flown;
   GnssFeed gnss_feed(fixes);
   const auto start = std::chrono::steady_clock::now();
@@ -123,6 +124,7 @@ FlownRun FlyAndTrack(Simulation* simulation, int frames, bool render_in_turn,
     const SimulatedFrame& s = item->simulated;
     const sim::RenderedFrame& frame = item->frame;
     flown.render_frame_ms.push_back(item->render_ms);
+    progress.Update(static_cast<long>(flown.render_frame_ms.size()));
     truth->poses.push_back({s.poses.t_ns, s.poses.world_from_cam});
     flown.light.push_back(s.lighting);
     visibility->Add(frame.instance);
@@ -137,6 +139,7 @@ FlownRun FlyAndTrack(Simulation* simulation, int frames, bool render_in_turn,
     system->Track(gray, s.poses.t_ns);
     clock->Tracked(track_clock.ElapsedMs());
   }
+  progress.Finish();
   system->Finish();
   flown.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -191,8 +194,10 @@ void Run(RunCliOptions o) {
       frames > 0 ? simulation.GnssFixes(slam::NsToSeconds(
                        simulation.trajectory().FrameTimestampNs(frames - 1)))
                  : std::vector<slam::GnssFix>();
-  FlownRun flown = FlyAndTrack(&simulation, frames, o.render_in_turn, fixes,
-                               segmenter.get(), &clock, &visibility, &truth, &system);
+  FlownRun flown =
+      FlyAndTrack(&simulation, frames, o.render_in_turn, fixes, segmenter.get(), &clock,
+                  &visibility, &truth, &system,
+                  Progress(o.bench ? "bench" : "run", "frame", frames, o.slam.quiet));
   slam::WriteTumTrajectory(out.Path("groundtruth.txt"), truth.poses);
   const nlohmann::json config = RunConfiguration(o, simulation, options, frames);
   nlohmann::json report = WriteSlamResults(system, out.staging(), truth.poses, config);

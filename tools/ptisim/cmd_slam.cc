@@ -18,6 +18,7 @@
 #include "slam/core/text_file.h"
 #include "tools/ptisim/common.h"
 #include "tools/ptisim/lighting_analysis.h"
+#include "tools/ptisim/progress.h"
 #include "tools/ptisim/run_report.h"
 #include "tools/ptisim/semantic_results.h"
 #include "tools/ptisim/slam_results.h"
@@ -89,7 +90,9 @@ void Run(const SlamCliOptions& o) {
   // Every frame must be the camera's size in 8 bits: checked from the header,
   // before a wrong or huge image is decoded.
   const slam::ImageShape shape{sequence.camera.width, sequence.camera.height, CV_8U};
+  const Progress progress("slam", "frame", static_cast<long>(count), o.slam.quiet);
   for (size_t k = 0; k < count; ++k) {
+    progress.Update(static_cast<long>(k + 1));
     const slam::SequenceFrame& frame = sequence.frames[k];
     const cv::Mat gray = ReadFrame(sequence, frame, shape);
     if (!clock.Admit(frame.t_ns)) continue;
@@ -98,6 +101,7 @@ void Run(const SlamCliOptions& o) {
     system.Track(gray, frame.t_ns);
     clock.Tracked(track_clock.ElapsedMs());
   }
+  progress.Finish();
   system.Finish();
   if (segmenter != nullptr) segmenter->ThrowIfFailed();
   nlohmann::json config{{"sequence", o.sequence},

@@ -25,6 +25,7 @@
 #include "slam/core/text_file.h"
 #include "slam/frontend/orb_extractor.h"
 #include "tools/ptisim/common.h"
+#include "tools/ptisim/progress.h"
 #include "tools/ptisim/slam_results.h"
 
 namespace fs = std::filesystem;
@@ -117,22 +118,13 @@ cv::Mat ReadGray8(const std::string& path) {
   return gray;
 }
 
-// One progress line rewritten in place, on a terminal only.
-void ShowProgress(bool enabled, size_t done, size_t total, double seconds) {
-  if (!enabled) return;
-  std::fprintf(stderr, "\rvocab: features of image %zu/%zu  %.1f images/s   ", done,
-               total, done / std::max(seconds, 1e-9));
-  if (done == total) std::fprintf(stderr, "\n");
-}
-
 // ORB descriptors of every image, in the images' order; the first unreadable
 // image (in that order) is reported.
 std::vector<cv::Mat> ExtractDescriptors(const std::vector<std::string>& images,
-                                        bool progress) {
+                                        const Progress& progress) {
   const slam::OrbExtractor extractor{slam::OrbExtractor::Options{}};
   std::vector<cv::Mat> descriptors(images.size());
   std::vector<std::exception_ptr> errors(images.size());
-  const auto start = std::chrono::steady_clock::now();
   const size_t kChunk = 16;
   for (size_t begin = 0; begin < images.size(); begin += kChunk) {
     const size_t end = std::min(images.size(), begin + kChunk);
@@ -146,8 +138,9 @@ std::vector<cv::Mat> ExtractDescriptors(const std::vector<std::string>& images,
     for (size_t i = begin; i < end; ++i) {
       if (errors[i]) std::rethrow_exception(errors[i]);
     }
-    ShowProgress(progress, end, images.size(), SecondsSince(start));
+    progress.Update(static_cast<long>(end));
   }
+  progress.Finish();
   return descriptors;
 }
 
@@ -171,7 +164,7 @@ void RunTrain(const VocabTrainOptions& o) {
   const std::vector<std::string> images =
       Subsample(CollectImages(o.inputs), o.stride, o.max_images);
 
-  const bool progress = !o.quiet && isatty(STDERR_FILENO) && std::getenv("CI") == nullptr;
+  const Progress progress("vocab", "image", static_cast<long>(images.size()), o.quiet);
   const auto start = std::chrono::steady_clock::now();
   const std::vector<cv::Mat> descriptors = ExtractDescriptors(images, progress);
   const double extract_s = SecondsSince(start);
@@ -182,7 +175,7 @@ void RunTrain(const VocabTrainOptions& o) {
         slam::InputLocation{o.inputs.front(), 0, 0, ""},
         "no ORB features in any of the " + std::to_string(images.size()) + " images");
   }
-  if (progress) {
+  if (progress.enabled()) {
     std::fprintf(stderr, "vocab: clustering %zu descriptors (branching %d, depth %d)\n",
                  total, o.branching, o.depth);
   }

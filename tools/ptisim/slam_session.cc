@@ -22,6 +22,7 @@ void SlamCommandOptions::AddTo(CLI::App* app) {
       ->check(CLI::NonNegativeNumber);
   app->add_option("--out", out, "output folder")->required();
   app->add_flag("--force", force, "replace an existing output folder");
+  app->add_flag("--quiet", quiet, "no progress line");
 }
 
 std::vector<std::string> SlamCommandOptions::InputPaths() const {

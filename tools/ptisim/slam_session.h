@@ -31,7 +31,8 @@ struct SlamCommandOptions {
   int frames = 0;          // only the first K frames (0: all)
   std::string out;         // output folder
   bool force = false;      // replace an existing output folder
-  // Adds --config, --mode, --vocabulary, --frames, --out, --force.
+  bool quiet = false;      // no progress line (tools/ptisim/progress.h)
+  // Adds --config, --mode, --vocabulary, --frames, --out, --force, --quiet.
   void AddTo(CLI::App* app);
   // The files read: --config and --vocabulary when given.
   std::vector<std::string> InputPaths() const;
