@@ -84,7 +84,7 @@ check "campaign takes no --size (it draws it)" run 2 campaign --size 320x240 --o
 check "nothing written on bad campaign input" test ! -e "$tmp/cbad1" -a ! -e "$tmp/cbad2" -a ! -e "$tmp/cbad3"
 # run's own flags reach every job, checked as run checks them.
 check "run flags pass to every job" run 0 campaign --count 2 --campaign-seed 3 --hfov 60 --spp 2 --gnss rtk --mode realtime --render-in-turn --out "$tmp/cflags" --emit-jobs "$tmp/cflags.txt"
-check "each job line carries them" test "$(grep -c -- "--mode realtime.*--hfov 60 --spp 2 --gnss rtk --render-in-turn" "$tmp/cflags.txt")" -eq 2
+check "each job line carries them" test "$(grep -c -- "--mode realtime.*--hfov-deg 60 --spp 2 --gnss rtk --render-in-turn" "$tmp/cflags.txt")" -eq 2
 check "a bad --hfov for the jobs exits 2" run 2 sweep --seeds 1 --hfov 500 --out "$tmp/sbadhfov"
 check "a bad --hfov is named" contains "--hfov"
 check "a bad --gnss for the jobs exits 2" run 2 stress --runs 1 --gnss gps --out "$tmp/sbadgnss"

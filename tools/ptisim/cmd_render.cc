@@ -200,10 +200,11 @@ void AddRenderCommand(CLI::App* app) {
          "layouts: tum, euroc, rosbag (a ROS 1 bag), both (tum,euroc), all, or a "
          "comma list")
       ->capture_default_str();
-  cmd->add_option("--survey-sigma", o->survey_sigma_m, "survey error per axis, metres")
+  cmd->add_option("--survey-sigma-m,--survey-sigma", o->survey_sigma_m,
+                  "survey error per axis, metres")
       ->check(FiniteRange(0.0, 10.0, "m"))
       ->capture_default_str();
-  cmd->add_option("--imu-rate", o->imu_rate_hz,
+  cmd->add_option("--imu-rate-hz,--imu-rate", o->imu_rate_hz,
                   "IMU samples per second, EuRoC's mav0/imu0 (0: no IMU)")
       ->check(FiniteRange(0.0, 100000.0, "Hz"))
       ->capture_default_str();

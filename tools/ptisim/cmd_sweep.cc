@@ -67,7 +67,7 @@ std::vector<std::string> FixedArgs(const SweepCliOptions& o) {
   add("--config", o.config);
   add("--size", o.size);
   add("--segmenter", o.segmenter);
-  add("--hfov", o.hfov);
+  add("--hfov-deg", o.hfov);
   add("--spp", o.spp);
   add("--gnss", o.gnss);
   add("--vocabulary", o.vocabulary);

@@ -139,13 +139,14 @@ void AddViewsCommand(CLI::App* app) {
   options->render.AddTo(cmd);
   // Bounds: the camera stays outside the miniature's footprint and within a
   // few hundred metres of the tower, where the scene's ground and sky hold.
-  cmd->add_option("--radius", options->radius_m, "orbit radius, metres")
+  cmd->add_option("--radius-m,--radius", options->radius_m, "orbit radius, metres")
       ->check(FiniteRange(0.1, 1000.0, "m"))
       ->capture_default_str();
-  cmd->add_option("--height", options->height_m, "camera height, metres")
+  cmd->add_option("--height-m,--height", options->height_m, "camera height, metres")
       ->check(FiniteRange(-100.0, 1000.0, "m"))
       ->capture_default_str();
-  cmd->add_option("--target-height", options->target_height_m, "look-at height, metres")
+  cmd->add_option("--target-height-m,--target-height", options->target_height_m,
+                  "look-at height, metres")
       ->check(FiniteRange(-100.0, 1000.0, "m"))
       ->capture_default_str();
   cmd->add_option("--out", options->out, "output folder")->required();

@@ -38,7 +38,7 @@ extern const CLI::Validator kSeedCheck;
 // campaign), so the job's value is checked before any job starts.
 template <typename T>
 CLI::Option* AddHfovFlag(CLI::App* app, T* value) {
-  return app->add_option("--hfov", *value, "horizontal field of view, degrees")
+  return app->add_option("--hfov-deg,--hfov", *value, "horizontal field of view, degrees")
       ->check(FiniteRange(5.0, 170.0, "deg"));
 }
 template <typename T>
