@@ -14,7 +14,7 @@ for cmd in snapshot views export-gltf objects render; do
 done
 
 # Every long command can be kept quiet (its progress line shows on terminals only).
-for cmd in render run bench slam "vocab train"; do
+for cmd in render run bench slam "vocab train" sweep stress campaign; do
   check "help $cmd" run 0 $cmd --help
   check "$cmd has --quiet" contains "--quiet"
 done

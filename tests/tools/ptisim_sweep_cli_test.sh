@@ -42,6 +42,10 @@ check "resume with nothing left to do" run 0 sweep --set slam.semantic.window=6,
 check "resume ran no job" contains "0 to run, 4 done before"
 check "resume of a different sweep refused" run 2 sweep --set slam.semantic.window=6,12 --seeds 2 "${tiny[@]}" --out "$tmp/local" --resume
 
+check "a quiet sweep" run 0 sweep --seeds 1 "${tiny[@]}" --quiet --out "$tmp/quiet"
+check "a quiet sweep prints no line per job" bash -c "! grep -q '^\[1/1\]' '$tmp/out'"
+check "a quiet sweep still prints the summary" contains "wrote $tmp/quiet"
+
 # GNU parallel runs the emitted lines; merge gives the same table.
 check "emit jobs" run 0 sweep --set slam.semantic.window=6,10 --seeds 2 "${tiny[@]}" --out "$tmp/par" --emit-jobs "$tmp/jobs.txt"
 check "emit names parallel and sbatch" contains "sbatch"

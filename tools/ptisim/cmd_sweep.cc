@@ -48,6 +48,7 @@ struct SweepCliOptions {
   std::string emit_jobs;
   std::string out;
   bool force = false, resume = false;
+  bool quiet = false;  // only failed jobs and the summary
   // Passed to every job unchanged ("" or false: run's default).
   std::string scene, mode, config, size, segmenter, hfov, spp, gnss, vocabulary;
   bool render_in_turn = false;
@@ -245,10 +246,12 @@ std::vector<size_t> PrepareFolder(const SweepCliOptions& o,
   return todo;
 }
 
-// Runs the jobs on `workers` threads; false when a job reported bad input
-// (exit 2), after which no new job starts.
+// Runs the jobs on `workers` threads, a line per finished job (with `quiet`,
+// per failed job only); false when a job reported bad input (exit 2), after
+// which no new job starts.
 bool RunPool(const std::vector<SweepJob>& jobs, const std::vector<std::string>& commands,
-             const std::vector<size_t>& todo, int workers, const std::string& out) {
+             const std::vector<size_t>& todo, int workers, const std::string& out,
+             bool quiet) {
   std::atomic<size_t> next{0};
   std::atomic<bool> bad_input{false};
   std::mutex print;
@@ -279,6 +282,7 @@ bool RunPool(const std::vector<SweepJob>& jobs, const std::vector<std::string>& 
       }
       std::lock_guard<std::mutex> lock(print);
       ++done;
+      if (quiet && code == 0) continue;
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::fprintf(stderr, "[%zu/%zu] %s (%s, seed %llu) %.0f s: %s (%.0f s elapsed)\n",
@@ -348,7 +352,7 @@ void RunSweep(const SweepCliOptions& o) {
                "%s: %zu jobs (%zu to run, %zu done before) on %d workers into %s\n",
                o.kind.c_str(), jobs.size(), todo.size(), jobs.size() - todo.size(),
                o.jobs, out.c_str());
-  if (!RunPool(jobs, commands, todo, o.jobs, out)) {
+  if (!RunPool(jobs, commands, todo, o.jobs, out, o.quiet)) {
     // Bad input leaves no partial output: a folder this call made and no job
     // finished in goes again.
     bool any_report = false;
@@ -392,6 +396,8 @@ void AddSweepOptions(CLI::App* cmd, SweepCliOptions* o) {
   cmd->add_flag("--force", o->force, "replace an existing sweep folder or jobs file");
   cmd->add_flag("--resume", o->resume,
                 "continue the same sweep in --out: run only the jobs without a report");
+  cmd->add_flag("--quiet", o->quiet,
+                "print only failed jobs and the summary, not a line per job");
   // `ptisim run`'s own flags, checked as run checks them, for every job.
   if (!campaign) cmd->add_option("--scene", o->scene, "scene YAML of every job");
   AddModeFlag(cmd, &o->mode);
