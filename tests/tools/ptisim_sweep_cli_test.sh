@@ -89,6 +89,8 @@ check "nothing written on bad campaign input" test ! -e "$tmp/cbad1" -a ! -e "$t
 # run's own flags reach every job, checked as run checks them.
 check "run flags pass to every job" run 0 campaign --count 2 --campaign-seed 3 --hfov 60 --spp 2 --gnss rtk --mode realtime --render-in-turn --out "$tmp/cflags" --emit-jobs "$tmp/cflags.txt"
 check "each job line carries them" test "$(grep -c -- "--mode realtime.*--hfov-deg 60 --spp 2 --gnss rtk --render-in-turn" "$tmp/cflags.txt")" -eq 2
+touch "$tmp/rtk"  # a file named like a value is not taken for it
+check "values stay values" bash -c "cd '$tmp' && '$ptisim' campaign --count 1 --gnss rtk --out cval --emit-jobs cval.txt >/dev/null && grep -q -- '--gnss rtk ' cval.txt"
 check "a bad --hfov for the jobs exits 2" run 2 sweep --seeds 1 --hfov 500 --out "$tmp/sbadhfov"
 check "a bad --hfov is named" contains "--hfov"
 check "a bad --gnss for the jobs exits 2" run 2 stress --runs 1 --gnss gps --out "$tmp/sbadgnss"

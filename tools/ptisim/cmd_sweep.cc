@@ -61,17 +61,23 @@ std::vector<std::string> FixedArgs(const SweepCliOptions& o) {
   const auto add = [&](const char* option, const std::string& value) {
     if (value.empty()) return;
     args.push_back(option);
-    args.push_back(fs::exists(value) ? fs::absolute(value).string() : value);
+    args.push_back(value);
   };
-  add("--scene", o.scene);
+  // A file the user named from here is given to the jobs as an absolute
+  // path (a built-in name that is no file here stays as it is); a value is
+  // never taken for a file, even where one of its name exists.
+  const auto add_file = [&](const char* option, const std::string& path) {
+    add(option, !path.empty() && fs::exists(path) ? fs::absolute(path).string() : path);
+  };
+  add_file("--scene", o.scene);
   add("--mode", o.mode);
-  add("--config", o.config);
+  add_file("--config", o.config);
   add("--size", o.size);
   add("--segmenter", o.segmenter);
   add("--hfov-deg", o.hfov);
   add("--spp", o.spp);
   add("--gnss", o.gnss);
-  add("--vocabulary", o.vocabulary);
+  add_file("--vocabulary", o.vocabulary);
   if (o.render_in_turn) args.push_back("--render-in-turn");
   if (o.frames > 0) add("--frames", std::to_string(o.frames));
   return args;
