@@ -43,13 +43,18 @@ const char* AlignmentName(Alignment alignment) {
   return "?";
 }
 
+namespace {
+constexpr Alignment kAlignments[] = {Alignment::kNone, Alignment::kSe3, Alignment::kSim3};
+}  // namespace
+
 std::vector<std::string> AlignmentNames() {
-  return {AlignmentName(Alignment::kNone), AlignmentName(Alignment::kSe3),
-          AlignmentName(Alignment::kSim3)};
+  std::vector<std::string> names;
+  for (Alignment a : kAlignments) names.push_back(AlignmentName(a));
+  return names;
 }
 
 Alignment ParseAlignment(const std::string& text, const std::string& field) {
-  for (Alignment a : {Alignment::kNone, Alignment::kSe3, Alignment::kSim3}) {
+  for (Alignment a : kAlignments) {
     if (text == AlignmentName(a)) return a;
   }
   throw InputError(field + ": unknown alignment '" + text + "'; expected one of " +

@@ -8,13 +8,19 @@
 
 namespace ptisim::slam {
 
+namespace {
+constexpr PipelineMode kPipelineModes[] = {PipelineMode::kLockstep,
+                                           PipelineMode::kRealtime};
+}  // namespace
+
 std::vector<std::string> PipelineModeNames() {
-  return {PipelineModeName(PipelineMode::kLockstep),
-          PipelineModeName(PipelineMode::kRealtime)};
+  std::vector<std::string> names;
+  for (PipelineMode mode : kPipelineModes) names.push_back(PipelineModeName(mode));
+  return names;
 }
 
 PipelineMode ParsePipelineMode(const std::string& name) {
-  for (PipelineMode mode : {PipelineMode::kLockstep, PipelineMode::kRealtime})
+  for (PipelineMode mode : kPipelineModes)
     if (name == PipelineModeName(mode)) return mode;
   throw InputError(InputLocation{"", 0, 0, "mode"},
                    "unknown mode '" + name + "' (expected one of " +

@@ -1,12 +1,9 @@
 // ptisim render: fly a plan over a scene under a lighting scenario and write
 // every frame with exact ground truth (TUM and/or EuRoC layout).
 
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <memory>
 #include <sstream>

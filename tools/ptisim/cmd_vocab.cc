@@ -2,13 +2,10 @@
 // SLAM's place recognition loads, from images and the SLAM's own ORB
 // extractor; and describe a vocabulary file.
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <memory>
@@ -165,9 +162,8 @@ void RunTrain(const VocabTrainOptions& o) {
       Subsample(CollectImages(o.inputs), o.stride, o.max_images);
 
   const Progress progress("vocab", "image", static_cast<long>(images.size()), o.quiet);
-  const auto start = std::chrono::steady_clock::now();
   const std::vector<cv::Mat> descriptors = ExtractDescriptors(images, progress);
-  const double extract_s = SecondsSince(start);
+  const double extract_s = progress.Seconds();
   size_t total = 0;
   for (const cv::Mat& d : descriptors) total += static_cast<size_t>(d.rows);
   if (total == 0) {
