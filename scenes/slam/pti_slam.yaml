@@ -4,6 +4,7 @@
 mode: lockstep            # lockstep (deterministic) | realtime (threads run free)
 seed: 1                   # RANSAC seeds of initialisation and loop closing
 queue_capacity: 16        # keyframes waiting between threads
+atlas: true               # keep the maps tracking lost and merge them back on a recognised place (false: discard them)
 orb:
   features: 1500          # per image, over all levels
   levels: 8
@@ -23,6 +24,7 @@ tracking:
   keyframe_ratio: 0.9     # new keyframe when tracked < ratio * reference's
   reset_below_keyframes: 60  # lost with a map this small: start over (tracker.h)
   collapse_depth_ratio: 0.1  # or its median depth fell below 0.1 x the first: start over (0: off)
+  new_map_after_lost_s: 1.0  # lost this long with a larger map: start a new one (0: relocalise only)
 mapping:
   triangulation_neighbours: 20
   fusion_neighbours: 20

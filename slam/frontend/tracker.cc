@@ -25,7 +25,8 @@ bool Tracker::Options::Check() const {
          init_window_px > 0 && projection_radius_px > 0 && min_inliers > 0 &&
          min_inliers_after_reloc >= min_inliers && keyframe_max_frames > 0 &&
          keyframe_min_frames >= 0 && keyframe_ratio > 0 && keyframe_ratio <= 1 &&
-         collapse_depth_ratio >= 0 && collapse_depth_ratio < 1;
+         collapse_depth_ratio >= 0 && collapse_depth_ratio < 1 &&
+         new_map_after_lost_s >= 0;
 }
 
 Tracker::Tracker(const Camera& camera, const Options& options,
@@ -112,8 +113,14 @@ TrackResult Tracker::Track(const cv::Mat& gray, TimestampNs t_ns, uint64_t frame
       if (NeedNewKeyframe(mapper_idle)) result.new_keyframes.push_back(CreateKeyframe());
     } else {
       velocity_.reset();
-      if (state_ == TrackingState::kOk) state_ = TrackingState::kLost;
-      result.reset = young;
+      if (state_ == TrackingState::kOk) {
+        state_ = TrackingState::kLost;
+        lost_since_ns_ = t_ns;
+      }
+      const bool lost_long =
+          options_.new_map_after_lost_s > 0.0 &&
+          NsToSeconds(t_ns - lost_since_ns_) >= options_.new_map_after_lost_s;
+      result.reset = young || lost_long;
     }
   }
   result.state = state_;

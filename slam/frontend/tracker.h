@@ -35,7 +35,7 @@ struct TrackResult {
   TrackingState state = TrackingState::kNotInitialized;
   bool relocalised = false;  // recovered from kLost on this frame
   bool initialised = false;  // the map was created on this frame
-  bool reset = false;        // the map was discarded (lost or collapsed while young)
+  bool reset = false;  // a new map starts (lost while young, collapsed, or lost long)
   std::vector<KeyframeId> new_keyframes;  // for local mapping, oldest first
   Rigid3d cam_from_world;                 // valid when state == kOk
   int inliers = 0;                        // matched map points after pose optimisation
@@ -89,6 +89,13 @@ class Tracker {
     // tenth of its starting distance within the map's first
     // reset_below_keyframes keyframes is reset too: set 0 for such sequences.
     double collapse_depth_ratio = 0.1;
+    // Lost with a larger map for this long: start a new map too (the owner
+    // keeps the lost one in the atlas, to merge it back when a place of it is
+    // recognised). ORB-SLAM3 waits 5 s (time_recently_lost); ours starts
+    // sooner because a new map takes about 2 s to initialise, the atlas
+    // keeps the old one, and relocalisation into the old map from a new
+    // map's keyframes happens through the merge. 0: never, relocalise only.
+    double new_map_after_lost_s = 1.0;
     bool Check() const;
   };
 
@@ -143,6 +150,7 @@ class Tracker {
   KeyframeId reference_keyframe_ = kNoId;
   uint64_t last_keyframe_frame_ = 0;
   uint64_t last_relocalisation_frame_ = 0;
+  TimestampNs lost_since_ns_ = 0;  // first frame not tracked since the last tracked one
   bool relocalised_recently_ = false;
   std::vector<KeyframeId> local_keyframes_;
   std::vector<PointId> local_points_;

@@ -37,45 +37,84 @@ LoopCloser::LoopCloser(const Camera& camera, const Options& options,
 
 void LoopCloser::Reset() {
   consistent_groups_.clear();
+  merge_groups_.clear();
   last_loop_keyframe_ = kNoId;
   loop_keyframe_ = kNoId;
 }
 
-LoopCloser::Result LoopCloser::Process(KeyframeId id) {
+LoopCloser::Result LoopCloser::Process(KeyframeId id,
+                                       const std::vector<InactiveMap>& inactive) {
   const Stopwatch stopwatch;
   Result result;
   result.keyframe = id;
-  bool close = false;
+  bool close = false, merged = false;
   {
     auto lock = map_->Lock();
     const Keyframe* kf = map_->keyframe(id);
     if (kf == nullptr) return result;
     result.t_ns = kf->t_ns;
-    const std::vector<KeyframeId> candidates = DetectCandidates(id);
+    const bool detect =
+        id >= last_loop_keyframe_ +
+                  static_cast<uint64_t>(options_.min_keyframes_since_loop) &&
+        map_->KeyframeCount() > static_cast<size_t>(options_.min_keyframes_since_loop);
+    const std::vector<KeyframeId> candidates =
+        detect ? DetectCandidates(id, *map_, *database_, &consistent_groups_)
+               : std::vector<KeyframeId>{};
     if (!database_->Contains(id)) database_->Add(id, kf->features.bow);
     if (!candidates.empty()) {
       result.candidate = true;
-      close = ComputeSim3(id, candidates, &result);
+      close = ComputeSim3(id, candidates, *map_, &result);
     }
     if (close) {
       CorrectLoop(id);
       result.closed = true;
       ++loops_closed_;
       last_loop_keyframe_ = id;
+    } else if (detect) {
+      merged = DetectAndMerge(id, inactive, &result);
     }
   }
-  if (close && options_.global_ba) GlobalBundleAdjustment();
+  if ((close || merged) && options_.global_ba) GlobalBundleAdjustment();
   result.ms = stopwatch.ElapsedMs();
   return result;
 }
 
-std::vector<KeyframeId> LoopCloser::DetectCandidates(KeyframeId current) {
-  const Keyframe* kf = map_->keyframe(current);
-  if (current < last_loop_keyframe_ +
-                    static_cast<uint64_t>(options_.min_keyframes_since_loop) ||
-      map_->KeyframeCount() <= static_cast<size_t>(options_.min_keyframes_since_loop)) {
-    return {};
+bool LoopCloser::DetectAndMerge(KeyframeId current,
+                                const std::vector<InactiveMap>& inactive,
+                                Result* result) {
+  for (const InactiveMap& other : inactive) {
+    if (other.map == nullptr || other.map->KeyframeCount() == 0) continue;
+    const std::vector<KeyframeId> candidates = DetectCandidates(
+        current, *other.map, *other.database, &merge_groups_[other.serial]);
+    if (candidates.empty()) continue;
+    result->candidate = true;
+    if (!ComputeSim3(current, candidates, *other.map, result)) continue;
+    // The inactive map moves into the active one's world: its world maps to
+    // the current camera through current_from_world_.
+    const Keyframe* kf = map_->keyframe(current);
+    const Sim3d active_from_inactive =
+        ToSim3(kf->cam_from_world).Inverse() * current_from_world_;
+    for (const auto& [id, k] : other.map->keyframes()) {
+      if (!database_->Contains(id)) database_->Add(id, k.features.bow);
+    }
+    map_->Absorb(std::move(*other.map), active_from_inactive);
+    // Welded as a loop whose correction is already applied.
+    current_from_world_ = ToSim3(kf->cam_from_world);
+    CorrectLoop(current);
+    result->merged_map = other.serial;
+    result->active_from_merged = active_from_inactive;
+    last_loop_keyframe_ = current;
+    merge_groups_.erase(other.serial);
+    consistent_groups_.clear();
+    return true;
   }
+  return false;
+}
+
+std::vector<KeyframeId> LoopCloser::DetectCandidates(
+    KeyframeId current, const Map& map, const KeyframeDatabase& database,
+    std::vector<ConsistentGroup>* groups) const {
+  const Keyframe* kf = map_->keyframe(current);
   // The weakest similarity to a covisible keyframe sets the bar a loop
   // candidate must clear.
   const std::vector<KeyframeId> neighbours = kf->BestCovisible(-1);
@@ -87,35 +126,35 @@ std::vector<KeyframeId> LoopCloser::DetectCandidates(KeyframeId current) {
     }
   }
   const std::set<KeyframeId> connected(neighbours.begin(), neighbours.end());
-  const std::vector<DatabaseCandidate> found = database_->Query(
-      kf->features.bow,
-      [&](uint64_t c) { return c == current || connected.count(c) != 0; });
+  const std::vector<DatabaseCandidate> found =
+      database.Query(kf->features.bow,
+                     [&](uint64_t c) { return c == current || connected.count(c) != 0; });
   std::map<KeyframeId, double> score;
   for (const DatabaseCandidate& c : found) {
-    if (c.score >= min_score && map_->keyframe(c.id) != nullptr) score[c.id] = c.score;
+    if (c.score >= min_score && map.keyframe(c.id) != nullptr) score[c.id] = c.score;
   }
-  const std::vector<KeyframeId> selected = GroupByCovisibility(*map_, score);
+  const std::vector<KeyframeId> selected = GroupByCovisibility(map, score);
   // Consistency: a candidate's group must overlap a group that was also a
   // candidate for the previous keyframes, `consistency` times in a row.
   std::vector<ConsistentGroup> next_groups;
   std::vector<KeyframeId> enough;
-  std::vector<bool> previous_used(consistent_groups_.size(), false);
+  std::vector<bool> previous_used(groups->size(), false);
   for (KeyframeId id : selected) {
     ConsistentGroup group;
     group.keyframes.insert(id);
-    for (KeyframeId n : map_->keyframe(id)->BestCovisible(-1)) group.keyframes.insert(n);
+    for (KeyframeId n : map.keyframe(id)->BestCovisible(-1)) group.keyframes.insert(n);
     bool enough_here = false, consistent_any = false;
-    for (size_t g = 0; g < consistent_groups_.size(); ++g) {
+    for (size_t g = 0; g < groups->size(); ++g) {
       bool overlap = false;
       for (KeyframeId k : group.keyframes) {
-        if (consistent_groups_[g].keyframes.count(k) != 0) {
+        if ((*groups)[g].keyframes.count(k) != 0) {
           overlap = true;
           break;
         }
       }
       if (!overlap) continue;
       consistent_any = true;
-      const int consistency = consistent_groups_[g].consistency + 1;
+      const int consistency = (*groups)[g].consistency + 1;
       if (!previous_used[g]) {
         next_groups.push_back({group.keyframes, consistency});
         previous_used[g] = true;
@@ -127,23 +166,24 @@ std::vector<KeyframeId> LoopCloser::DetectCandidates(KeyframeId current) {
     }
     if (!consistent_any) next_groups.push_back({group.keyframes, 0});
   }
-  consistent_groups_ = std::move(next_groups);
+  *groups = std::move(next_groups);
   return enough;
 }
 
 bool LoopCloser::ComputeSim3(KeyframeId current,
-                             const std::vector<KeyframeId>& candidates, Result* result) {
+                             const std::vector<KeyframeId>& candidates,
+                             const Map& loop_map, Result* result) {
   const Keyframe* kf = map_->keyframe(current);
   const ScalePyramid& pyramid = map_->pyramid();
   for (KeyframeId candidate : candidates) {
-    const Keyframe* loop = map_->keyframe(candidate);
+    const Keyframe* loop = loop_map.keyframe(candidate);
     if (loop == nullptr) continue;
-    const std::vector<PointId> matched = matcher_.SearchByBow(*map_, *kf, *loop);
+    const std::vector<PointId> matched = matcher_.SearchByBow(loop_map, *kf, *loop);
     std::vector<Sim3Match> matches;
     std::vector<int> keypoint_of;
     for (size_t i = 0; i < matched.size(); ++i) {
       const MapPoint* p1 = kf->points[i] == kNoId ? nullptr : map_->point(kf->points[i]);
-      const MapPoint* p2 = matched[i] == kNoId ? nullptr : map_->point(matched[i]);
+      const MapPoint* p2 = matched[i] == kNoId ? nullptr : loop_map.point(matched[i]);
       if (p1 == nullptr || p2 == nullptr) continue;
       const int i2 =
           p2->observations.count(candidate) ? p2->observations.at(candidate) : -1;
@@ -189,15 +229,15 @@ bool LoopCloser::ComputeSim3(KeyframeId current,
     std::vector<KeyframeId> group = loop->BestCovisible(-1);
     group.push_back(candidate);
     for (KeyframeId g : group) {
-      const Keyframe* gk = map_->keyframe(g);
+      const Keyframe* gk = loop_map.keyframe(g);
       if (gk == nullptr) continue;
       for (PointId p : gk->points) {
-        if (p != kNoId && map_->point(p) != nullptr && seen.insert(p).second)
+        if (p != kNoId && loop_map.point(p) != nullptr && seen.insert(p).second)
           loop_points_.push_back(p);
       }
     }
     current_from_world_ = current_from_loop * ToSim3(loop->cam_from_world);
-    matcher_.SearchBySim3Projection(*map_, kf->features, current_from_world_,
+    matcher_.SearchBySim3Projection(loop_map, kf->features, current_from_world_,
                                     loop_points_, &loop_matches_, 10.0);
     int total = 0;
     for (PointId p : loop_matches_) total += p != kNoId;

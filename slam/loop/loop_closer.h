@@ -4,6 +4,13 @@
 // covisibility-consistency check, Sim(3) between the two ends (RANSAC, then
 // refinement), fusion of the loop's map points, pose-graph optimisation of the
 // essential graph over Sim(3) and a global bundle adjustment.
+//
+// The same place recognition searches the atlas's inactive maps (those
+// tracking lost, ORB-SLAM3's Atlas): a place found there, consistent over
+// `consistency` keyframes, merges that map into the active one. Its keyframes
+// and points are moved in through the Sim(3) of the two ends, then welded
+// as a loop is closed: fusion of the matched points across the seam, the
+// essential graph with the new links, a global bundle adjustment.
 
 #include <map>
 #include <set>
@@ -44,14 +51,25 @@ class LoopCloser {
     int loop_matches = 0;
     double scale = 1.0;       // of the refined current_from_loop similarity
     bool scale_held = false;  // unobservable, kept at the RANSAC estimate
+    int merged_map = 0;       // serial of the inactive map merged in (0: none)
+    Sim3d active_from_merged;  // how its world was moved into the active one's
     double ms = 0.0;
+  };
+
+  // A map of the atlas that tracking lost, which place recognition searches.
+  struct InactiveMap {
+    int serial = 0;                              // 1, 2, ... in creation order
+    Map* map = nullptr;                          // emptied by a merge
+    const KeyframeDatabase* database = nullptr;  // its keyframes
   };
 
   LoopCloser(const Camera& camera, const Options& options, KeyframeDatabase* database,
              Map* map);
 
-  // Detects and closes a loop at `keyframe`, then indexes it in the database.
-  Result Process(KeyframeId keyframe);
+  // Detects and closes a loop at `keyframe`; failing that, detects a place
+  // of one of `inactive` and merges that map in (Result::merged_map). Then
+  // indexes the keyframe in the database.
+  Result Process(KeyframeId keyframe, const std::vector<InactiveMap>& inactive = {});
 
   int loops_closed() const { return loops_closed_; }
   void Reset();
@@ -61,9 +79,19 @@ class LoopCloser {
     std::set<KeyframeId> keyframes;
     int consistency = 0;
   };
-  std::vector<KeyframeId> DetectCandidates(KeyframeId current);
+  // Keyframes of `map` (the active one or an inactive one) that look like
+  // `current`, consistent with `groups` (the candidates of the keyframes
+  // before, updated here).
+  std::vector<KeyframeId> DetectCandidates(KeyframeId current, const Map& map,
+                                           const KeyframeDatabase& database,
+                                           std::vector<ConsistentGroup>* groups) const;
+  // The Sim(3) from a candidate of `loop_map` to `current`, with enough
+  // matches; sets the loop state below.
   bool ComputeSim3(KeyframeId current, const std::vector<KeyframeId>& candidates,
-                   Result* result);
+                   const Map& loop_map, Result* result);
+  // Detects a place of an inactive map and merges it in.
+  bool DetectAndMerge(KeyframeId current, const std::vector<InactiveMap>& inactive,
+                      Result* result);
   // The loop's correction of the current keyframe's neighbourhood: its
   // keyframes' poses before and after, and which keyframe moved each point.
   struct LoopCorrection {
@@ -89,6 +117,7 @@ class LoopCloser {
   KeyframeDatabase* database_;
   Map* map_;
   std::vector<ConsistentGroup> consistent_groups_;
+  std::map<int, std::vector<ConsistentGroup>> merge_groups_;  // per inactive map
   KeyframeId last_loop_keyframe_ = kNoId;
   int loops_closed_ = 0;
   // State of the loop being closed, between ComputeSim3 and CorrectLoop.

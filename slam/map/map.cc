@@ -385,4 +385,44 @@ void Map::Clear() {
   ++generation_;
 }
 
+std::unique_ptr<Map> Map::Detach() {
+  auto detached = std::make_unique<Map>(pyramid_);
+  detached->keyframes_ = std::move(keyframes_);
+  detached->points_ = std::move(points_);
+  detached->erased_ = std::move(erased_);
+  detached->generation_ = generation_;
+  Clear();
+  return detached;
+}
+
+void Map::Absorb(Map&& other, const Sim3d& this_from_other) {
+  const Sim3d other_from_this = this_from_other.Inverse();
+  const double s = this_from_other.scale;
+  for (auto& [id, kf] : other.keyframes_) {
+    // The camera keeps its rotation relative to the scene, its distances scaled.
+    const Sim3d cam_from_this =
+        Sim3d(1.0, kf.cam_from_world.rotation, kf.cam_from_world.translation) *
+        other_from_this;
+    kf.cam_from_world =
+        Rigid3d(cam_from_this.rotation, cam_from_this.translation / cam_from_this.scale);
+    kf.fixed = false;
+    PTISIM_CHECK(keyframes_.count(id) == 0);
+    keyframes_.emplace(id, std::move(kf));
+  }
+  for (auto& [id, p] : other.points_) {
+    p.position = this_from_other * p.position;
+    p.normal = this_from_other.rotation * p.normal;
+    p.min_distance *= s;
+    p.max_distance *= s;
+    PTISIM_CHECK(points_.count(id) == 0);
+    points_.emplace(id, std::move(p));
+  }
+  for (auto& [id, parent_pose] : other.erased_) {
+    parent_pose.second.translation *= s;
+    erased_.emplace(id, parent_pose);
+  }
+  other.Clear();
+  ++generation_;
+}
+
 }  // namespace ptisim::slam

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -131,6 +132,15 @@ class Map {
   std::optional<Rigid3d> KeyframePose(KeyframeId id) const;
   // Removes everything (a tracking reset); ids keep counting.
   void Clear();
+  // The atlas: moves everything into a new map, which takes no more ids,
+  // leaving this one empty (ids keep counting here, so the ids of one atlas
+  // never collide). The generation counts on.
+  std::unique_ptr<Map> Detach();
+  // A merge: moves everything of `other` in, re-expressed through the
+  // similarity `this_from_other` of their world frames. Its keyframes lose
+  // their gauge flag (this map's anchors the merged one). Ids must not
+  // collide (those of maps detached from this one do not).
+  void Absorb(Map&& other, const Sim3d& this_from_other);
 
   // Counts a change that moves poses wholesale (loop closure), so that work
   // computed on an older state (a bundle adjustment) can tell and be dropped.

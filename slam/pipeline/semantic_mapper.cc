@@ -182,6 +182,7 @@ void SemanticMapper::RunBatch() {
   }
   if (reference.gray.empty() || later.empty()) {
     record.total_ms = total.ElapsedMs();
+    map_batches_.insert(batches_.size());
     batches_.push_back(std::move(record));
     return;
   }
@@ -230,6 +231,7 @@ void SemanticMapper::RunBatch() {
   }
   UpdateGeo(record, world_from_reference);
   record.total_ms = total.ElapsedMs();
+  map_batches_.insert(batches_.size());
   batches_.push_back(std::move(record));
 }
 
@@ -333,6 +335,29 @@ std::vector<double> SemanticMapper::PriorDepths(const WindowKeyframe& reference,
 void SemanticMapper::UpdateGeo(const BatchRecord& record,
                                const Rigid3d& world_from_reference) {
   if (!geo_) return;
+  const std::optional<std::map<int, int>> survey_of_object =
+      Reassociate(window_.back().t_ns);
+  if (!survey_of_object || options_.geo_source == GeoSource::kObjectMap) return;
+
+  const std::vector<MappedObject>& objects = objects_.objects();
+  GeoObservation observation;
+  observation.t_s = NsToSeconds(record.t_ns);
+  observation.world_from_reference = world_from_reference;
+  for (const BatchObjectRecord& r : record.objects) {
+    if (r.object_id == 0) continue;
+    const auto it = survey_of_object->find(r.object_id);
+    if (it == survey_of_object->end()) continue;
+    const MappedObject* fused = nullptr;
+    for (const MappedObject& o : objects)
+      if (o.id == r.object_id) fused = &o;
+    if (fused == nullptr) continue;
+    observation.objects.push_back(
+        {it->second, world_from_reference * r.centroid_ref, fused->centroid_world});
+  }
+  geo_->AddObservation(observation);
+}
+
+std::optional<std::map<int, int>> SemanticMapper::Reassociate(TimestampNs t_ns) {
   const std::vector<MappedObject>& objects = objects_.objects();
   std::vector<int> ids;
   std::vector<Eigen::Vector3d> slam_world;
@@ -343,7 +368,7 @@ void SemanticMapper::UpdateGeo(const BatchRecord& record,
   const auto current_id = [this](int id) { return objects_.CurrentId(id); };
   std::optional<GnssEvidence> gnss;
   if (gnss_ != nullptr && options_.gnss_prior.enabled && !gnss_->empty())
-    gnss = Evidence(window_.back().t_ns);
+    gnss = Evidence(t_ns);
   const int withdrawals = association_->withdrawals();
   if (association_->Update(ids, slam_world, current_id, gnss ? &*gnss : nullptr)) {
     // Algorithm 1's history, and the object-map fit, were made under pairs
@@ -356,9 +381,8 @@ void SemanticMapper::UpdateGeo(const BatchRecord& record,
     geo_.emplace(options_.geo, *survey_);
     object_map_fit_.reset();
   }
-  if (!association_->match().ok()) return;
-  const std::map<int, int> survey_of_object = association_->SurveyOfObject(current_id);
-
+  if (!association_->match().ok()) return std::nullopt;
+  std::map<int, int> survey_of_object = association_->SurveyOfObject(current_id);
   if (options_.geo_source == GeoSource::kObjectMap) {
     std::vector<Eigen::Vector3d> from, to;
     for (const MappedObject& o : objects) {
@@ -368,24 +392,8 @@ void SemanticMapper::UpdateGeo(const BatchRecord& record,
       to.push_back(survey_->objects[it->second].enu_m);
     }
     if (from.size() >= 3) object_map_fit_ = FitSim3(from, to);
-    return;
   }
-
-  GeoObservation observation;
-  observation.t_s = NsToSeconds(record.t_ns);
-  observation.world_from_reference = world_from_reference;
-  for (const BatchObjectRecord& r : record.objects) {
-    if (r.object_id == 0) continue;
-    const auto it = survey_of_object.find(r.object_id);
-    if (it == survey_of_object.end()) continue;
-    const MappedObject* fused = nullptr;
-    for (const MappedObject& o : objects)
-      if (o.id == r.object_id) fused = &o;
-    if (fused == nullptr) continue;
-    observation.objects.push_back(
-        {it->second, world_from_reference * r.centroid_ref, fused->centroid_world});
-  }
-  geo_->AddObservation(observation);
+  return survey_of_object;
 }
 
 GnssEvidence SemanticMapper::Evidence(TimestampNs t_ns) {
@@ -409,12 +417,45 @@ void SemanticMapper::Refresh() {
   objects_.Refresh(Lookup());
 }
 
-void SemanticMapper::Reset() {
+SemanticMapper::MapObjects SemanticMapper::StartMap() {
+  // The map's batch records keep their objects' ids as they stand now.
+  for (size_t b : map_batches_) {
+    for (BatchObjectRecord& r : batches_[b].objects)
+      r.object_id = objects_.CurrentId(r.object_id);
+  }
+  MapObjects kept{std::move(objects_), std::move(clouds_), std::move(map_batches_)};
+  map_batches_.clear();
   window_.clear();
   objects_ = ObjectMap(options_.objects);
   clouds_.clear();
   object_map_fit_.reset();
   StartGeo();
+  return kept;
+}
+
+void SemanticMapper::AbsorbMap(MapObjects other, TimestampNs t_ns) {
+  // A cloud names the object it fused into then; that one may live on as another.
+  for (BoundCloud& cloud : other.clouds)
+    cloud.object_id = other.objects.CurrentId(cloud.object_id);
+  for (size_t b : other.batches) {
+    for (BatchObjectRecord& r : batches_[b].objects)
+      r.object_id = other.objects.CurrentId(r.object_id);
+  }
+  const std::map<int, int> new_id = objects_.Absorb(std::move(other.objects));
+  const auto renamed = [&](int id) {
+    const auto it = new_id.find(id);
+    return it == new_id.end() ? 0 : it->second;
+  };
+  for (size_t b : other.batches) {
+    for (BatchObjectRecord& r : batches_[b].objects) r.object_id = renamed(r.object_id);
+    map_batches_.insert(b);
+  }
+  for (BoundCloud& cloud : other.clouds) {
+    cloud.object_id = renamed(cloud.object_id);
+    clouds_.push_back(std::move(cloud));
+  }
+  Refresh();
+  if (geo_) Reassociate(t_ns);
 }
 
 SemanticSnapshot SemanticMapper::Snapshot() const {
@@ -437,10 +478,14 @@ SemanticSnapshot SemanticMapper::Snapshot() const {
         association_->SurveyOfObject([this](int id) { return objects_.CurrentId(id); });
   // Objects merged since a batch named them live on under another id.
   auto lock = map_->Lock();
-  for (BatchRecord& b : s.batches) {
+  // Those of a map that was not merged into this one name none of its objects.
+  for (size_t n = 0; n < s.batches.size(); ++n) {
+    BatchRecord& b = s.batches[n];
     if (const std::optional<Rigid3d> pose = map_->KeyframePose(b.reference))
       b.world_from_reference = pose->Inverse();
-    for (BatchObjectRecord& r : b.objects) r.object_id = objects_.CurrentId(r.object_id);
+    const bool here = map_batches_.count(n) != 0;
+    for (BatchObjectRecord& r : b.objects)
+      r.object_id = here ? objects_.CurrentId(r.object_id) : 0;
   }
   for (const MappedObject& o : objects_.objects()) {
     ObjectSnapshot snapshot;

@@ -13,6 +13,7 @@
 
 #include <deque>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -158,8 +159,26 @@ class SemanticMapper {
   bool Process(SemanticKeyframe keyframe);
   // Re-expresses the objects through the current keyframe poses.
   void Refresh();
-  // Forgets everything (tracking reset: the map and its frame are gone).
-  void Reset();
+
+  // The objects of one map, bound to its keyframes (the atlas keeps them
+  // with a map tracking lost).
+  struct BoundCloud {  // a batch object's filtered cloud, bound to its keyframe
+    KeyframeId reference = kNoId;
+    int object_id = 0;
+    std::vector<Eigen::Vector3d> points_ref;
+  };
+  struct MapObjects {
+    ObjectMap objects{ObjectMap::Options{}};
+    std::vector<BoundCloud> clouds;
+    std::set<size_t> batches;  // indices of the batch records positioned in it
+  };
+  // Tracking starts a new map: its objects are handed over, the batch window
+  // and the association start afresh. The records (batches, timings) stay.
+  MapObjects StartMap();
+  // Another map was merged into this one (its keyframes are in `map` now):
+  // its objects join, are re-expressed, merged with their copies and
+  // associated again with the fixes until `t_ns`.
+  void AbsorbMap(MapObjects other, TimestampNs t_ns);
 
   SemanticSnapshot Snapshot() const;
   // The transform of Algorithm 1 in use (SLAM world -> ENU), nullopt before.
@@ -176,12 +195,6 @@ class SemanticMapper {
     // Its map points as it arrived: undistorted pixel and depth (camera z).
     std::vector<std::pair<Eigen::Vector2d, double>> sparse;
   };
-  struct BoundCloud {  // a batch object's filtered cloud, bound to its keyframe
-    KeyframeId reference = kNoId;
-    int object_id = 0;
-    std::vector<Eigen::Vector3d> points_ref;
-  };
-
   bool BatchReady() const;
   void RunBatch();
   void Undistort(cv::Mat* gray, cv::Mat* mask) const;
@@ -203,6 +216,10 @@ class SemanticMapper {
   ObjectMap::PoseLookup Lookup() const;
   void StartGeo();  // a fresh association and Algorithm 1, with a survey
   void UpdateGeo(const BatchRecord& record, const Rigid3d& world_from_reference);
+  // UpdateGeo's association of the object map with the survey (the fixes
+  // until `t_ns` may choose), and the object-map fit: the survey object of
+  // each associated object id, nullopt while no association holds.
+  std::optional<std::map<int, int>> Reassociate(TimestampNs t_ns);
   // The fixes until `t_ns` in the survey's ENU frame, and the map's keyframe
   // centres until then.
   GnssEvidence Evidence(TimestampNs t_ns);
@@ -221,6 +238,7 @@ class SemanticMapper {
   ObjectMap objects_;
   std::vector<BoundCloud> clouds_;
   std::vector<BatchRecord> batches_;
+  std::set<size_t> map_batches_;  // indices of those positioned in this map
   std::vector<double> segmentation_ms_;
   std::optional<SurveyAssociation> association_;  // with a survey only
   int association_changes_ = 0;                   // see SemanticSnapshot

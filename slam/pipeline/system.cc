@@ -1,5 +1,6 @@
 #include "slam/pipeline/system.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "slam/core/check.h"
@@ -90,13 +91,24 @@ void System::MappingLoop() {
 
 void System::LoopClosingLoop() {
   while (std::optional<KeyframeId> id = loop_queue_.Pop()) {
-    const LoopCloser::Result r = loop_closer_.Process(*id);
+    std::vector<LoopCloser::InactiveMap> inactive;
+    {
+      std::lock_guard<std::mutex> lock(atlas_mutex_);
+      for (InactiveMap& m : inactive_)
+        inactive.push_back({m.serial, m.map.get(), &m.database});
+    }
+    const LoopCloser::Result r = loop_closer_.Process(*id, inactive);
+    if (r.merged_map != 0) AbsorbObjects(r.merged_map, r.t_ns);
     {
       std::lock_guard<std::mutex> lock(stats_mutex_);
       stats_.loop_ms.push_back(r.ms);
       if (r.closed) {
         ++stats_.loops_closed;
         stats_.loop_closures.push_back(r);
+      }
+      if (r.merged_map != 0) {
+        ++stats_.merges;
+        stats_.map_merges.push_back(r);
       }
     }
     ReleaseSemantic(*id);
@@ -179,21 +191,95 @@ void System::ReleaseSemantic(KeyframeId id) {
   PushSemantic(job);
 }
 
-void System::ResetMap() {
+void System::StartNewMap() {
   WaitIdle();
+  SemanticMapper::MapObjects objects;
   if (semantic_ != nullptr) {
     WaitSemanticIdle();
     std::lock_guard<std::mutex> lock(semantic_mutex_);
-    semantic_->Reset();
+    objects = semantic_->StartMap();
     std::lock_guard<std::mutex> geo_lock(geo_mutex_);
     enu_from_slam_.reset();
   }
   auto lock = map_.Lock();
+  if (options_.atlas && map_.KeyframeCount() > 0) {
+    InactiveMap kept;
+    kept.serial = active_serial_;
+    kept.map = map_.Detach();
+    kept.database = std::move(database_);
+    kept.objects = std::move(objects);
+    std::lock_guard<std::mutex> atlas_lock(atlas_mutex_);
+    inactive_.push_back(std::move(kept));
+  }
   map_.Clear();
   database_.Clear();
   mapper_.Reset();
   loop_closer_.Reset();
   tracker_.Reset();
+  active_serial_ = next_serial_++;
+}
+
+void System::AbsorbObjects(int serial, TimestampNs t_ns) {
+  InactiveMap merged;
+  {
+    std::lock_guard<std::mutex> lock(atlas_mutex_);
+    const auto it =
+        std::find_if(inactive_.begin(), inactive_.end(),
+                     [&](const InactiveMap& m) { return m.serial == serial; });
+    PTISIM_CHECK(it != inactive_.end());
+    merged = std::move(*it);
+    inactive_.erase(it);
+    merged_into_[serial] = active_serial_;
+  }
+  if (semantic_ == nullptr) return;
+  std::lock_guard<std::mutex> lock(semantic_mutex_);
+  semantic_->AbsorbMap(std::move(merged.objects), t_ns);
+  const std::optional<Sim3d> enu_from_slam = semantic_->EnuFromSlam();
+  std::lock_guard<std::mutex> geo_lock(geo_mutex_);
+  enu_from_slam_ = enu_from_slam;
+}
+
+int System::Resolve(int serial) const {
+  for (auto it = merged_into_.find(serial); it != merged_into_.end();
+       it = merged_into_.find(serial))
+    serial = it->second;
+  return serial;
+}
+
+int System::FinalMap() const {
+  std::map<int, int> tracked;  // serial -> frames tracked in it, after merges
+  for (const FrameRecord& f : frames_)
+    if (f.state == TrackingState::kOk) ++tracked[Resolve(f.map)];
+  int best = active_serial_;
+  for (const auto& [serial, count] : tracked) {
+    const int best_count = tracked.count(best) ? tracked.at(best) : 0;
+    if (count > best_count || (count == best_count && serial > best)) best = serial;
+  }
+  return best;
+}
+
+void System::ActivateFinalMap() {
+  const int final_map = FinalMap();
+  if (final_map == active_serial_) return;
+  std::lock_guard<std::mutex> atlas_lock(atlas_mutex_);
+  const auto it =
+      std::find_if(inactive_.begin(), inactive_.end(),
+                   [&](const InactiveMap& m) { return m.serial == final_map; });
+  PTISIM_CHECK(it != inactive_.end());
+  auto lock = map_.Lock();
+  std::unique_ptr<Map> active = map_.Detach();
+  map_.Absorb(std::move(*it->map), Sim3d());
+  it->map = std::move(active);
+  std::swap(it->database, database_);
+  std::swap(it->serial, active_serial_);
+  if (semantic_ != nullptr) {
+    lock.unlock();
+    std::lock_guard<std::mutex> semantic_lock(semantic_mutex_);
+    SemanticMapper::MapObjects objects = semantic_->StartMap();
+    const TimestampNs t_ns = frames_.empty() ? 0 : frames_.back().t_ns;
+    semantic_->AbsorbMap(std::move(it->objects), t_ns);
+    it->objects = std::move(objects);
+  }
 }
 
 void System::AddGnss(const GnssFix& fix) {
@@ -207,7 +293,7 @@ TrackResult System::Track(const cv::Mat& gray, TimestampNs t_ns) {
                            (!mapper_busy_ && mapping_queue_.Size() == 0);
   TrackResult result = tracker_.Track(gray, t_ns, next_frame_index_++, mapper_idle);
   if (result.reset) {
-    ResetMap();
+    StartNewMap();
     std::lock_guard<std::mutex> lock(stats_mutex_);
     ++stats_.resets;
   }
@@ -218,6 +304,7 @@ TrackResult System::Track(const cv::Mat& gray, TimestampNs t_ns) {
   record.t_ns = t_ns;
   record.state = result.state;
   record.relocalised = result.relocalised;
+  record.map = active_serial_;
   record.inliers = result.inliers;
   record.cam_from_world_online = result.cam_from_world;
   {
@@ -307,6 +394,7 @@ void System::Finish() {
   if (loop_thread_.joinable()) loop_thread_.join();
   if (segmentation_thread_.joinable()) segmentation_thread_.join();
   if (semantic_thread_.joinable()) semantic_thread_.join();
+  ActivateFinalMap();
   if (semantic_ != nullptr) semantic_->Refresh();
 }
 
@@ -358,6 +446,17 @@ SystemStats System::Stats() const {
   for (const FrameRecord& f : frames_) {
     if (f.state == TrackingState::kOk) initialised = true;
     if (initialised && f.state != TrackingState::kOk) ++s.lost_frames;
+  }
+  s.final_map = active_serial_;
+  for (int serial = 1; serial < next_serial_; ++serial) {
+    AtlasMapSummary m;
+    m.serial = serial;
+    for (const FrameRecord& f : frames_)
+      m.tracked_frames += f.map == serial && f.state == TrackingState::kOk;
+    const auto merged = merged_into_.find(serial);
+    if (merged != merged_into_.end()) m.merged_into = merged->second;
+    m.final = Resolve(serial) == active_serial_;
+    s.maps.push_back(m);
   }
   auto lock = map_.Lock();
   s.keyframes = static_cast<int>(map_.KeyframeCount());

@@ -8,10 +8,18 @@
 // realtime mode the threads run free, the tracker skips keyframes while
 // mapping is busy and never waits for the semantic threads (loose coupling:
 // keyframes they cannot take are dropped and counted).
+//
+// The atlas (ORB-SLAM3's): when tracking starts a new map (lost while the
+// map is young, a collapsing map, or lost for Tracker::Options::
+// new_map_after_lost_s), the old map is kept inactive with its keyframe
+// database and its semantic objects, and the loop-closing thread merges it
+// back when it recognises one of its places (LoopCloser). The outputs come
+// from the final map: the one with the most tracked frames, after merges.
 
 #include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <list>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -50,6 +58,7 @@ struct SystemOptions {
   LoopCloser::Options loop;
   SemanticOptions semantic;
   bool loop_closing = true;  // run the loop-closing thread
+  bool atlas = true;         // keep the maps tracking lost, to merge (false: discard)
   int queue_capacity = 16;   // keyframes waiting between threads
   bool Check() const;
 };
@@ -60,6 +69,7 @@ struct FrameRecord {
   TimestampNs t_ns = 0;
   TrackingState state = TrackingState::kNotInitialized;
   bool relocalised = false;
+  int map = 0;                            // serial of the atlas map tracked in
   KeyframeId reference_keyframe = kNoId;  // pose kept relative to it
   Rigid3d cam_from_reference;
   Rigid3d cam_from_world_online;  // the pose as tracked, before later corrections
@@ -72,12 +82,24 @@ struct FrameRecord {
   Rigid3d enu_from_cam_online;
 };
 
+// One map of the atlas, at the end of the run.
+struct AtlasMapSummary {
+  int serial = 0;          // 1, 2, ... in creation order
+  int tracked_frames = 0;  // frames tracked in it
+  int merged_into = 0;     // serial of the map it was merged into (0: none)
+  bool final = false;      // in the final map (it is, or was merged into it)
+};
+
 struct SystemStats {
   int frames = 0;
   int lost_frames = 0;  // frames after initialisation not tracked
   int relocalisations = 0;
   int resets = 0;
   int loops_closed = 0;
+  int merges = 0;                              // inactive maps merged into the active one
+  std::vector<LoopCloser::Result> map_merges;  // in order
+  std::vector<AtlasMapSummary> maps;
+  int final_map = 0;           // serial of the map the outputs come from
   int scale_anchored_bas = 0;  // local BAs that held the map's scale (LocalMapper)
   std::vector<LoopCloser::Result> loop_closures;  // the closed ones, in order
   int keyframes = 0;                              // in the map at the end
@@ -141,7 +163,15 @@ class System {
   // Realtime: pushes the semantic job of keyframe `id`, held back until the
   // keyframe has been through mapping and loop closing.
   void ReleaseSemantic(KeyframeId id);
-  void ResetMap();
+  // Tracking starts a new map: the atlas keeps the old one (or discards it).
+  void StartNewMap();
+  // The map with the most tracked frames becomes the active one (Finish).
+  void ActivateFinalMap();
+  // After the loop closer merged map `serial` in: its objects join (at the
+  // merging keyframe's time `t_ns`).
+  void AbsorbObjects(int serial, TimestampNs t_ns);
+  int FinalMap() const;
+  int Resolve(int serial) const;  // the map `serial` lives on in after merges
 
   Camera camera_;
   SystemOptions options_;
@@ -171,6 +201,19 @@ class System {
   std::mutex settling_mutex_;
   std::map<KeyframeId, SegmentationJob> settling_;  // guarded by settling_mutex_
   std::thread segmentation_thread_, semantic_thread_;
+
+  // The atlas: maps tracking lost, with their database and objects.
+  struct InactiveMap {
+    int serial = 0;
+    std::unique_ptr<Map> map;
+    KeyframeDatabase database;
+    SemanticMapper::MapObjects objects;
+  };
+  mutable std::mutex atlas_mutex_;
+  std::list<InactiveMap> inactive_;  // guarded by atlas_mutex_; addresses stay
+  std::map<int, int> merged_into_;   // serial -> the serial it merged into
+  int active_serial_ = 1;
+  int next_serial_ = 2;
   // The last frames' images, for keyframes made of an earlier frame.
   static constexpr size_t kRecentFrames = 128;
   std::deque<std::pair<uint64_t, cv::Mat>> recent_gray_;

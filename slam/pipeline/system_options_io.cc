@@ -41,6 +41,8 @@ void ReadTracking(const YamlMap& m, Tracker::Options* o) {
       m.Int("reset_below_keyframes", o->reset_below_keyframes, 0, 100000);
   o->collapse_depth_ratio =
       m.Number("collapse_depth_ratio", o->collapse_depth_ratio, 0.0, 0.99);
+  o->new_map_after_lost_s =
+      m.Number("new_map_after_lost_s", o->new_map_after_lost_s, 0.0, 1e6);
   m.Finish();
 }
 
@@ -148,6 +150,7 @@ SystemOptions LoadSystemOptions(const std::string& path,
   ReadLoop(root.MapOrEmpty("loop"), &o);
   ReadSemantic(root.MapOrEmpty("semantic"), &o.semantic);
   o.queue_capacity = root.Int("queue_capacity", o.queue_capacity, 1, 1000);
+  o.atlas = root.Bool("atlas", o.atlas);
   root.Finish();
   return o;
 }

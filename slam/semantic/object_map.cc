@@ -354,6 +354,19 @@ void ObjectMap::Refresh(const PoseLookup& lookup) {
   MergeDuplicates();
 }
 
+std::map<int, int> ObjectMap::Absorb(ObjectMap&& other) {
+  std::map<int, int> new_id;
+  for (MappedObject& object : other.objects_) {
+    new_id[object.id] = next_id_;
+    object.id = next_id_++;
+    objects_.push_back(std::move(object));
+  }
+  for (const auto& [keyframe, pose] : other.world_from_keyframe_)
+    world_from_keyframe_.emplace(keyframe, pose);
+  other = ObjectMap(other.options_);
+  return new_id;
+}
+
 bool ObjectMap::MergeInto(size_t keep, size_t drop) {
   PTISIM_CHECK(keep < drop && drop < objects_.size());
   MappedObject& kept = objects_[keep];

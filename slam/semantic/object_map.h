@@ -141,6 +141,11 @@ class ObjectMap {
   // closure). A keyframe the lookup does not know keeps its last pose.
   void Refresh(const PoseLookup& lookup);
 
+  // A map merge (the atlas): takes `other`'s confirmed objects under new
+  // ids, after this map's, and the poses of their keyframes; its candidates
+  // are dropped. Returns each taken id -> its new id. Refresh() then
+  // re-expresses them through the merged map and merges the copies.
+  std::map<int, int> Absorb(ObjectMap&& other);
   // Confirmed objects only, in creation order.
   const std::vector<MappedObject>& objects() const { return objects_; }
   // Every id merged away so far -> the id it lives on as.

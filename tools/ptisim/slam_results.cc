@@ -135,6 +135,25 @@ nlohmann::json WriteSlamResults(const slam::System& system, const std::string& d
       {"keyframes", stats.keyframes},
       {"map_points", stats.points}};
   report["mapping"] = {{"scale_anchored_bas", stats.scale_anchored_bas}};
+  report["atlas"] = {{"maps", static_cast<int>(stats.maps.size())},
+                     {"merges", stats.merges},
+                     {"final_map", stats.final_map},
+                     {"per_map", nlohmann::json::array()},
+                     {"merge_events", nlohmann::json::array()}};
+  for (const slam::AtlasMapSummary& m : stats.maps) {
+    report["atlas"]["per_map"].push_back({{"map", m.serial},
+                                          {"tracked_frames", m.tracked_frames},
+                                          {"merged_into", m.merged_into},
+                                          {"in_final_map", m.final}});
+  }
+  for (const slam::LoopCloser::Result& r : stats.map_merges) {
+    report["atlas"]["merge_events"].push_back({{"t_s", slam::NsToSeconds(r.t_ns)},
+                                               {"map", r.merged_map},
+                                               {"keyframe", r.keyframe},
+                                               {"with_keyframe", r.loop_keyframe},
+                                               {"matches", r.loop_matches},
+                                               {"scale", r.scale}});
+  }
   report["loops"] = {{"closed", stats.loops_closed},
                      {"closures", nlohmann::json::array()}};
   for (const slam::LoopCloser::Result& r : stats.loop_closures) {
@@ -183,6 +202,17 @@ void PrintSlamSummary(const nlohmann::json& report, const std::string& ate_table
       t["frames"].get<int>(), t["tracked_frames"].get<int>(), t["lost_frames"].get<int>(),
       t["relocalisations"].get<int>(), t["resets"].get<int>(), t["keyframes"].get<int>(),
       t["map_points"].get<int>(), report["loops"]["closed"].get<int>());
+  const auto& atlas = report["atlas"];
+  if (atlas["maps"].get<int>() > 1) {
+    std::printf("atlas: %d maps, %d merged; the outputs come from map %d:",
+                atlas["maps"].get<int>(), atlas["merges"].get<int>(),
+                atlas["final_map"].get<int>());
+    for (const auto& m : atlas["per_map"])
+      std::printf(" map %d %d frames%s", m["map"].get<int>(),
+                  m["tracked_frames"].get<int>(),
+                  m["in_final_map"].get<bool>() ? " (in it)" : "");
+    std::printf("\n");
+  }
   for (const auto& c : report["loops"]["closures"]) {
     std::printf("loop: at %.2f s keyframe %d with %d, %d matches, Sim(3) scale %.4f%s\n",
                 c["t_s"].get<double>(), c["keyframe"].get<int>(),

@@ -99,5 +99,48 @@ TEST(Map, PointsWithOneViewLeftAreRemovedAndReplaceMerges) {
   EXPECT_EQ(f.map.keyframe(f.ids[3])->points[1], kNoId);
 }
 
+// The atlas: a detached map keeps everything and this one counts ids on; a
+// map absorbed through a similarity sees every point where it saw it (the
+// points in each camera frame scale with the map), keeps the relative pose
+// of an erased keyframe, and loses its gauge flag.
+TEST(Map, DetachedMapsAbsorbThroughASimilarity) {
+  Fixture f;
+  for (int i = 0; i < 20; ++i) f.AddPoint({0, 1, 2, 3}, i);
+  for (KeyframeId id : f.ids) f.map.UpdateConnections(id);
+  std::map<std::pair<KeyframeId, PointId>, Eigen::Vector3d> seen;  // in each camera
+  for (const auto& [pid, p] : f.map.points())
+    for (const auto& [kid, index] : p.observations)
+      seen[{kid, pid}] = f.map.keyframe(kid)->cam_from_world * p.position;
+  f.map.EraseKeyframe(f.ids[2]);
+  const Rigid3d erased_before = *f.map.KeyframePose(f.ids[2]);
+  const size_t points = f.map.PointCount();
+
+  std::unique_ptr<Map> detached = f.map.Detach();
+  EXPECT_EQ(f.map.KeyframeCount(), 0u);
+  EXPECT_EQ(detached->KeyframeCount(), 3u);
+  EXPECT_EQ(detached->PointCount(), points);
+  const KeyframeId next = f.map.AddKeyframe(MakeKeyframe(10, Eigen::Vector3d::Zero())).id;
+  EXPECT_GT(next, f.ids.back());  // ids of one atlas never collide
+
+  const Sim3d moved(
+      2.5,
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())),
+      Eigen::Vector3d(4, -1, 2));
+  f.map.Absorb(std::move(*detached), moved);
+  EXPECT_EQ(detached->KeyframeCount(), 0u);
+  EXPECT_EQ(f.map.KeyframeCount(), 4u);
+  EXPECT_FALSE(f.map.keyframe(f.ids[0])->fixed);
+  for (const auto& [key, in_camera] : seen) {
+    const Keyframe* kf = f.map.keyframe(key.first);
+    if (kf == nullptr) continue;  // the erased one
+    const Eigen::Vector3d now = kf->cam_from_world * f.map.point(key.second)->position;
+    EXPECT_LT((now - 2.5 * in_camera).norm(), 1e-9);
+  }
+  // The erased keyframe's centre moved with the map.
+  const Eigen::Vector3d erased_centre =
+      f.map.KeyframePose(f.ids[2])->Inverse().translation;
+  EXPECT_LT((erased_centre - moved * erased_before.Inverse().translation).norm(), 1e-9);
+}
+
 }  // namespace
 }  // namespace ptisim::slam

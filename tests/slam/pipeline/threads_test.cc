@@ -4,6 +4,8 @@
 // ThreadSanitizer pass of tools/test watches - and every keyframe must still
 // come through each stage once; lockstep runs must be bit-identical.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -212,44 +214,151 @@ TEST(SystemThreads, LockstepRunsAreBitIdentical) {
               sa.objects.size());
 }
 
-// Lost while the map is young, the system starts over (Tracker::Options::
-// reset_below_keyframes): 80 frames of the flight, 20 black ones, then the
-// flight from frame 100 on. With the rule the second half is tracked in a new
-// map; without it the old map stays and nothing resets.
-TEST(SystemThreads, LostWithAYoungMapStartsOver) {
+// Lost while the map is young, tracking starts a new map (Tracker::Options::
+// reset_below_keyframes): 80 frames of the flight, 20 black ones, the rest of
+// the arc and back along it to its start (timestamps going on). The atlas
+// keeps the first map, and the loop closer merges it back once the new map,
+// on the way back, sees its places. Without the atlas the first map is gone;
+// without the rule the old map stays and nothing resets.
+struct AtlasRun {
+  std::unique_ptr<System> system;
+  std::vector<StampedPose> truth;  // of the frames given
+};
+
+AtlasRun FlyBlindInTheMiddle(int reset_below_keyframes, bool atlas) {
   const Flight& flight = TheFlight();
-  const auto fly = [&](int reset_below_keyframes) {
-    SystemOptions options;
-    options.mode = PipelineMode::kLockstep;
-    options.semantic.enabled = false;
-    options.tracker.reset_below_keyframes = reset_below_keyframes;
-    auto system = std::make_unique<System>(flight.camera, options, TheVocabulary(),
-                                           nullptr, std::nullopt);
-    const cv::Mat black = cv::Mat::zeros(flight.gray[0].size(), CV_8UC1);
-    for (size_t k = 0; k < flight.gray.size(); ++k) {
-      const bool blind = k >= 80 && k < 100;
-      system->Track(blind ? black : flight.gray[k], flight.truth[k].t_ns);
-    }
-    system->Finish();
-    return system;
+  SystemOptions options;
+  options.mode = PipelineMode::kLockstep;
+  options.semantic.enabled = false;
+  options.atlas = atlas;
+  options.tracker.reset_below_keyframes = reset_below_keyframes;
+  options.tracker.new_map_after_lost_s = 0.0;
+  AtlasRun run;
+  run.system = std::make_unique<System>(flight.camera, options, TheVocabulary(), nullptr,
+                                        std::nullopt);
+  const cv::Mat black = cv::Mat::zeros(flight.gray[0].size(), CV_8UC1);
+  const int n = static_cast<int>(flight.gray.size());
+  const TimestampNs step = flight.truth[1].t_ns - flight.truth[0].t_ns;
+  for (int k = 0; k < 2 * n - 1; ++k) {
+    const size_t frame = static_cast<size_t>(k < n ? k : 2 * n - 2 - k);
+    const StampedPose pose{flight.truth[0].t_ns + k * step,
+                           flight.truth[frame].world_from_cam};
+    const bool blind = k >= 80 && k < 100;
+    run.system->Track(blind ? black : flight.gray[frame], pose.t_ns);
+    run.truth.push_back(pose);
+  }
+  run.system->Finish();
+  return run;
+}
+
+// The poses of the frames tracked in map `serial`, as tracked.
+std::vector<StampedPose> OnlinePosesOfMap(const System& system, int serial) {
+  std::vector<StampedPose> poses;
+  for (const FrameRecord& f : system.frames()) {
+    if (f.state == TrackingState::kOk && f.map == serial)
+      poses.push_back({f.t_ns, f.cam_from_world_online.Inverse()});
+  }
+  return poses;
+}
+
+// truth_from_map of a map's poses over a short stretch: the rotation from
+// the last camera's orientation (positions along a short arc leave it
+// loose), scale and translation fitted to the positions with it.
+Sim3d LocalTruthFrom(const std::vector<StampedPose>& poses,
+                     const std::vector<StampedPose>& truth) {
+  std::map<TimestampNs, Rigid3d> truth_at;
+  for (const StampedPose& p : truth) truth_at[p.t_ns] = p.world_from_cam;
+  const Eigen::Quaterniond rotation = truth_at.at(poses.back().t_ns).rotation *
+                                      poses.back().world_from_cam.rotation.conjugate();
+  Eigen::Vector3d mean_estimate = Eigen::Vector3d::Zero(), mean_truth = mean_estimate;
+  for (const StampedPose& p : poses) {
+    mean_estimate += rotation * p.world_from_cam.translation / poses.size();
+    mean_truth += truth_at.at(p.t_ns).translation / poses.size();
+  }
+  double num = 0.0, den = 0.0;
+  for (const StampedPose& p : poses) {
+    const Eigen::Vector3d e = rotation * p.world_from_cam.translation - mean_estimate;
+    num += e.dot(truth_at.at(p.t_ns).translation - mean_truth);
+    den += e.squaredNorm();
+  }
+  const double scale = num / den;
+  return Sim3d(scale, rotation, mean_truth - scale * mean_estimate);
+}
+
+TEST(SystemAtlas, AMapLostWhileYoungIsMergedBackThroughTheRightSimilarity) {
+  const AtlasRun run = FlyBlindInTheMiddle(1000, true);
+  const SystemStats stats = run.system->Stats();
+  EXPECT_EQ(stats.resets, 1);
+  ASSERT_EQ(stats.maps.size(), 2u);
+  ASSERT_EQ(stats.merges, 1);
+  ASSERT_EQ(stats.map_merges.size(), 1u);
+  EXPECT_EQ(stats.map_merges[0].merged_map, 1);
+  EXPECT_EQ(stats.maps[0].merged_into, 2);
+  EXPECT_TRUE(stats.maps[0].final && stats.maps[1].final);
+
+  // Both halves are in the final trajectory, under one similarity to the truth.
+  const std::vector<StampedPose> merged = run.system->FrameTrajectory();
+  ASSERT_LT(merged.front().t_ns, run.truth[80].t_ns);
+  ASSERT_GT(merged.back().t_ns, run.truth[100].t_ns);
+  const AteResult ate = ComputeAte(merged, run.truth, Alignment::kSim3);
+  ASSERT_TRUE(ate.ok()) << ate.failure;
+
+  // The merge's similarity against the one the truth gives at the seam: map
+  // 1's last 2 s before it was lost and map 2's last 2 s before the merge
+  // see the same place; each is related to the truth there (LocalTruthFrom).
+  const TimestampNs merged_at = stats.map_merges[0].t_ns;
+  const auto last_two_seconds = [&](int serial, TimestampNs until) {
+    std::vector<StampedPose> poses;
+    for (const StampedPose& p : OnlinePosesOfMap(*run.system, serial))
+      if (p.t_ns <= until && p.t_ns + 2 * kNsPerSecond >= until) poses.push_back(p);
+    return poses;
   };
-  const auto started_over = fly(1000);
-  EXPECT_EQ(started_over->Stats().resets, 1);
-  const std::vector<StampedPose> second = started_over->FrameTrajectory();
+  const std::vector<StampedPose> map1 = OnlinePosesOfMap(*run.system, 1);
+  const Sim3d truth_from_map1 =
+      LocalTruthFrom(last_two_seconds(1, map1.back().t_ns), run.truth);
+  const Sim3d truth_from_map2 = LocalTruthFrom(last_two_seconds(2, merged_at), run.truth);
+  const Sim3d expected = truth_from_map2.Inverse() * truth_from_map1;
+  const Sim3d& found = stats.map_merges[0].active_from_merged;
+  const double scale_error = found.scale / expected.scale - 1.0;
+  const double angle_error_deg =
+      found.rotation.angularDistance(expected.rotation) * 180.0 / M_PI;
+  // Where map 1's last camera lands, in truth metres.
+  const Eigen::Vector3d seam = map1.back().world_from_cam.translation;
+  const double seam_error_m =
+      (found * seam - expected * seam).norm() * truth_from_map2.scale;
+  std::printf(
+      "atlas: merged at %.2f s, %zu poses, ATE %.2f cm; the merge against the truth at "
+      "the seam: scale %+.2f %%, rotation %.3f deg, map 1's last camera %.2f cm\n",
+      NsToSeconds(merged_at), merged.size(), 100 * ate.resultant.rmse, 100 * scale_error,
+      angle_error_deg, 100 * seam_error_m);
+  // Bounds: a few times what a map's poses err by on this flight (ATE about
+  // a centimetre on the 2.4 m arc, orientation a few tenths of a degree). The
+  // scale is printed, not bounded: fitted over 2 s of poses as tracked it is
+  // itself uncertain by several percent here (1 s: +7.4 %, 3 s: +5.2 %,
+  // 4 s: +5.7 %, measured), while the merged trajectory below holds both
+  // halves under one similarity to 1.2 cm.
+  EXPECT_LT(angle_error_deg, 1.0);
+  EXPECT_LT(seam_error_m, 0.03);
+  EXPECT_LT(ate.resultant.rmse, 0.03) << "ATE RMSE " << ate.resultant.rmse << " m";
+}
+
+TEST(SystemAtlas, WithoutTheAtlasTheLostMapIsDiscarded) {
+  const AtlasRun discarded = FlyBlindInTheMiddle(1000, false);
+  EXPECT_EQ(discarded.system->Stats().resets, 1);
+  EXPECT_EQ(discarded.system->Stats().merges, 0);
+  const std::vector<StampedPose> second = discarded.system->FrameTrajectory();
   ASSERT_GT(second.size(), 40u);
-  EXPECT_GE(second.front().t_ns, flight.truth[100].t_ns);  // the first map is gone
-  EXPECT_EQ(started_over->frames().back().state, TrackingState::kOk);
-  const AteResult ate = ComputeAte(second, flight.truth, Alignment::kSim3);
+  EXPECT_GE(second.front().t_ns, discarded.truth[100].t_ns);  // the first map is gone
+  EXPECT_EQ(discarded.system->frames().back().state, TrackingState::kOk);
+  const AteResult ate = ComputeAte(second, discarded.truth, Alignment::kSim3);
   ASSERT_TRUE(ate.ok()) << ate.failure;
   EXPECT_LT(ate.resultant.rmse, 0.05) << "ATE RMSE " << ate.resultant.rmse << " m";
 
-  const auto kept = fly(0);
-  EXPECT_EQ(kept->Stats().resets, 0);
-  const std::vector<StampedPose> first = kept->FrameTrajectory();
+  const AtlasRun kept = FlyBlindInTheMiddle(0, true);
+  EXPECT_EQ(kept.system->Stats().resets, 0);
+  const std::vector<StampedPose> first = kept.system->FrameTrajectory();
   ASSERT_FALSE(first.empty());
-  EXPECT_LT(first.front().t_ns, flight.truth[80].t_ns);  // the first map stays
-  std::printf("reset: %zu poses from %.2f s in the new map; kept: %zu poses\n",
-              second.size(), NsToSeconds(second.front().t_ns), first.size());
+  EXPECT_LT(first.front().t_ns, kept.truth[80].t_ns);  // the first map stays
 }
 
 }  // namespace
