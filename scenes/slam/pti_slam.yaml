@@ -5,6 +5,7 @@ mode: lockstep            # lockstep (deterministic) | realtime (threads run fre
 seed: 1                   # RANSAC seeds of initialisation and loop closing
 queue_capacity: 16        # keyframes waiting between threads
 atlas: true               # keep the maps tracking lost and merge them back on a recognised place (false: discard them)
+atlas_min_keyframes: 10   # a lost map with fewer keyframes is discarded (ORB-SLAM3's rule)
 orb:
   features: 1500          # per image, over all levels
   levels: 8
@@ -25,6 +26,7 @@ tracking:
   reset_below_keyframes: 60  # lost with a map this small: start over (tracker.h)
   collapse_depth_ratio: 0.1  # or its median depth fell below 0.1 x the first: start over (0: off)
   new_map_after_lost_s: 1.0  # lost this long with a larger map: start a new one (0: relocalise only)
+  relocalise_in_other_maps: true  # until a new map is initialised, relocalise in the kept ones too
 mapping:
   triangulation_neighbours: 20
   fusion_neighbours: 20

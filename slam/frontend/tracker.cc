@@ -77,7 +77,10 @@ TrackResult Tracker::Track(const cv::Mat& gray, TimestampNs t_ns, uint64_t frame
   auto lock = map_->Lock();
   if (state_ == TrackingState::kNotInitialized) {
     Initialize(&result);
-  } else {
+    if (!result.initialised && RelocalizeInOtherMap(&result))
+      state_ = TrackingState::kLost;
+  }
+  if (state_ != TrackingState::kNotInitialized && !result.initialised) {
     bool ok = false;
     // The last frame follows its reference keyframe if mapping moved it
     // (ORB-SLAM's UpdateLastFrame).
@@ -88,7 +91,7 @@ TrackResult Tracker::Track(const cv::Mat& gray, TimestampNs t_ns, uint64_t frame
       ok = velocity_ && TrackWithMotionModel();
       if (!ok) ok = TrackReferenceKeyframe();
     } else {
-      ok = Relocalize();
+      ok = result.reactivated_map != 0 || Relocalize();
       result.relocalised = ok;
     }
     if (ok) ok = TrackLocalMap();
@@ -104,6 +107,7 @@ TrackResult Tracker::Track(const cv::Mat& gray, TimestampNs t_ns, uint64_t frame
       state_ = TrackingState::kLost;
       result.relocalised = false;
       result.reset = true;
+      result.collapsed = true;
     } else if (ok) {
       if (state_ == TrackingState::kOk || result.relocalised) {
         velocity_ = current_.cam_from_world * last_.cam_from_world.Inverse();

@@ -35,7 +35,9 @@ struct TrackResult {
   TrackingState state = TrackingState::kNotInitialized;
   bool relocalised = false;  // recovered from kLost on this frame
   bool initialised = false;  // the map was created on this frame
+  int reactivated_map = 0;   // the atlas map relocalisation went back into (0: none)
   bool reset = false;  // a new map starts (lost while young, collapsed, or lost long)
+  bool collapsed = false;  // that map collapsed (its geometry is degenerate)
   std::vector<KeyframeId> new_keyframes;  // for local mapping, oldest first
   Rigid3d cam_from_world;                 // valid when state == kOk
   int inliers = 0;                        // matched map points after pose optimisation
@@ -96,6 +98,9 @@ class Tracker {
     // keeps the old one, and relocalisation into the old map from a new
     // map's keyframes happens through the merge. 0: never, relocalise only.
     double new_map_after_lost_s = 1.0;
+    // Until a new map is initialised, relocalisation also searches the
+    // atlas's other maps (SetOtherMaps) and goes on in the one it finds.
+    bool relocalise_in_other_maps = true;
     bool Check() const;
   };
 
@@ -111,6 +116,18 @@ class Tracker {
 
   // Forgets the map state (after a reset of the map by the owner).
   void Reset();
+
+  // The atlas's other maps, which relocalisation also searches while a new
+  // map is not initialised yet. When a frame relocalises in one, its
+  // contents and database move into the tracker's own (empty) map and
+  // database, and TrackResult::reactivated_map names it; the owner keeps
+  // the rest of its state. Guarded like the map.
+  struct OtherMap {
+    int serial = 0;
+    Map* map = nullptr;
+    KeyframeDatabase* database = nullptr;
+  };
+  void SetOtherMaps(std::vector<OtherMap> maps) { other_maps_ = std::move(maps); }
   TrackingState state() const { return state_; }
   // Keyframe the last tracked frame is anchored to.
   KeyframeId reference_keyframe() const { return reference_keyframe_; }
@@ -123,6 +140,7 @@ class Tracker {
   bool TrackReferenceKeyframe();
   bool TrackLocalMap();
   bool Relocalize();
+  bool RelocalizeInOtherMap(TrackResult* result);
   void UpdateLocalMap();
   int OptimizeCurrentPose();          // returns inliers; drops outlier matches
   double MedianTrackedDepth() const;  // of the current frame's matched points; 0: none
@@ -154,6 +172,7 @@ class Tracker {
   bool relocalised_recently_ = false;
   std::vector<KeyframeId> local_keyframes_;
   std::vector<PointId> local_points_;
+  std::vector<OtherMap> other_maps_;
 };
 
 }  // namespace ptisim::slam

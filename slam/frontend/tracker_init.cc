@@ -6,6 +6,7 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include "slam/core/check.h"
 #include "slam/core/random.h"
 #include "slam/frontend/tracker.h"
 #include "slam/optim/bundle_adjustment.h"
@@ -142,6 +143,30 @@ bool Tracker::CreateInitialMap(const TwoViewResult& two_view,
   result->initialised = true;
   result->new_keyframes = {id1, id2};
   return true;
+}
+
+bool Tracker::RelocalizeInOtherMap(TrackResult* result) {
+  if (!options_.relocalise_in_other_maps) return false;
+  for (const OtherMap& other : other_maps_) {
+    if (other.map->KeyframeCount() == 0) continue;
+    Map* const own = map_;
+    KeyframeDatabase* const own_database = database_;
+    map_ = other.map;
+    database_ = other.database;
+    const bool found = Relocalize();
+    map_ = own;
+    database_ = own_database;
+    if (!found) continue;
+    // Tracking goes on in that map; the frame's matches name its points.
+    PTISIM_CHECK(own->KeyframeCount() == 0);
+    own->Restore(std::move(*other.map));
+    std::swap(*own_database, *other.database);
+    other.database->Clear();
+    init_frame_.reset();
+    result->reactivated_map = other.serial;
+    return true;
+  }
+  return false;
 }
 
 bool Tracker::Relocalize() {

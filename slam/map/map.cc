@@ -395,6 +395,15 @@ std::unique_ptr<Map> Map::Detach() {
   return detached;
 }
 
+void Map::Restore(Map&& other) {
+  PTISIM_CHECK(keyframes_.empty());
+  keyframes_ = std::move(other.keyframes_);
+  points_ = std::move(other.points_);
+  erased_ = std::move(other.erased_);
+  other.Clear();
+  ++generation_;
+}
+
 void Map::Absorb(Map&& other, const Sim3d& this_from_other) {
   const Sim3d other_from_this = this_from_other.Inverse();
   const double s = this_from_other.scale;

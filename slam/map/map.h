@@ -136,6 +136,9 @@ class Map {
   // leaving this one empty (ids keep counting here, so the ids of one atlas
   // never collide). The generation counts on.
   std::unique_ptr<Map> Detach();
+  // Moves everything of a detached map back in, as it is (this one must
+  // hold no keyframe): tracking goes on in it.
+  void Restore(Map&& other);
   // A merge: moves everything of `other` in, re-expressed through the
   // similarity `this_from_other` of their world frames. Its keyframes lose
   // their gauge flag (this map's anchors the merged one). Ids must not

@@ -34,7 +34,7 @@ const char* PipelineModeName(PipelineMode mode) {
 
 bool SystemOptions::Check() const {
   return tracker.Check() && mapper.Check() && loop.Check() && semantic.Check() &&
-         queue_capacity > 0;
+         queue_capacity > 0 && atlas_min_keyframes >= 1;
 }
 
 System::System(const Camera& camera, const SystemOptions& options,
@@ -191,7 +191,7 @@ void System::ReleaseSemantic(KeyframeId id) {
   PushSemantic(job);
 }
 
-void System::StartNewMap() {
+void System::StartNewMap(bool keep) {
   WaitIdle();
   SemanticMapper::MapObjects objects;
   if (semantic_ != nullptr) {
@@ -202,7 +202,8 @@ void System::StartNewMap() {
     enu_from_slam_.reset();
   }
   auto lock = map_.Lock();
-  if (options_.atlas && map_.KeyframeCount() > 0) {
+  if (keep && options_.atlas &&
+      map_.KeyframeCount() >= static_cast<size_t>(options_.atlas_min_keyframes)) {
     InactiveMap kept;
     kept.serial = active_serial_;
     kept.map = map_.Detach();
@@ -219,24 +220,39 @@ void System::StartNewMap() {
   active_serial_ = next_serial_++;
 }
 
-void System::AbsorbObjects(int serial, TimestampNs t_ns) {
-  InactiveMap merged;
-  {
-    std::lock_guard<std::mutex> lock(atlas_mutex_);
-    const auto it =
-        std::find_if(inactive_.begin(), inactive_.end(),
-                     [&](const InactiveMap& m) { return m.serial == serial; });
-    PTISIM_CHECK(it != inactive_.end());
-    merged = std::move(*it);
-    inactive_.erase(it);
-    merged_into_[serial] = active_serial_;
-  }
+System::InactiveMap System::TakeInactive(int serial) {
+  std::lock_guard<std::mutex> lock(atlas_mutex_);
+  const auto it = std::find_if(inactive_.begin(), inactive_.end(),
+                               [&](const InactiveMap& m) { return m.serial == serial; });
+  PTISIM_CHECK(it != inactive_.end());
+  InactiveMap taken = std::move(*it);
+  inactive_.erase(it);
+  return taken;
+}
+
+void System::JoinObjects(SemanticMapper::MapObjects objects, TimestampNs t_ns) {
   if (semantic_ == nullptr) return;
   std::lock_guard<std::mutex> lock(semantic_mutex_);
-  semantic_->AbsorbMap(std::move(merged.objects), t_ns);
+  semantic_->AbsorbMap(std::move(objects), t_ns);
   const std::optional<Sim3d> enu_from_slam = semantic_->EnuFromSlam();
   std::lock_guard<std::mutex> geo_lock(geo_mutex_);
   enu_from_slam_ = enu_from_slam;
+}
+
+void System::AbsorbObjects(int serial, TimestampNs t_ns) {
+  InactiveMap merged = TakeInactive(serial);  // its map is in the active one now
+  {
+    std::lock_guard<std::mutex> lock(atlas_mutex_);
+    merged_into_[serial] = active_serial_;
+  }
+  JoinObjects(std::move(merged.objects), t_ns);
+}
+
+void System::ReactivateMap(int serial, TimestampNs t_ns) {
+  InactiveMap back = TakeInactive(serial);  // its map and database are the tracker's now
+  active_serial_ = serial;
+  loop_closer_.Reset();
+  JoinObjects(std::move(back.objects), t_ns);
 }
 
 int System::Resolve(int serial) const {
@@ -268,7 +284,7 @@ void System::ActivateFinalMap() {
   PTISIM_CHECK(it != inactive_.end());
   auto lock = map_.Lock();
   std::unique_ptr<Map> active = map_.Detach();
-  map_.Absorb(std::move(*it->map), Sim3d());
+  map_.Restore(std::move(*it->map));
   it->map = std::move(active);
   std::swap(it->database, database_);
   std::swap(it->serial, active_serial_);
@@ -291,9 +307,17 @@ TrackResult System::Track(const cv::Mat& gray, TimestampNs t_ns) {
   PTISIM_CHECK(!finished_);
   const bool mapper_idle = options_.mode == PipelineMode::kLockstep ||
                            (!mapper_busy_ && mapping_queue_.Size() == 0);
+  {
+    std::vector<Tracker::OtherMap> others;
+    std::lock_guard<std::mutex> lock(atlas_mutex_);
+    for (InactiveMap& m : inactive_)
+      others.push_back({m.serial, m.map.get(), &m.database});
+    tracker_.SetOtherMaps(std::move(others));
+  }
   TrackResult result = tracker_.Track(gray, t_ns, next_frame_index_++, mapper_idle);
+  if (result.reactivated_map != 0) ReactivateMap(result.reactivated_map, t_ns);
   if (result.reset) {
-    StartNewMap();
+    StartNewMap(/*keep=*/!result.collapsed);
     std::lock_guard<std::mutex> lock(stats_mutex_);
     ++stats_.resets;
   }

@@ -10,10 +10,12 @@
 // keyframes they cannot take are dropped and counted).
 //
 // The atlas (ORB-SLAM3's): when tracking starts a new map (lost while the
-// map is young, a collapsing map, or lost for Tracker::Options::
-// new_map_after_lost_s), the old map is kept inactive with its keyframe
+// map is young, or lost for Tracker::Options::new_map_after_lost_s), the old
+// map is kept inactive with its keyframe
 // database and its semantic objects, and the loop-closing thread merges it
-// back when it recognises one of its places (LoopCloser). The outputs come
+// back when it recognises one of its places (LoopCloser); until the new map
+// is initialised, relocalisation searches the inactive maps too, and goes on
+// in the one it finds (Tracker::SetOtherMaps). The outputs come
 // from the final map: the one with the most tracked frames, after merges.
 
 #include <atomic>
@@ -59,6 +61,12 @@ struct SystemOptions {
   SemanticOptions semantic;
   bool loop_closing = true;  // run the loop-closing thread
   bool atlas = true;         // keep the maps tracking lost, to merge (false: discard)
+  // A lost map with fewer keyframes is discarded all the same, as ORB-SLAM3
+  // discards one (Tracking: KeyFramesInMap() < 10 resets the active map):
+  // merged back, a map that small brought its poor early poses in (a
+  // campaign run: ATE 0.33 -> 9.97 cm from the 81 frames of a map lost at
+  // 5.85 s).
+  int atlas_min_keyframes = 10;
   int queue_capacity = 16;   // keyframes waiting between threads
   bool Check() const;
 };
@@ -163,13 +171,24 @@ class System {
   // Realtime: pushes the semantic job of keyframe `id`, held back until the
   // keyframe has been through mapping and loop closing.
   void ReleaseSemantic(KeyframeId id);
-  // Tracking starts a new map: the atlas keeps the old one (or discards it).
-  void StartNewMap();
+  // Tracking starts a new map: the atlas keeps the old one, unless `keep` is
+  // false (a collapsed map: its geometry is degenerate, any point fits on its
+  // ray, so neither merging nor relocalising into it can be trusted).
+  void StartNewMap(bool keep);
   // The map with the most tracked frames becomes the active one (Finish).
   void ActivateFinalMap();
+  // Removes inactive map `serial` from the atlas and returns it.
+  struct InactiveMap;
+  InactiveMap TakeInactive(int serial);
+  // Objects of another map join the active one's, associated again with
+  // the fixes until `t_ns`; tracking's geo transform follows.
+  void JoinObjects(SemanticMapper::MapObjects objects, TimestampNs t_ns);
   // After the loop closer merged map `serial` in: its objects join (at the
   // merging keyframe's time `t_ns`).
   void AbsorbObjects(int serial, TimestampNs t_ns);
+  // Relocalisation went back into inactive map `serial` (Tracker::
+  // SetOtherMaps) at `t_ns`: it is the active one again, its objects too.
+  void ReactivateMap(int serial, TimestampNs t_ns);
   int FinalMap() const;
   int Resolve(int serial) const;  // the map `serial` lives on in after merges
 

@@ -43,6 +43,8 @@ void ReadTracking(const YamlMap& m, Tracker::Options* o) {
       m.Number("collapse_depth_ratio", o->collapse_depth_ratio, 0.0, 0.99);
   o->new_map_after_lost_s =
       m.Number("new_map_after_lost_s", o->new_map_after_lost_s, 0.0, 1e6);
+  o->relocalise_in_other_maps =
+      m.Bool("relocalise_in_other_maps", o->relocalise_in_other_maps);
   m.Finish();
 }
 
@@ -151,6 +153,8 @@ SystemOptions LoadSystemOptions(const std::string& path,
   ReadSemantic(root.MapOrEmpty("semantic"), &o.semantic);
   o.queue_capacity = root.Int("queue_capacity", o.queue_capacity, 1, 1000);
   o.atlas = root.Bool("atlas", o.atlas);
+  o.atlas_min_keyframes =
+      root.Int("atlas_min_keyframes", o.atlas_min_keyframes, 1, 100000);
   root.Finish();
   return o;
 }

@@ -214,18 +214,15 @@ TEST(SystemThreads, LockstepRunsAreBitIdentical) {
               sa.objects.size());
 }
 
-// Lost while the map is young, tracking starts a new map (Tracker::Options::
-// reset_below_keyframes): 80 frames of the flight, 20 black ones, the rest of
-// the arc and back along it to its start (timestamps going on). The atlas
-// keeps the first map, and the loop closer merges it back once the new map,
-// on the way back, sees its places. Without the atlas the first map is gone;
-// without the rule the old map stays and nothing resets.
+// The atlas on the synthetic flight: frames given by index into it (-1: a
+// black frame), timestamps going on at the camera rate.
 struct AtlasRun {
   std::unique_ptr<System> system;
   std::vector<StampedPose> truth;  // of the frames given
 };
 
-AtlasRun FlyBlindInTheMiddle(int reset_below_keyframes, bool atlas) {
+AtlasRun FlyFrames(const std::vector<int>& frames, int reset_below_keyframes, bool atlas,
+                   bool relocalise_in_other_maps = true) {
   const Flight& flight = TheFlight();
   SystemOptions options;
   options.mode = PipelineMode::kLockstep;
@@ -233,22 +230,44 @@ AtlasRun FlyBlindInTheMiddle(int reset_below_keyframes, bool atlas) {
   options.atlas = atlas;
   options.tracker.reset_below_keyframes = reset_below_keyframes;
   options.tracker.new_map_after_lost_s = 0.0;
+  options.tracker.relocalise_in_other_maps = relocalise_in_other_maps;
   AtlasRun run;
   run.system = std::make_unique<System>(flight.camera, options, TheVocabulary(), nullptr,
                                         std::nullopt);
   const cv::Mat black = cv::Mat::zeros(flight.gray[0].size(), CV_8UC1);
-  const int n = static_cast<int>(flight.gray.size());
   const TimestampNs step = flight.truth[1].t_ns - flight.truth[0].t_ns;
-  for (int k = 0; k < 2 * n - 1; ++k) {
-    const size_t frame = static_cast<size_t>(k < n ? k : 2 * n - 2 - k);
-    const StampedPose pose{flight.truth[0].t_ns + k * step,
-                           flight.truth[frame].world_from_cam};
-    const bool blind = k >= 80 && k < 100;
-    run.system->Track(blind ? black : flight.gray[frame], pose.t_ns);
-    run.truth.push_back(pose);
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const TimestampNs t_ns = flight.truth[0].t_ns + static_cast<TimestampNs>(k) * step;
+    if (frames[k] < 0) {
+      run.system->Track(black, t_ns);
+      continue;
+    }
+    const size_t frame = static_cast<size_t>(frames[k]);
+    run.system->Track(flight.gray[frame], t_ns);
+    run.truth.push_back({t_ns, flight.truth[frame].world_from_cam});
   }
   run.system->Finish();
   return run;
+}
+
+// Frames a..b of the flight, either way.
+std::vector<int> Stretch(int a, int b) {
+  std::vector<int> frames;
+  for (int f = a; f != b; f += a < b ? 1 : -1) frames.push_back(f);
+  frames.push_back(b);
+  return frames;
+}
+
+std::vector<int> Concat(std::initializer_list<std::vector<int>> parts) {
+  std::vector<int> all;
+  for (const std::vector<int>& p : parts) all.insert(all.end(), p.begin(), p.end());
+  return all;
+}
+
+// 80 frames of the flight, 20 black ones, then the flight from frame 100 on:
+// lost while the map is young (Tracker::Options::reset_below_keyframes).
+std::vector<int> BlindInTheMiddle() {
+  return Concat({Stretch(0, 79), std::vector<int>(20, -1), Stretch(100, 179)});
 }
 
 // The poses of the frames tracked in map `serial`, as tracked.
@@ -285,8 +304,16 @@ Sim3d LocalTruthFrom(const std::vector<StampedPose>& poses,
   return Sim3d(scale, rotation, mean_truth - scale * mean_estimate);
 }
 
+// Lost while young (20 black frames after frame 79), tracking starts a new
+// map at the far end of the arc (frame 179), where the first map never was;
+// flying back along the arc to its start, the loop closer recognises the
+// first map's places and merges it in. Relocalisation in the first map is
+// off, so that the new map grows (this small world is recognised from
+// anywhere on the arc: see the next test).
 TEST(SystemAtlas, AMapLostWhileYoungIsMergedBackThroughTheRightSimilarity) {
-  const AtlasRun run = FlyBlindInTheMiddle(1000, true);
+  const AtlasRun run = FlyFrames(
+      Concat({Stretch(0, 79), std::vector<int>(20, -1), Stretch(179, 0)}), 1000, true,
+      /*relocalise_in_other_maps=*/false);
   const SystemStats stats = run.system->Stats();
   EXPECT_EQ(stats.resets, 1);
   ASSERT_EQ(stats.maps.size(), 2u);
@@ -300,6 +327,7 @@ TEST(SystemAtlas, AMapLostWhileYoungIsMergedBackThroughTheRightSimilarity) {
   const std::vector<StampedPose> merged = run.system->FrameTrajectory();
   ASSERT_LT(merged.front().t_ns, run.truth[80].t_ns);
   ASSERT_GT(merged.back().t_ns, run.truth[100].t_ns);
+  EXPECT_EQ(run.system->frames().back().state, TrackingState::kOk);
   const AteResult ate = ComputeAte(merged, run.truth, Alignment::kSim3);
   ASSERT_TRUE(ate.ok()) << ate.failure;
 
@@ -334,31 +362,54 @@ TEST(SystemAtlas, AMapLostWhileYoungIsMergedBackThroughTheRightSimilarity) {
   // Bounds: a few times what a map's poses err by on this flight (ATE about
   // a centimetre on the 2.4 m arc, orientation a few tenths of a degree). The
   // scale is printed, not bounded: fitted over 2 s of poses as tracked it is
-  // itself uncertain by several percent here (1 s: +7.4 %, 3 s: +5.2 %,
-  // 4 s: +5.7 %, measured), while the merged trajectory below holds both
-  // halves under one similarity to 1.2 cm.
+  // itself uncertain by several percent here (+3.5 % on this flight; +5.2 to
+  // +7.4 % over windows of 1 to 4 s on a variant), while the merged
+  // trajectory below holds both halves under one similarity to 0.7 cm.
   EXPECT_LT(angle_error_deg, 1.0);
   EXPECT_LT(seam_error_m, 0.03);
   EXPECT_LT(ate.resultant.rmse, 0.03) << "ATE RMSE " << ate.resultant.rmse << " m";
 }
 
+// Lost while young over 20 black frames, the flight going on where it was:
+// before a new map is initialised, relocalisation finds the first map again
+// (it searches the inactive maps too) and tracking goes on in it.
+TEST(SystemAtlas, RelocalisationGoesBackIntoTheLostMap) {
+  const AtlasRun run = FlyFrames(BlindInTheMiddle(), 1000, true);
+  const SystemStats stats = run.system->Stats();
+  EXPECT_EQ(stats.resets, 1);
+  EXPECT_EQ(stats.merges, 0);
+  EXPECT_EQ(stats.final_map, 1);
+  const std::vector<StampedPose> both = run.system->FrameTrajectory();
+  ASSERT_LT(both.front().t_ns, run.truth[79].t_ns);
+  int after = 0;
+  for (const StampedPose& p : both) after += p.t_ns > run.truth[79].t_ns;
+  EXPECT_GE(after, 75);  // of the 80 frames after the black ones
+  const AteResult ate = ComputeAte(both, run.truth, Alignment::kSim3);
+  ASSERT_TRUE(ate.ok()) << ate.failure;
+  EXPECT_LT(ate.resultant.rmse, 0.03) << "ATE RMSE " << ate.resultant.rmse << " m";
+  std::printf("relocalised back: %zu poses, %d after the black frames, ATE %.2f cm\n",
+              both.size(), after, 100 * ate.resultant.rmse);
+}
+
+// Without the atlas the lost map is discarded; without the young-map rule it
+// stays and nothing resets.
 TEST(SystemAtlas, WithoutTheAtlasTheLostMapIsDiscarded) {
-  const AtlasRun discarded = FlyBlindInTheMiddle(1000, false);
+  const AtlasRun discarded = FlyFrames(BlindInTheMiddle(), 1000, false);
   EXPECT_EQ(discarded.system->Stats().resets, 1);
   EXPECT_EQ(discarded.system->Stats().merges, 0);
   const std::vector<StampedPose> second = discarded.system->FrameTrajectory();
   ASSERT_GT(second.size(), 40u);
-  EXPECT_GE(second.front().t_ns, discarded.truth[100].t_ns);  // the first map is gone
+  EXPECT_GE(second.front().t_ns, discarded.truth[80].t_ns);  // the first map is gone
   EXPECT_EQ(discarded.system->frames().back().state, TrackingState::kOk);
   const AteResult ate = ComputeAte(second, discarded.truth, Alignment::kSim3);
   ASSERT_TRUE(ate.ok()) << ate.failure;
   EXPECT_LT(ate.resultant.rmse, 0.05) << "ATE RMSE " << ate.resultant.rmse << " m";
 
-  const AtlasRun kept = FlyBlindInTheMiddle(0, true);
+  const AtlasRun kept = FlyFrames(BlindInTheMiddle(), 0, true);
   EXPECT_EQ(kept.system->Stats().resets, 0);
   const std::vector<StampedPose> first = kept.system->FrameTrajectory();
   ASSERT_FALSE(first.empty());
-  EXPECT_LT(first.front().t_ns, kept.truth[80].t_ns);  // the first map stays
+  EXPECT_LT(first.front().t_ns, kept.truth[79].t_ns);  // the first map stays
 }
 
 }  // namespace
