@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <set>
 
 #include "slam/core/check.h"
 #include "slam/core/error.h"
@@ -263,9 +264,18 @@ int System::Resolve(int serial) const {
 }
 
 int System::FinalMap() const {
+  // Maps that are still there: the active one and those the atlas kept (a
+  // discarded map may have tracked more frames).
+  std::set<int> present{active_serial_};
+  {
+    std::lock_guard<std::mutex> lock(atlas_mutex_);
+    for (const InactiveMap& m : inactive_) present.insert(m.serial);
+  }
   std::map<int, int> tracked;  // serial -> frames tracked in it, after merges
-  for (const FrameRecord& f : frames_)
-    if (f.state == TrackingState::kOk) ++tracked[Resolve(f.map)];
+  for (const FrameRecord& f : frames_) {
+    const int serial = Resolve(f.map);
+    if (f.state == TrackingState::kOk && present.count(serial) != 0) ++tracked[serial];
+  }
   int best = active_serial_;
   for (const auto& [serial, count] : tracked) {
     const int best_count = tracked.count(best) ? tracked.at(best) : 0;

@@ -222,7 +222,7 @@ struct AtlasRun {
 };
 
 AtlasRun FlyFrames(const std::vector<int>& frames, int reset_below_keyframes, bool atlas,
-                   bool relocalise_in_other_maps = true) {
+                   bool relocalise_in_other_maps = true, int atlas_min_keyframes = 10) {
   const Flight& flight = TheFlight();
   SystemOptions options;
   options.mode = PipelineMode::kLockstep;
@@ -231,6 +231,7 @@ AtlasRun FlyFrames(const std::vector<int>& frames, int reset_below_keyframes, bo
   options.tracker.reset_below_keyframes = reset_below_keyframes;
   options.tracker.new_map_after_lost_s = 0.0;
   options.tracker.relocalise_in_other_maps = relocalise_in_other_maps;
+  options.atlas_min_keyframes = atlas_min_keyframes;
   AtlasRun run;
   run.system = std::make_unique<System>(flight.camera, options, TheVocabulary(), nullptr,
                                         std::nullopt);
@@ -389,6 +390,22 @@ TEST(SystemAtlas, RelocalisationGoesBackIntoTheLostMap) {
   EXPECT_LT(ate.resultant.rmse, 0.03) << "ATE RMSE " << ate.resultant.rmse << " m";
   std::printf("relocalised back: %zu poses, %d after the black frames, ATE %.2f cm\n",
               both.size(), after, 100 * ate.resultant.rmse);
+}
+
+// A lost map too small to keep (atlas_min_keyframes) is discarded, even when
+// it tracked more frames than the map the flight ends in: the outputs come
+// from a map that is there (a campaign run aborted on this).
+TEST(SystemAtlas, ADiscardedMapIsNeverTheFinalOne) {
+  const AtlasRun run =
+      FlyFrames(Concat({Stretch(0, 79), std::vector<int>(20, -1), Stretch(100, 139)}),
+                1000, true, true, /*atlas_min_keyframes=*/1000);
+  const SystemStats stats = run.system->Stats();
+  ASSERT_EQ(stats.maps.size(), 2u);
+  EXPECT_GT(stats.maps[0].tracked_frames, stats.maps[1].tracked_frames);
+  EXPECT_EQ(stats.final_map, 2);
+  const std::vector<StampedPose> poses = run.system->FrameTrajectory();
+  ASSERT_FALSE(poses.empty());
+  EXPECT_GT(poses.front().t_ns, run.truth[79].t_ns);
 }
 
 // Without the atlas the lost map is discarded; without the young-map rule it
