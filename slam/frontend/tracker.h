@@ -122,12 +122,7 @@ class Tracker {
   // contents and database move into the tracker's own (empty) map and
   // database, and TrackResult::reactivated_map names it; the owner keeps
   // the rest of its state. Guarded like the map.
-  struct OtherMap {
-    int serial = 0;
-    Map* map = nullptr;
-    KeyframeDatabase* database = nullptr;
-  };
-  void SetOtherMaps(std::vector<OtherMap> maps) { other_maps_ = std::move(maps); }
+  void SetOtherMaps(std::vector<KeptMap> maps) { other_maps_ = std::move(maps); }
   TrackingState state() const { return state_; }
   // Keyframe the last tracked frame is anchored to.
   KeyframeId reference_keyframe() const { return reference_keyframe_; }
@@ -172,7 +167,7 @@ class Tracker {
   bool relocalised_recently_ = false;
   std::vector<KeyframeId> local_keyframes_;
   std::vector<PointId> local_points_;
-  std::vector<OtherMap> other_maps_;
+  std::vector<KeptMap> other_maps_;
 };
 
 }  // namespace ptisim::slam

@@ -147,7 +147,7 @@ bool Tracker::CreateInitialMap(const TwoViewResult& two_view,
 
 bool Tracker::RelocalizeInOtherMap(TrackResult* result) {
   if (!options_.relocalise_in_other_maps) return false;
-  for (const OtherMap& other : other_maps_) {
+  for (const KeptMap& other : other_maps_) {
     if (other.map->KeyframeCount() == 0) continue;
     Map* const own = map_;
     KeyframeDatabase* const own_database = database_;

@@ -43,7 +43,7 @@ void LoopCloser::Reset() {
 }
 
 LoopCloser::Result LoopCloser::Process(KeyframeId id,
-                                       const std::vector<InactiveMap>& inactive) {
+                                       const std::vector<KeptMap>& inactive) {
   const Stopwatch stopwatch;
   Result result;
   result.keyframe = id;
@@ -79,10 +79,9 @@ LoopCloser::Result LoopCloser::Process(KeyframeId id,
   return result;
 }
 
-bool LoopCloser::DetectAndMerge(KeyframeId current,
-                                const std::vector<InactiveMap>& inactive,
+bool LoopCloser::DetectAndMerge(KeyframeId current, const std::vector<KeptMap>& inactive,
                                 Result* result) {
-  for (const InactiveMap& other : inactive) {
+  for (const KeptMap& other : inactive) {
     if (other.map == nullptr || other.map->KeyframeCount() == 0) continue;
     const std::vector<KeyframeId> candidates = DetectCandidates(
         current, *other.map, *other.database, &merge_groups_[other.serial]);

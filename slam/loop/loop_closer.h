@@ -56,20 +56,13 @@ class LoopCloser {
     double ms = 0.0;
   };
 
-  // A map of the atlas that tracking lost, which place recognition searches.
-  struct InactiveMap {
-    int serial = 0;                              // 1, 2, ... in creation order
-    Map* map = nullptr;                          // emptied by a merge
-    const KeyframeDatabase* database = nullptr;  // its keyframes
-  };
-
   LoopCloser(const Camera& camera, const Options& options, KeyframeDatabase* database,
              Map* map);
 
   // Detects and closes a loop at `keyframe`; failing that, detects a place
   // of one of `inactive` and merges that map in (Result::merged_map). Then
   // indexes the keyframe in the database.
-  Result Process(KeyframeId keyframe, const std::vector<InactiveMap>& inactive = {});
+  Result Process(KeyframeId keyframe, const std::vector<KeptMap>& inactive = {});
 
   int loops_closed() const { return loops_closed_; }
   void Reset();
@@ -90,7 +83,7 @@ class LoopCloser {
   bool ComputeSim3(KeyframeId current, const std::vector<KeyframeId>& candidates,
                    const Map& loop_map, Result* result);
   // Detects a place of an inactive map and merges it in.
-  bool DetectAndMerge(KeyframeId current, const std::vector<InactiveMap>& inactive,
+  bool DetectAndMerge(KeyframeId current, const std::vector<KeptMap>& inactive,
                       Result* result);
   // The loop's correction of the current keyframe's neighbourhood: its
   // keyframes' poses before and after, and which keyframe moved each point.

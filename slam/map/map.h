@@ -25,6 +25,8 @@
 
 namespace ptisim::slam {
 
+class KeyframeDatabase;
+
 using KeyframeId = uint64_t;
 using PointId = uint64_t;
 constexpr uint64_t kNoId = 0;  // ids start at 1
@@ -160,6 +162,15 @@ class Map {
   KeyframeId next_keyframe_id_ = 1;
   PointId next_point_id_ = 1;
   uint64_t generation_ = 0;
+};
+
+// A map of the atlas that tracking lost and kept, with its keyframes'
+// database: what relocalisation and place recognition search besides the
+// active map (slam::System owns it).
+struct KeptMap {
+  int serial = 0;                        // 1, 2, ... in creation order
+  Map* map = nullptr;                    // emptied by a merge or a reactivation
+  KeyframeDatabase* database = nullptr;  // its keyframes
 };
 
 // Place-recognition candidates pooled with their covisible keyframes

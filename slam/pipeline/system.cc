@@ -92,13 +92,7 @@ void System::MappingLoop() {
 
 void System::LoopClosingLoop() {
   while (std::optional<KeyframeId> id = loop_queue_.Pop()) {
-    std::vector<LoopCloser::InactiveMap> inactive;
-    {
-      std::lock_guard<std::mutex> lock(atlas_mutex_);
-      for (InactiveMap& m : inactive_)
-        inactive.push_back({m.serial, m.map.get(), &m.database});
-    }
-    const LoopCloser::Result r = loop_closer_.Process(*id, inactive);
+    const LoopCloser::Result r = loop_closer_.Process(*id, KeptMaps());
     if (r.merged_map != 0) AbsorbObjects(r.merged_map, r.t_ns);
     {
       std::lock_guard<std::mutex> lock(stats_mutex_);
@@ -221,11 +215,23 @@ void System::StartNewMap(bool keep) {
   active_serial_ = next_serial_++;
 }
 
-System::InactiveMap System::TakeInactive(int serial) {
+std::vector<KeptMap> System::KeptMaps() {
   std::lock_guard<std::mutex> lock(atlas_mutex_);
+  std::vector<KeptMap> kept;
+  for (InactiveMap& m : inactive_) kept.push_back({m.serial, m.map.get(), &m.database});
+  return kept;
+}
+
+std::list<System::InactiveMap>::iterator System::FindInactive(int serial) {
   const auto it = std::find_if(inactive_.begin(), inactive_.end(),
                                [&](const InactiveMap& m) { return m.serial == serial; });
   PTISIM_CHECK(it != inactive_.end());
+  return it;
+}
+
+System::InactiveMap System::TakeInactive(int serial) {
+  std::lock_guard<std::mutex> lock(atlas_mutex_);
+  const auto it = FindInactive(serial);
   InactiveMap taken = std::move(*it);
   inactive_.erase(it);
   return taken;
@@ -276,10 +282,12 @@ int System::FinalMap() const {
     const int serial = Resolve(f.map);
     if (f.state == TrackingState::kOk && present.count(serial) != 0) ++tracked[serial];
   }
-  int best = active_serial_;
+  int best = active_serial_, best_count = tracked[active_serial_];
   for (const auto& [serial, count] : tracked) {
-    const int best_count = tracked.count(best) ? tracked.at(best) : 0;
-    if (count > best_count || (count == best_count && serial > best)) best = serial;
+    if (count > best_count || (count == best_count && serial > best)) {
+      best = serial;
+      best_count = count;
+    }
   }
   return best;
 }
@@ -288,10 +296,7 @@ void System::ActivateFinalMap() {
   const int final_map = FinalMap();
   if (final_map == active_serial_) return;
   std::lock_guard<std::mutex> atlas_lock(atlas_mutex_);
-  const auto it =
-      std::find_if(inactive_.begin(), inactive_.end(),
-                   [&](const InactiveMap& m) { return m.serial == final_map; });
-  PTISIM_CHECK(it != inactive_.end());
+  const auto it = FindInactive(final_map);
   auto lock = map_.Lock();
   std::unique_ptr<Map> active = map_.Detach();
   map_.Restore(std::move(*it->map));
@@ -317,13 +322,9 @@ TrackResult System::Track(const cv::Mat& gray, TimestampNs t_ns) {
   PTISIM_CHECK(!finished_);
   const bool mapper_idle = options_.mode == PipelineMode::kLockstep ||
                            (!mapper_busy_ && mapping_queue_.Size() == 0);
-  {
-    std::vector<Tracker::OtherMap> others;
-    std::lock_guard<std::mutex> lock(atlas_mutex_);
-    for (InactiveMap& m : inactive_)
-      others.push_back({m.serial, m.map.get(), &m.database});
-    tracker_.SetOtherMaps(std::move(others));
-  }
+  // Only a tracker starting a new map searches the kept ones.
+  if (tracker_.state() == TrackingState::kNotInitialized)
+    tracker_.SetOtherMaps(KeptMaps());
   TrackResult result = tracker_.Track(gray, t_ns, next_frame_index_++, mapper_idle);
   if (result.reactivated_map != 0) ReactivateMap(result.reactivated_map, t_ns);
   if (result.reset) {
@@ -482,11 +483,13 @@ SystemStats System::Stats() const {
     if (initialised && f.state != TrackingState::kOk) ++s.lost_frames;
   }
   s.final_map = active_serial_;
+  std::map<int, int> tracked;  // serial -> frames tracked in it
+  for (const FrameRecord& f : frames_)
+    if (f.state == TrackingState::kOk) ++tracked[f.map];
   for (int serial = 1; serial < next_serial_; ++serial) {
     AtlasMapSummary m;
     m.serial = serial;
-    for (const FrameRecord& f : frames_)
-      m.tracked_frames += f.map == serial && f.state == TrackingState::kOk;
+    m.tracked_frames = tracked[serial];
     const auto merged = merged_into_.find(serial);
     if (merged != merged_into_.end()) m.merged_into = merged->second;
     m.final = Resolve(serial) == active_serial_;

@@ -177,8 +177,12 @@ class System {
   void StartNewMap(bool keep);
   // The map with the most tracked frames becomes the active one (Finish).
   void ActivateFinalMap();
-  // Removes inactive map `serial` from the atlas and returns it.
+  // The kept maps as relocalisation and place recognition search them.
+  std::vector<KeptMap> KeptMaps();
+  // Inactive map `serial` (the caller holds atlas_mutex_); it must be there.
   struct InactiveMap;
+  std::list<InactiveMap>::iterator FindInactive(int serial);
+  // Removes inactive map `serial` from the atlas and returns it.
   InactiveMap TakeInactive(int serial);
   // Objects of another map join the active one's, associated again with
   // the fixes until `t_ns`; tracking's geo transform follows.
