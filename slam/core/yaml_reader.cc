@@ -2,6 +2,7 @@
 
 #include "slam/core/text_file.h"
 
+#include <charconv>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -13,6 +14,36 @@ std::string FormatNumber(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
+}
+
+// The shortest text that reads back as `v` exactly: a default as the
+// generated reference writes it.
+std::string ExactNumber(double v) {
+  if (v == std::floor(v) && std::abs(v) < 1e15)
+    return std::to_string(static_cast<long long>(v));
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, v).ptr;
+  return std::string(text, end);
+}
+
+std::string RangeText(double min, double max) {
+  const bool low = min > -1e299, high = max < 1e299;
+  if (!low && !high) return "";
+  if (!high) return ">= " + ExactNumber(min);
+  if (!low) return "<= " + ExactNumber(max);
+  return "[" + ExactNumber(min) + ", " + ExactNumber(max) + "]";
+}
+
+// "a.b[3].c" as "a.b[].c": a list's items share their fields' record.
+std::string ItemlessPath(const std::string& path) {
+  std::string out;
+  bool in_index = false;
+  for (const char c : path) {
+    if (c == '[') in_index = true;
+    if (c == ']') in_index = false;
+    if (!in_index || c == '[') out += c;
+  }
+  return out;
 }
 
 // Sets document[key] = value, creating maps along a dotted path.
@@ -134,6 +165,25 @@ YamlMap YamlMap::Parse(const std::string& text, const std::string& name,
   return FromRoot(root, name, overrides, override_prefix);
 }
 
+YamlMap YamlMap::Describe(const std::string& text, const std::string& name,
+                          std::shared_ptr<FieldLog> log) {
+  YamlMap root = Parse(text, name);
+  root.log_ = std::move(log);
+  return root;
+}
+
+void YamlMap::Record(const std::string& key, const std::string& type,
+                     const std::string& default_value, bool required,
+                     const std::string& range, const FieldDoc& doc) const {
+  if (!log_) return;
+  const std::string path = ItemlessPath(FieldPath(key));
+  for (const FieldRecord& r : *log_) {
+    if (r.path == path) return;
+  }
+  log_->push_back({path, type, doc.default_is ? doc.default_is : default_value, required,
+                   range, doc.meaning});
+}
+
 YamlMap YamlMap::FromRoot(YAML::Node root, const std::string& name,
                           const std::vector<YamlOverride>& overrides,
                           const std::string& override_prefix) {
@@ -175,7 +225,7 @@ YAML::Node YamlMap::Get(const std::string& key) const {
   return node_[key];
 }
 
-double YamlMap::Number(const std::string& key, double min, double max) const {
+double YamlMap::ReadNumber(const std::string& key, double min, double max) const {
   const YAML::Node n = Get(key);
   double v = 0;
   if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v)) {
@@ -188,21 +238,31 @@ double YamlMap::Number(const std::string& key, double min, double max) const {
   return v;
 }
 
-double YamlMap::Number(const std::string& key, double fallback, double min,
-                       double max) const {
-  read_keys_->insert(key);
-  return Has(key) ? Number(key, min, max) : fallback;
+double YamlMap::Number(const std::string& key, double min, double max,
+                       const FieldDoc& doc) const {
+  Record(key, "number", "", true, RangeText(min, max), doc);
+  return ReadNumber(key, min, max);
 }
 
-int YamlMap::Int(const std::string& key, int fallback, int min, int max) const {
+double YamlMap::Number(const std::string& key, double fallback, double min, double max,
+                       const FieldDoc& doc) const {
+  Record(key, "number", ExactNumber(fallback), false, RangeText(min, max), doc);
+  read_keys_->insert(key);
+  return Has(key) ? ReadNumber(key, min, max) : fallback;
+}
+
+int YamlMap::Int(const std::string& key, int fallback, int min, int max,
+                 const FieldDoc& doc) const {
+  Record(key, "integer", std::to_string(fallback), false, RangeText(min, max), doc);
   read_keys_->insert(key);
   if (!Has(key)) return fallback;
-  const double v = Number(key, min, max);
+  const double v = ReadNumber(key, min, max);
   if (v != std::floor(v)) Fail(key, "expected a whole number");
   return static_cast<int>(v);
 }
 
-bool YamlMap::Bool(const std::string& key, bool fallback) const {
+bool YamlMap::Bool(const std::string& key, bool fallback, const FieldDoc& doc) const {
+  Record(key, "bool", fallback ? "true" : "false", false, "", doc);
   read_keys_->insert(key);
   if (!Has(key)) return fallback;
   bool v = false;
@@ -210,27 +270,39 @@ bool YamlMap::Bool(const std::string& key, bool fallback) const {
   return v;
 }
 
-std::string YamlMap::String(const std::string& key) const {
+std::string YamlMap::ReadString(const std::string& key) const {
   const YAML::Node n = Get(key);
   if (!n.IsScalar()) Fail(key, "expected a text value");
   return n.as<std::string>();
 }
 
-std::string YamlMap::String(const std::string& key, const std::string& fallback) const {
+std::string YamlMap::String(const std::string& key, const FieldDoc& doc) const {
+  Record(key, "text", "", true, "", doc);
+  return ReadString(key);
+}
+
+std::string YamlMap::String(const std::string& key, const std::string& fallback,
+                            const FieldDoc& doc) const {
+  Record(key, "text", fallback, false, "", doc);
   read_keys_->insert(key);
-  return Has(key) ? String(key) : fallback;
+  return Has(key) ? ReadString(key) : fallback;
 }
 
 std::string YamlMap::Choice(const std::string& key, const std::string& fallback,
-                            const std::vector<std::string>& choices) const {
-  const std::string v = String(key, fallback);
+                            const std::vector<std::string>& choices,
+                            const FieldDoc& doc) const {
+  std::string range;
+  for (const std::string& c : choices) range += (range.empty() ? "" : " | ") + c;
+  Record(key, "choice", fallback, fallback.empty(), range, doc);
+  read_keys_->insert(key);
+  const std::string v = Has(key) ? ReadString(key) : fallback;
   for (const std::string& c : choices) {
     if (v == c) return v;
   }
   Fail(key, "'" + v + "' is not one of: " + JoinChoices(choices));
 }
 
-std::vector<double> YamlMap::Numbers(const std::string& key) const {
+std::vector<double> YamlMap::ReadNumbers(const std::string& key) const {
   const YAML::Node n = Get(key);
   if (!n.IsSequence()) Fail(key, "expected a list of numbers, e.g. [1, 2, 3]");
   std::vector<double> out;
@@ -250,31 +322,55 @@ std::vector<double> YamlMap::Numbers(const std::string& key) const {
   return out;
 }
 
-Eigen::Vector3d YamlMap::Vector3(const std::string& key) const {
-  const std::vector<double> v = Numbers(key);
+std::vector<double> YamlMap::Numbers(const std::string& key, const FieldDoc& doc) const {
+  Record(key, "list of numbers", "", !doc.default_is, "", doc);
+  return ReadNumbers(key);
+}
+
+Eigen::Vector3d YamlMap::Vector3(const std::string& key, const FieldDoc& doc) const {
+  Record(key, "[x, y, z]", "", true, "", doc);
+  const std::vector<double> v = ReadNumbers(key);
   if (v.size() != 3) Fail(key, "expected three numbers [x, y, z]");
   return {v[0], v[1], v[2]};
 }
 
-Eigen::Vector3d YamlMap::Vector3(const std::string& key,
-                                 const Eigen::Vector3d& fallback) const {
+Eigen::Vector3d YamlMap::Vector3(const std::string& key, const Eigen::Vector3d& fallback,
+                                 const FieldDoc& doc) const {
+  Record(key, "[x, y, z]",
+         "[" + ExactNumber(fallback.x()) + ", " + ExactNumber(fallback.y()) + ", " +
+             ExactNumber(fallback.z()) + "]",
+         false, "", doc);
   read_keys_->insert(key);
-  return Has(key) ? Vector3(key) : fallback;
+  if (!Has(key)) return fallback;
+  const std::vector<double> v = ReadNumbers(key);
+  if (v.size() != 3) Fail(key, "expected three numbers [x, y, z]");
+  return {v[0], v[1], v[2]};
 }
 
-YamlMap YamlMap::Map(const std::string& key) const {
+YamlMap YamlMap::ReadMap(const std::string& key) const {
   const YAML::Node n = Get(key);
   if (!n.IsMap()) Fail(key, "expected a mapping of fields");
-  return YamlMap(n, file_, FieldPath(key));
+  YamlMap child(n, file_, FieldPath(key));
+  child.log_ = log_;
+  return child;
 }
 
-YamlMap YamlMap::MapOrEmpty(const std::string& key) const {
+YamlMap YamlMap::Map(const std::string& key, const FieldDoc& doc) const {
+  Record(key, "mapping", "", true, "", doc);
+  return ReadMap(key);
+}
+
+YamlMap YamlMap::MapOrEmpty(const std::string& key, const FieldDoc& doc) const {
+  Record(key, "mapping", "", false, "", doc);
   read_keys_->insert(key);
-  if (Has(key)) return Map(key);
-  return YamlMap(YAML::Node(YAML::NodeType::Map), file_, FieldPath(key));
+  if (Has(key)) return ReadMap(key);
+  YamlMap empty(YAML::Node(YAML::NodeType::Map), file_, FieldPath(key));
+  empty.log_ = log_;
+  return empty;
 }
 
-std::vector<YamlMap> YamlMap::MapList(const std::string& key) const {
+std::vector<YamlMap> YamlMap::MapList(const std::string& key, const FieldDoc& doc) const {
+  Record(key, "list of mappings", "", false, "", doc);
   read_keys_->insert(key);
   std::vector<YamlMap> out;
   if (!Has(key)) return out;
@@ -287,6 +383,7 @@ std::vector<YamlMap> YamlMap::MapList(const std::string& key) const {
                        "expected a mapping of fields");
     }
     out.push_back(YamlMap(n[i], file_, path));
+    out.back().log_ = log_;
   }
   return out;
 }

@@ -3,6 +3,12 @@
 // SLAM settings). Every value is read through a YamlMap that knows its file
 // and dotted path, so a bad value throws InputError naming file, line and
 // field; Finish() rejects fields nobody read (typos).
+//
+// A reader's calls are also the one definition of each field: key, default,
+// range and meaning (FieldDoc). Read with a FieldLog attached (Describe), a
+// reader records every field it reads, and the reference pages
+// (docs/configuration.md, scenes/slam/pti_slam.yaml: slam/core/field_docs.h)
+// are generated from that record.
 
 #include <memory>
 #include <set>
@@ -31,6 +37,30 @@ YamlOverride ParseOverride(const std::string& text);
 void CheckOverridePrefixes(const std::vector<YamlOverride>& overrides,
                            const std::vector<std::string>& prefixes);
 
+// What a reader says of a field beside its key, default and range: its
+// meaning, and the default in words when it is not a constant (another
+// field's value, say).
+struct FieldDoc {
+  FieldDoc() = default;
+  FieldDoc(const char* meaning) : meaning(meaning) {}  // NOLINT: implicit on purpose
+  FieldDoc(const char* meaning, const char* default_is)
+      : meaning(meaning), default_is(default_is) {}
+  const char* meaning = "";
+  const char* default_is = nullptr;
+};
+
+// One field as a reader declared it.
+struct FieldRecord {
+  std::string path;           // dotted from the root; list items as "stands[].name"
+  std::string type;           // number, integer, bool, text, choice, [x, y, z], ...
+  std::string default_value;  // as YAML would write it; "" when required
+  bool required = false;
+  std::string range;    // "[1, 100]", "ceramic | glass", or ""
+  std::string meaning;  // FieldDoc::meaning
+};
+// The fields a reader read, in the order it read them, each once.
+using FieldLog = std::vector<FieldRecord>;
+
 class YamlMap {
  public:
   // Loads `path`, applies overrides whose key starts with `override_prefix`
@@ -44,31 +74,42 @@ class YamlMap {
   static YamlMap Parse(const std::string& text, const std::string& name,
                        const std::vector<YamlOverride>& overrides = {},
                        const std::string& override_prefix = "");
+  // Parses text as Parse does, and records into `log` every field read
+  // through the map and the maps it hands out.
+  static YamlMap Describe(const std::string& text, const std::string& name,
+                          std::shared_ptr<FieldLog> log);
 
   bool Has(const std::string& key) const;
-  // Typed fields: the one-argument forms are required, the others optional.
-  // Numbers outside [min, max] are rejected with the allowed range named.
-  double Number(const std::string& key, double min = -1e300, double max = 1e300) const;
-  double Number(const std::string& key, double fallback, double min, double max) const;
-  int Int(const std::string& key, int fallback, int min, int max) const;
-  bool Bool(const std::string& key, bool fallback) const;
-  std::string String(const std::string& key) const;
-  std::string String(const std::string& key, const std::string& fallback) const;
+  // Typed fields: the forms without a fallback are required, the others
+  // optional. Numbers outside [min, max] are rejected with the allowed range
+  // named. `doc` is the field's meaning, for the generated reference.
+  double Number(const std::string& key, double min = -1e300, double max = 1e300,
+                const FieldDoc& doc = {}) const;
+  double Number(const std::string& key, double fallback, double min, double max,
+                const FieldDoc& doc = {}) const;
+  int Int(const std::string& key, int fallback, int min, int max,
+          const FieldDoc& doc = {}) const;
+  bool Bool(const std::string& key, bool fallback, const FieldDoc& doc = {}) const;
+  std::string String(const std::string& key, const FieldDoc& doc = {}) const;
+  std::string String(const std::string& key, const std::string& fallback,
+                     const FieldDoc& doc = {}) const;
   // One of `choices`; the error lists them.
   std::string Choice(const std::string& key, const std::string& fallback,
-                     const std::vector<std::string>& choices) const;
+                     const std::vector<std::string>& choices,
+                     const FieldDoc& doc = {}) const;
   // Lists of numbers (Vector3, Numbers): every item finite and of magnitude
   // at most kMaxListNumber (positions within 1000 km of the origin; beyond,
   // single-precision rays lose the scene).
   static constexpr double kMaxListNumber = 1e6;
-  Eigen::Vector3d Vector3(const std::string& key) const;
-  Eigen::Vector3d Vector3(const std::string& key, const Eigen::Vector3d& fallback) const;
-  std::vector<double> Numbers(const std::string& key) const;
+  Eigen::Vector3d Vector3(const std::string& key, const FieldDoc& doc = {}) const;
+  Eigen::Vector3d Vector3(const std::string& key, const Eigen::Vector3d& fallback,
+                          const FieldDoc& doc = {}) const;
+  std::vector<double> Numbers(const std::string& key, const FieldDoc& doc = {}) const;
   // A nested mapping (required / empty when absent).
-  YamlMap Map(const std::string& key) const;
-  YamlMap MapOrEmpty(const std::string& key) const;
+  YamlMap Map(const std::string& key, const FieldDoc& doc = {}) const;
+  YamlMap MapOrEmpty(const std::string& key, const FieldDoc& doc = {}) const;
   // A sequence of mappings (empty when absent).
-  std::vector<YamlMap> MapList(const std::string& key) const;
+  std::vector<YamlMap> MapList(const std::string& key, const FieldDoc& doc = {}) const;
 
   // Throws InputError for the first field that was never read.
   void Finish() const;
@@ -85,6 +126,15 @@ class YamlMap {
                           const std::vector<YamlOverride>& overrides,
                           const std::string& override_prefix);
   YAML::Node Get(const std::string& key) const;  // marks the key as read
+  // The unrecorded readers the public ones share.
+  double ReadNumber(const std::string& key, double min, double max) const;
+  std::string ReadString(const std::string& key) const;
+  std::vector<double> ReadNumbers(const std::string& key) const;
+  YamlMap ReadMap(const std::string& key) const;
+  // Appends `key` to the log, if one is attached and the field is new to it.
+  void Record(const std::string& key, const std::string& type,
+              const std::string& default_value, bool required, const std::string& range,
+              const FieldDoc& doc) const;
   InputLocation Where(const std::string& key) const;
   std::string FieldPath(const std::string& key) const;
 
@@ -92,6 +142,7 @@ class YamlMap {
   std::shared_ptr<const std::string> file_;
   std::string path_;  // dotted path of this map, "" for the root
   std::shared_ptr<std::set<std::string>> read_keys_;
+  std::shared_ptr<FieldLog> log_;  // null unless described
 };
 
 }  // namespace ptisim::slam

@@ -1,6 +1,8 @@
 #pragma once
-// SLAM settings from YAML (scenes/slam/pti_slam.yaml documents every field;
-// the defaults are the paper's, Section 4.1). Overrides use the "slam." prefix:
+// SLAM settings from YAML. The reader declares every field once, with its
+// default (the paper's, Section 4.1), range and meaning; scenes/slam/pti_slam.yaml
+// and docs/configuration.md are generated from it (ptisim docs). Overrides use the
+// "slam." prefix:
 // `--set slam.orb.features=2000`.
 
 #include <string>
@@ -15,5 +17,8 @@ namespace ptisim::slam {
 // and out-of-range values throw InputError naming file, line and field.
 SystemOptions LoadSystemOptions(const std::string& path,
                                 const std::vector<YamlOverride>& overrides);
+SystemOptions ReadSystemOptions(const YamlMap& root);
+// Every field ReadSystemOptions reads, with its default, range and meaning.
+FieldLog DescribeSystemOptions();
 
 }  // namespace ptisim::slam

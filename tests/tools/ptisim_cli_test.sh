@@ -22,6 +22,13 @@ done
 # docs/cli.md is generated from the flag definitions and must be current.
 check "docs cli" run 0 docs cli
 check "docs/cli.md is current (regenerate: ptisim docs cli > docs/cli.md)" same "$tmp/out" docs/cli.md
+# So are docs/configuration.md and scenes/slam/pti_slam.yaml, from the readers.
+check "docs config" run 0 docs config
+check "docs/configuration.md is current (regenerate: ptisim docs config > docs/configuration.md)" \
+  same "$tmp/out" docs/configuration.md
+check "docs slam-yaml" run 0 docs slam-yaml
+check "scenes/slam/pti_slam.yaml is current (regenerate: ptisim docs slam-yaml > scenes/slam/pti_slam.yaml)" \
+  same "$tmp/out" scenes/slam/pti_slam.yaml
 
 # A malformed scene: file, line and field named, exit 2, nothing written.
 printf 'name: bad\ntower:\n  body_height_m: 2.0\n  panels: lots\n' >"$tmp/bad.yaml"

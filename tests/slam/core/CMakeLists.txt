@@ -14,3 +14,4 @@ if(PTISIM_SANITIZE)
   set_tests_properties(slam_core_image_io_test PROPERTIES ENVIRONMENT
     "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0;LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tools/lsan.supp")
 endif()
+ptisim_add_test(slam_core_field_docs_test SRCS field_docs_test.cc LINK slam_core)
