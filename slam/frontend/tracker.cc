@@ -89,6 +89,7 @@ TrackResult Tracker::Track(const cv::Mat& gray, TimestampNs t_ns, uint64_t frame
     }
     if (state_ == TrackingState::kOk) {
       ok = velocity_ && TrackWithMotionModel();
+      result.by_motion_model = ok;
       if (!ok) ok = TrackReferenceKeyframe();
     } else {
       ok = result.reactivated_map != 0 || Relocalize();

@@ -34,6 +34,9 @@ struct TrackResult {
   TimestampNs t_ns = 0;
   TrackingState state = TrackingState::kNotInitialized;
   bool relocalised = false;  // recovered from kLost on this frame
+  // The constant-velocity model found the pose (before the local map); false
+  // when the reference keyframe or relocalisation did, or nothing ran.
+  bool by_motion_model = false;
   bool initialised = false;  // the map was created on this frame
   int reactivated_map = 0;   // the atlas map relocalisation went back into (0: none)
   bool reset = false;  // a new map starts (lost while young, collapsed, or lost long)

@@ -1,2 +1,4 @@
 ptisim_add_test(slam_frontend_orb_extractor_test SRCS orb_extractor_test.cc LINK slam_frontend)
 ptisim_add_test(slam_frontend_orb_matcher_test SRCS orb_matcher_test.cc LINK slam_frontend)
+ptisim_add_test(slam_frontend_tracker_test SRCS tracker_test.cc
+  LINK slam_frontend slam_eval slam_testing)

@@ -36,11 +36,7 @@ const Flight& TheFlight() {
     // synchronisation would show as races. Serial OpenCV everywhere.
     cv::setNumThreads(0);
     Flight f;
-    f.camera.width = 320;
-    f.camera.height = 240;
-    f.camera.fx = f.camera.fy = 260.0;
-    f.camera.cx = 159.5;
-    f.camera.cy = 119.5;
+    f.camera = synthetic::SmallCamera();
     f.world = synthetic::InspectionScene(7);
     f.truth = synthetic::ArcTrajectory(synthetic::ArcOptions{});
     const Stopwatch clock;

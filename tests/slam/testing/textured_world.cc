@@ -288,6 +288,16 @@ bool ArcOptions::Check() const {
   return radius_m > 0 && frames >= 2 && rate_hz > 0 && start_deg != end_deg;
 }
 
+Camera SmallCamera() {
+  Camera camera;
+  camera.width = 320;
+  camera.height = 240;
+  camera.fx = camera.fy = 260.0;
+  camera.cx = 159.5;
+  camera.cy = 119.5;
+  return camera;
+}
+
 std::vector<StampedPose> ArcTrajectory(const ArcOptions& options) {
   PTISIM_CHECK(options.Check());
   std::vector<StampedPose> poses;

@@ -126,6 +126,10 @@ TexturedWorld InspectionScene(uint64_t seed);
 // Centre of InspectionScene()'s insulator box (0.25 x 0.25 x 0.9 m), world.
 Eigen::Vector3d InsulatorCentreM();
 
+// The pinhole the synthetic flights fly: 320 x 240, fx = fy = 260 px (63 deg
+// across), principal point at the centre.
+Camera SmallCamera();
+
 // A camera flying a horizontal arc around a target, looking at it.
 struct ArcOptions {
   Eigen::Vector3d target_m = Eigen::Vector3d(0.0, 2.5, 0.9);  // looked at, world

@@ -18,16 +18,6 @@ TexturedWorld::Options CoarseTextures() {
   return options;
 }
 
-Camera SmallCamera() {
-  Camera camera;
-  camera.width = 320;
-  camera.height = 240;
-  camera.fx = camera.fy = 260.0;
-  camera.cx = 159.5;
-  camera.cy = 119.5;
-  return camera;
-}
-
 TEST(TexturedWorld, FaceOnPlaneHasConstantDepth) {
   TexturedWorld world(CoarseTextures());
   world.AddQuad({-10, 3, -10}, {20, 0, 0}, {0, 0, 20});  // the plane y = 3
