@@ -98,6 +98,46 @@ void ReadLoop(const YamlMap& m, SystemOptions* o) {
   m.Finish();
 }
 
+// The semantic block's geo-positioning fields: the GNSS-aided association,
+// the source of the transform and Algorithm 1's refit.
+void ReadGeoPositioning(const YamlMap& m, SemanticOptions* o) {
+  o->gnss_prior.enabled = m.Bool(
+      "gnss_prior", o->gnss_prior.enabled,
+      "let GNSS fixes (gnss.csv, ptisim run --gnss) choose between association "
+      "hypotheses the survey leaves open (a symmetric tower); never used as a position");
+  o->gnss_prior.min_fixes = m.Int("gnss_min_fixes", o->gnss_prior.min_fixes, 3, 100000,
+                                  "camera positions with a fix before GNSS may choose");
+  o->gnss_prior.max_rms_m =
+      m.Number("gnss_max_rms_m", o->gnss_prior.max_rms_m, 1e-3, 1000.0,
+               "the chosen track's RMS from the fixes, offset removed");
+  o->gnss_prior.margin_m = m.Number("gnss_margin_m", o->gnss_prior.margin_m, 1e-3, 1000.0,
+                                    "... and every other track's, this much larger");
+  o->gnss_prior.max_offset_sigmas = m.Number(
+      "gnss_max_offset_sigmas", o->gnss_prior.max_offset_sigmas, 1e-3, 1000.0,
+      "... and the track's mean offset from the fixes within this many of their reported "
+      "1-sigma accuracies; a choice is withdrawn when its track leaves them");
+  o->gnss_prior.max_lever_arm_m =
+      m.Number("gnss_max_lever_arm_m", o->gnss_prior.max_lever_arm_m, 0.0, 100.0,
+               "... beyond this antenna-to-camera distance GNSS does not choose");
+  o->geo_source = ParseGeoSource(
+      m.Choice("geo_source", GeoSourceName(o->geo_source), {"algorithm1", "object_map"},
+               "object_map (Umeyama on all associated mapped objects, each batch) or "
+               "algorithm1 (the paper's per-batch fit + refit)"));
+  // The refit takes the best `refit_best` of `refit_after` observations, all
+  // kept in the `max_history` most recent ones.
+  o->geo.refit_after = m.Int("geo_refit_after", o->geo.refit_after, 3, o->geo.max_history,
+                             "Algorithm 1: continuous observations before the refit");
+  o->geo.refit_best = m.Int("geo_refit_best", o->geo.refit_best, 3, o->geo.refit_after,
+                            "... using this many lowest-deviation observations");
+  // As for fast_threshold: the default refit_best (5) must not exceed a lower
+  // refit_after either (found by fuzzing: geo_refit_after 2 passed, then
+  // failed the positioner's Check()).
+  if (o->geo.refit_best > o->geo.refit_after) {
+    m.Fail("geo_refit_after",
+           "must be at least geo_refit_best (" + std::to_string(o->geo.refit_best) + ")");
+  }
+}
+
 void ReadSemantic(const YamlMap& m, SemanticOptions* o) {
   o->enabled =
       m.Bool("enabled", o->enabled, "needs a segmenter (ptisim run: the simulated one)");
@@ -163,41 +203,7 @@ void ReadSemantic(const YamlMap& m, SemanticOptions* o) {
       m.Number("object_depth_sigma_ratio", o->objects.depth_sigma_ratio, 1.0, 1000.0,
                "a batch centroid's sigma along its ray / across it (ours); 1: eq. 3's "
                "point-count weights alone");
-  o->gnss_prior.enabled = m.Bool(
-      "gnss_prior", o->gnss_prior.enabled,
-      "let GNSS fixes (gnss.csv, ptisim run --gnss) choose between association "
-      "hypotheses the survey leaves open (a symmetric tower); never used as a position");
-  o->gnss_prior.min_fixes = m.Int("gnss_min_fixes", o->gnss_prior.min_fixes, 3, 100000,
-                                  "camera positions with a fix before GNSS may choose");
-  o->gnss_prior.max_rms_m =
-      m.Number("gnss_max_rms_m", o->gnss_prior.max_rms_m, 1e-3, 1000.0,
-               "the chosen track's RMS from the fixes, offset removed");
-  o->gnss_prior.margin_m = m.Number("gnss_margin_m", o->gnss_prior.margin_m, 1e-3, 1000.0,
-                                    "... and every other track's, this much larger");
-  o->gnss_prior.max_offset_sigmas = m.Number(
-      "gnss_max_offset_sigmas", o->gnss_prior.max_offset_sigmas, 1e-3, 1000.0,
-      "... and the track's mean offset from the fixes within this many of their reported "
-      "1-sigma accuracies; a choice is withdrawn when its track leaves them");
-  o->gnss_prior.max_lever_arm_m =
-      m.Number("gnss_max_lever_arm_m", o->gnss_prior.max_lever_arm_m, 0.0, 100.0,
-               "... beyond this antenna-to-camera distance GNSS does not choose");
-  o->geo_source = ParseGeoSource(
-      m.Choice("geo_source", GeoSourceName(o->geo_source), {"algorithm1", "object_map"},
-               "object_map (Umeyama on all associated mapped objects, each batch) or "
-               "algorithm1 (the paper's per-batch fit + refit)"));
-  // The refit takes the best `refit_best` of `refit_after` observations, all
-  // kept in the `max_history` most recent ones.
-  o->geo.refit_after = m.Int("geo_refit_after", o->geo.refit_after, 3, o->geo.max_history,
-                             "Algorithm 1: continuous observations before the refit");
-  o->geo.refit_best = m.Int("geo_refit_best", o->geo.refit_best, 3, o->geo.refit_after,
-                            "... using this many lowest-deviation observations");
-  // As for fast_threshold: the default refit_best (5) must not exceed a lower
-  // refit_after either (found by fuzzing: geo_refit_after 2 passed, then
-  // failed the positioner's Check()).
-  if (o->geo.refit_best > o->geo.refit_after) {
-    m.Fail("geo_refit_after",
-           "must be at least geo_refit_best (" + std::to_string(o->geo.refit_best) + ")");
-  }
+  ReadGeoPositioning(m, o);
   m.Finish();
 }
 

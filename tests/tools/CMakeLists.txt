@@ -19,3 +19,9 @@ if(NOT PTISIM_SANITIZE)
 endif()
 ptisim_add_test(tools_young_map_collapse_test SRCS young_map_collapse_test.cc
   LINK ptisim_tool_common LABELS integration heavy)
+
+# Issue 27 (STYLE.md: short functions): no function in sim/, slam/ or tools/
+# over 100 lines. It reads the source tree only, so every build runs it.
+add_test(NAME tools_function_lengths
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check/function_lengths 100
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
