@@ -1,6 +1,6 @@
 #pragma once
-// A flight plan file (flightplans/*.yaml, documented in flightplans/README.md)
-// and its trajectory. LoadFlightPlan() reads and validates the file;
+// A flight plan file (flightplans/*.yaml; docs/configuration.md lists every
+// field) and its trajectory. LoadFlightPlan() reads and validates the file;
 // BuildTrajectory() turns it into a Trajectory for one run (scene, distance
 // query and seed), refusing plans that come closer to the geometry than the
 // safety distance.
@@ -67,6 +67,11 @@ FlightPlan LoadFlightPlan(const std::string& path,
 // folder `scene` is resolved against.
 FlightPlan ParseFlightPlan(const std::string& text, const std::string& name,
                            const std::vector<slam::YamlOverride>& overrides = {});
+// The fields the reader reads, as it declares them, for the generated
+// reference (slam/core/field_docs.h), from built-in examples that reach every
+// branch: with `type` "" the fields every plan has, with "circumvolant",
+// "checkpoint" or "handheld" those only that type reads.
+slam::FieldLog DescribeFlightPlan(const std::string& type);
 
 // The safety distance BuildTrajectory() applies, m (0: none).
 double ResolvedSafetyDistance(const FlightPlan& plan, const Scene* scene);

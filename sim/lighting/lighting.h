@@ -3,8 +3,8 @@
 // SunSky at any time t (seconds from the start of the sequence), and carries
 // the camera's exposure settings. Every profile is a pure function of
 // (options, anchor, seed, t): frames can be rendered in any order, on any
-// number of threads, and come out the same. Fields are documented in
-// scenes/lighting/README.md.
+// number of threads, and come out the same. docs/configuration.md lists the
+// file's fields (generated from the reader).
 //
 // Profiles:
 //   normal       steady sun and sky (the sun still follows the clock when it
@@ -192,5 +192,9 @@ Lighting::Options LoadLightingOptions(
 Lighting::Options ParseLightingOptions(
     const std::string& text, const std::string& name,
     const std::vector<slam::YamlOverride>& overrides = {});
+// Every field the reader reads, as it declares them, for the generated
+// reference (slam/core/field_docs.h): read from built-in examples that give
+// the sun by angles and by the clock.
+slam::FieldLog DescribeLightingOptions();
 
 }  // namespace ptisim::sim

@@ -1,6 +1,7 @@
 #pragma once
-// The scene description a scene YAML file holds (scenes/README.md documents
-// every field). BuildScene() in scene_builder.h turns it into triangles.
+// The scene description a scene YAML file holds (docs/configuration.md lists
+// every field, generated from the reader). BuildScene() in scene_builder.h
+// turns it into triangles.
 
 #include <string>
 #include <vector>
@@ -114,5 +115,8 @@ SceneSpec LoadSceneSpec(const std::string& path,
 // Same from text (tests); `name` stands for the file name in messages.
 SceneSpec ParseSceneSpec(const std::string& text, const std::string& name,
                          const std::vector<slam::YamlOverride>& overrides = {});
+// Every field the reader reads, as it declares them, for the generated
+// reference (slam/core/field_docs.h): read from built-in example scenes.
+slam::FieldLog DescribeSceneSpec();
 
 }  // namespace ptisim::sim

@@ -23,4 +23,8 @@ SimulatedSegmenter::Options ReadSegmenterOptions(const slam::YamlMap& map);
 SimulatedSegmenter::Options LoadSegmenterOptions(
     const std::string& path, const std::vector<slam::YamlOverride>& overrides = {});
 
+// Every field the reader reads, as it declares them, for the generated
+// reference (slam/core/field_docs.h); defaults are segnet-paper's.
+slam::FieldLog DescribeSegmenterOptions();
+
 }  // namespace ptisim::sim

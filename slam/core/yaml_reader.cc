@@ -2,6 +2,7 @@
 
 #include "slam/core/text_file.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -128,6 +129,25 @@ void CheckOverridePrefixes(const std::vector<YamlOverride>& overrides,
                            " (e.g. --set " + prefixes.front() + "FIELD=VALUE)");
     }
   }
+}
+
+FieldLog MergeFieldLogs(const std::vector<FieldLog>& logs) {
+  FieldLog merged;
+  for (const FieldLog& log : logs) {
+    size_t next = 0;  // where a record new to `merged` goes
+    for (const FieldRecord& r : log) {
+      const auto same =
+          std::find_if(merged.begin(), merged.end(),
+                       [&](const FieldRecord& m) { return m.path == r.path; });
+      if (same != merged.end()) {
+        next = static_cast<size_t>(same - merged.begin()) + 1;
+      } else {
+        merged.insert(merged.begin() + static_cast<std::ptrdiff_t>(next), r);
+        ++next;
+      }
+    }
+  }
+  return merged;
 }
 
 YamlOverride ParseOverride(const std::string& text) {

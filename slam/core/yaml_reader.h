@@ -61,6 +61,12 @@ struct FieldRecord {
 // The fields a reader read, in the order it read them, each once.
 using FieldLog = std::vector<FieldRecord>;
 
+// The logs of several example documents read by one reader (each reaching
+// other branches) as one: each path once, as the first log holding it
+// records it. A path new to the merged log goes right after the field that
+// precedes it in its own log, so the merged log keeps the reading order.
+FieldLog MergeFieldLogs(const std::vector<FieldLog>& logs);
+
 class YamlMap {
  public:
   // Loads `path`, applies overrides whose key starts with `override_prefix`
