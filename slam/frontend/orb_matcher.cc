@@ -89,6 +89,21 @@ int DropRotationOutliers(const std::vector<float>& changes, const std::vector<in
   return kept;
 }
 
+// The keypoint of `features` nearest in descriptor to `descriptor` among
+// those within `radius_px` of `pixel`, at `level` or the one below, that
+// `accept` takes.
+template <typename Accept>
+Best BestAtLevel(const Features& features, const Eigen::Vector2d& pixel, double radius_px,
+                 int level, const cv::Mat& descriptor, Accept accept) {
+  Best best;
+  for (int j : features.grid.InRadius(pixel, radius_px)) {
+    const int kp_level = features.level(j);
+    if (kp_level < level - 1 || kp_level > level || !accept(j)) continue;
+    best.Offer(DescriptorDistance(descriptor, features.descriptors.row(j)), j);
+  }
+  return best;
+}
+
 }  // namespace
 
 std::vector<bool> OrbMatcher::RotationConsistent(
@@ -361,6 +376,24 @@ std::vector<std::pair<int, int>> OrbMatcher::SearchForTriangulation(
   return kept;
 }
 
+std::optional<OrbMatcher::Sighting> OrbMatcher::Sight(const MapPoint& point,
+                                                      const Sim3d& cam_from_world,
+                                                      const Eigen::Vector3d& center,
+                                                      double radius_px) const {
+  const auto pixel = ProjectUndistorted(camera_, cam_from_world * point.position);
+  if (!pixel || !bounds_.Contains(*pixel)) return std::nullopt;
+  const Eigen::Vector3d ray = point.position - center;
+  const double distance = ray.norm();
+  if (distance < 0.8 * point.min_distance || distance > 1.2 * point.max_distance)
+    return std::nullopt;
+  if (ray.dot(point.normal) < 0.5 * distance) return std::nullopt;
+  Sighting seen;
+  seen.pixel = *pixel;
+  seen.level = point.PredictLevel(distance, pyramid_);
+  seen.radius_px = SearchRadius(radius_px, seen.level);
+  return seen;
+}
+
 int OrbMatcher::Fuse(Map* map, KeyframeId keyframe_id, const std::vector<PointId>& points,
                      double radius_px, const Sim3d* cam_from_world,
                      bool prefer_incoming) const {
@@ -374,24 +407,17 @@ int OrbMatcher::Fuse(Map* map, KeyframeId keyframe_id, const std::vector<PointId
   for (PointId id : points) {
     MapPoint* p = map->point(id);
     if (p == nullptr || p->observations.count(keyframe_id) != 0) continue;
-    const Eigen::Vector3d p_cam = pose * p->position;
-    const auto pixel = ProjectUndistorted(camera_, p_cam);
-    if (!pixel || !bounds_.Contains(*pixel)) continue;
-    const Eigen::Vector3d ray = p->position - center;
-    const double distance = ray.norm();
-    if (distance < 0.8 * p->min_distance || distance > 1.2 * p->max_distance) continue;
-    if (ray.dot(p->normal) < 0.5 * distance) continue;
-    const int level = p->PredictLevel(distance, pyramid_);
-    const double radius = SearchRadius(radius_px, level);
-    Best best;
-    for (int j : kf->features.grid.InRadius(*pixel, radius)) {
-      const int kp_level = kf->features.level(j);
-      if (kp_level < level - 1 || kp_level > level) continue;
-      const double e2 =
-          (kf->features.pixels[static_cast<size_t>(j)] - *pixel).squaredNorm();
-      if (e2 * pyramid_.inv_sigma2[static_cast<size_t>(kp_level)] > 5.99) continue;
-      best.Offer(DescriptorDistance(p->descriptor, kf->features.descriptors.row(j)), j);
-    }
+    const std::optional<Sighting> seen = Sight(*p, pose, center, radius_px);
+    if (!seen) continue;
+    const Best best = BestAtLevel(
+        kf->features, seen->pixel, seen->radius_px, seen->level, p->descriptor,
+        [&](int j) {
+          // The keypoint must also lie within the 95 % reprojection gate.
+          const double e2 =
+              (kf->features.pixels[static_cast<size_t>(j)] - seen->pixel).squaredNorm();
+          return e2 * pyramid_.inv_sigma2[static_cast<size_t>(kf->features.level(j))] <=
+                 5.99;
+        });
     if (best.index < 0 || best.distance > kMatchThresholdLow) continue;
     const PointId existing = kf->points[static_cast<size_t>(best.index)];
     if (existing != kNoId && map->point(existing) != nullptr) {
@@ -423,21 +449,13 @@ int OrbMatcher::SearchBySim3Projection(const Map& map, const Features& features,
     const MapPoint* p = map.point(id);
     if (p == nullptr) continue;
     if (std::find(matches->begin(), matches->end(), id) != matches->end()) continue;
-    const auto pixel = ProjectUndistorted(camera_, cam_from_world * p->position);
-    if (!pixel || !bounds_.Contains(*pixel)) continue;
-    const Eigen::Vector3d ray = p->position - center;
-    const double distance = ray.norm();
-    if (distance < 0.8 * p->min_distance || distance > 1.2 * p->max_distance) continue;
-    if (ray.dot(p->normal) < 0.5 * distance) continue;
-    const int level = p->PredictLevel(distance, pyramid_);
-    const double radius = SearchRadius(radius_px, level);
-    Best best;
-    for (int j : features.grid.InRadius(*pixel, radius)) {
-      if ((*matches)[static_cast<size_t>(j)] != kNoId) continue;
-      const int kp_level = features.level(j);
-      if (kp_level < level - 1 || kp_level > level) continue;
-      best.Offer(DescriptorDistance(p->descriptor, features.descriptors.row(j)), j);
-    }
+    const std::optional<Sighting> seen = Sight(*p, cam_from_world, center, radius_px);
+    if (!seen) continue;
+    const Best best = BestAtLevel(features, seen->pixel, seen->radius_px, seen->level,
+                                  p->descriptor, [&](int j) {
+                                    return (*matches)[static_cast<size_t>(j)] ==
+                                           kNoId;  // fills unmatched ones only
+                                  });
     if (best.index < 0 || best.distance > kMatchThresholdLow) continue;
     (*matches)[static_cast<size_t>(best.index)] = id;
     ++count;

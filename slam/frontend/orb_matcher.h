@@ -123,6 +123,20 @@ class OrbMatcher {
     return radius_scale_ * radius_px * pyramid_.scale[static_cast<size_t>(level)];
   }
 
+  // Where a map point would be found through the similarity cam_from_world,
+  // whose camera centre is `center`: its pixel, the pyramid level its
+  // distance predicts and the search radius there for `radius_px`. None when
+  // it projects outside the image, lies outside its scale-invariance range or
+  // is seen more than 60 degrees off its normal (ORB-SLAM's frustum test).
+  // Fuse and SearchBySim3Projection share it.
+  struct Sighting {
+    Eigen::Vector2d pixel;
+    int level = 0;
+    double radius_px = 0.0;
+  };
+  std::optional<Sighting> Sight(const MapPoint& point, const Sim3d& cam_from_world,
+                                const Eigen::Vector3d& center, double radius_px) const;
+
   // Every search window and radius given to a search is at the reference
   // camera and is multiplied by this (SearchRadiusScale); descriptor and
   // reprojection gates are not.

@@ -311,13 +311,18 @@ bool Tracker::NeedNewKeyframe(bool mapper_idle) const {
   return (c1a || c1b) && c2 && mapper_idle;
 }
 
-KeyframeId Tracker::CreateKeyframe() {
+Keyframe Tracker::KeyframeOf(const Frame& frame, const Rigid3d& cam_from_world) const {
   Keyframe kf;
-  kf.frame_index = current_.index;
-  kf.t_ns = current_.t_ns;
-  kf.cam_from_world = current_.cam_from_world;
-  kf.features = current_.features;
+  kf.frame_index = frame.index;
+  kf.t_ns = frame.t_ns;
+  kf.cam_from_world = cam_from_world;
+  kf.features = frame.features;
   ComputeBow(&kf.features);
+  return kf;
+}
+
+KeyframeId Tracker::CreateKeyframe() {
+  Keyframe kf = KeyframeOf(current_, current_.cam_from_world);
   kf.points = current_.points;  // observations are added by local mapping
   Keyframe& added = map_->AddKeyframe(std::move(kf));
   reference_keyframe_ = added.id;

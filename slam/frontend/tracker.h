@@ -144,6 +144,9 @@ class Tracker {
   double MedianTrackedDepth() const;  // of the current frame's matched points; 0: none
   bool NeedNewKeyframe(bool mapper_idle) const;
   KeyframeId CreateKeyframe();
+  // A keyframe of `frame` at `cam_from_world`, with its bag of words; no
+  // points (the callers set them) and not yet in the map.
+  Keyframe KeyframeOf(const Frame& frame, const Rigid3d& cam_from_world) const;
   void ComputeBow(Features* features) const;
 
   Camera camera_;

@@ -59,18 +59,9 @@ void Tracker::Initialize(TrackResult* result) {
 
 bool Tracker::CreateInitialMap(const TwoViewResult& two_view,
                                const std::vector<int>& matches, TrackResult* result) {
-  Keyframe first;
-  first.frame_index = init_frame_->index;
-  first.t_ns = init_frame_->t_ns;
-  first.features = init_frame_->features;
+  Keyframe first = KeyframeOf(*init_frame_, Rigid3d());  // the world frame
   first.fixed = true;
-  ComputeBow(&first.features);
-  Keyframe second;
-  second.frame_index = current_.index;
-  second.t_ns = current_.t_ns;
-  second.cam_from_world = two_view.cam2_from_cam1;
-  second.features = current_.features;
-  ComputeBow(&second.features);
+  Keyframe second = KeyframeOf(current_, two_view.cam2_from_cam1);
   const KeyframeId id1 = map_->AddKeyframe(std::move(first)).id;
   const KeyframeId id2 = map_->AddKeyframe(std::move(second)).id;
   for (size_t i = 0; i < matches.size(); ++i) {

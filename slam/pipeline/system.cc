@@ -69,9 +69,10 @@ System::System(const Camera& camera, const SystemOptions& options,
 System::~System() { Finish(); }
 
 void System::MappingLoop() {
-  while (std::optional<KeyframeId> id = mapping_queue_.Pop()) {
+  while (std::optional<QueuedKeyframe> keyframe = mapping_queue_.Pop()) {
     mapper_busy_ = true;
-    const LocalMapper::Result r = mapper_.Process(*id, mapping_queue_.Size() > 0);
+    const LocalMapper::Result r =
+        mapper_.Process(keyframe->id, mapping_queue_.Size() > 0);
     {
       std::lock_guard<std::mutex> lock(stats_mutex_);
       stats_.mapping_ms.push_back(r.total_ms);
@@ -80,19 +81,16 @@ void System::MappingLoop() {
     }
     mapper_busy_ = false;
     if (options_.loop_closing) {
-      loop_queue_.Push(*id);
+      loop_queue_.Push(std::move(*keyframe));
     } else {
-      ReleaseSemantic(*id);
-      std::lock_guard<std::mutex> lock(idle_mutex_);
-      --in_flight_;
-      idle_cv_.notify_all();
+      FinishKeyframe(std::move(*keyframe));
     }
   }
 }
 
 void System::LoopClosingLoop() {
-  while (std::optional<KeyframeId> id = loop_queue_.Pop()) {
-    const LoopCloser::Result r = loop_closer_.Process(*id, KeptMaps());
+  while (std::optional<QueuedKeyframe> keyframe = loop_queue_.Pop()) {
+    const LoopCloser::Result r = loop_closer_.Process(keyframe->id, KeptMaps());
     if (r.merged_map != 0) AbsorbObjects(r.merged_map, r.t_ns);
     {
       std::lock_guard<std::mutex> lock(stats_mutex_);
@@ -106,11 +104,15 @@ void System::LoopClosingLoop() {
         stats_.map_merges.push_back(r);
       }
     }
-    ReleaseSemantic(*id);
-    std::lock_guard<std::mutex> lock(idle_mutex_);
-    --in_flight_;
-    idle_cv_.notify_all();
+    FinishKeyframe(std::move(*keyframe));
   }
+}
+
+void System::FinishKeyframe(QueuedKeyframe keyframe) {
+  if (keyframe.semantic_job) PushSemantic({std::move(*keyframe.semantic_job)});
+  std::lock_guard<std::mutex> lock(idle_mutex_);
+  --in_flight_;
+  idle_cv_.notify_all();
 }
 
 void System::SegmentationLoop() {
@@ -172,18 +174,6 @@ void System::PushSemantic(const std::vector<SegmentationJob>& jobs) {
       ++stats_.semantic_dropped;
     }
   }
-}
-
-void System::ReleaseSemantic(KeyframeId id) {
-  std::vector<SegmentationJob> job;
-  {
-    std::lock_guard<std::mutex> lock(settling_mutex_);
-    const auto it = settling_.find(id);
-    if (it == settling_.end()) return;
-    job.push_back(std::move(it->second));
-    settling_.erase(it);
-  }
-  PushSemantic(job);
 }
 
 void System::StartNewMap(bool keep) {
@@ -388,18 +378,19 @@ TrackResult System::Track(const cv::Mat& gray, TimestampNs t_ns) {
   }
   // The semantic stage reads keyframe poses: it starts after mapping and loop
   // closing settled them. Lockstep waits for that here, so every run reads
-  // the same poses; realtime holds the jobs back and the loop-closing thread
-  // (or mapping, without loop closing) releases them, so tracking never waits.
-  if (options_.mode == PipelineMode::kRealtime) {
-    std::lock_guard<std::mutex> lock(settling_mutex_);
-    for (SegmentationJob& job : semantic_jobs) settling_[job.id] = std::move(job);
-  }
+  // the same poses; realtime sends each job along with its keyframe, and the
+  // last of the two threads pushes it on, so tracking never waits.
+  const bool jobs_ride_along = options_.mode == PipelineMode::kRealtime;
   for (KeyframeId id : result.new_keyframes) {
+    QueuedKeyframe keyframe{id, std::nullopt};
+    for (SegmentationJob& job : semantic_jobs) {
+      if (jobs_ride_along && job.id == id) keyframe.semantic_job = std::move(job);
+    }
     {
       std::lock_guard<std::mutex> lock(idle_mutex_);
       ++in_flight_;
     }
-    mapping_queue_.Push(id);
+    mapping_queue_.Push(std::move(keyframe));
   }
   if (options_.mode == PipelineMode::kLockstep) {
     WaitIdle();

@@ -161,6 +161,13 @@ class System {
     KeyframeId id = kNoId;
     SegmentationInput input;
   };
+  // A keyframe on its way through mapping and loop closing. Realtime: its
+  // semantic job rides along, and the last of the two threads pushes it (the
+  // semantic stage reads poses they settled); lockstep pushes it after them.
+  struct QueuedKeyframe {
+    KeyframeId id = kNoId;
+    std::optional<SegmentationJob> semantic_job;
+  };
   void MappingLoop();
   void LoopClosingLoop();
   void SegmentationLoop();
@@ -168,9 +175,9 @@ class System {
   void WaitIdle();          // mapping and loop closing
   void WaitSemanticIdle();  // segmentation and semantic positioning
   void PushSemantic(const std::vector<SegmentationJob>& jobs);
-  // Realtime: pushes the semantic job of keyframe `id`, held back until the
-  // keyframe has been through mapping and loop closing.
-  void ReleaseSemantic(KeyframeId id);
+  // A keyframe is through mapping and loop closing: its semantic job (if it
+  // rides along) goes on, and the pipeline has one keyframe less in flight.
+  void FinishKeyframe(QueuedKeyframe keyframe);
   // Tracking starts a new map: the atlas keeps the old one, unless `keep` is
   // false (a collapsed map: its geometry is degenerate, any point fits on its
   // ray, so neither merging nor relocalising into it can be trusted).
@@ -205,8 +212,8 @@ class System {
   LocalMapper mapper_;
   LoopCloser loop_closer_;
 
-  BoundedQueue<KeyframeId> mapping_queue_;
-  BoundedQueue<KeyframeId> loop_queue_;
+  BoundedQueue<QueuedKeyframe> mapping_queue_;
+  BoundedQueue<QueuedKeyframe> loop_queue_;
   std::mutex idle_mutex_;
   std::condition_variable idle_cv_;
   int in_flight_ = 0;  // keyframes pushed and not yet through both threads
@@ -220,9 +227,6 @@ class System {
   BoundedQueue<SegmentationJob> segmentation_queue_;
   BoundedQueue<SemanticKeyframe> semantic_queue_;
   int semantic_in_flight_ = 0;  // guarded by idle_mutex_
-  // Realtime: semantic jobs of keyframes still in mapping or loop closing.
-  std::mutex settling_mutex_;
-  std::map<KeyframeId, SegmentationJob> settling_;  // guarded by settling_mutex_
   std::thread segmentation_thread_, semantic_thread_;
 
   // The atlas: maps tracking lost, with their database and objects.
