@@ -4,7 +4,7 @@
 # each side, the tower body and the view down the line, each hovered for 3 s,
 # joined by minimum-jerk transits. Every point and the whole path keep the
 # regulation 2.5 m from all geometry (Section 2.1.1).
-# Every field is documented in flightplans/README.md.
+# Every field is documented in docs/configuration.md.
 type: checkpoint
 name: checkpoints_double_circuit
 scene: ../scenes/double_circuit.yaml

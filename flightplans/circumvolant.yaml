@@ -4,7 +4,7 @@
 # the tower (1.35 m) in the image centre. Insulators are seen from 1.3 to
 # 4.0 m (the paper: 1-3.8 m). 60 s at 20 Hz = 1200 frames; the UAV starts and
 # stops at rest (3 s speed ramps). The default plan.
-# Every field is documented in flightplans/README.md.
+# Every field is documented in docs/configuration.md.
 type: circumvolant
 name: circumvolant
 scene: ../scenes/miniature_t_tower.yaml

@@ -5,7 +5,7 @@
 # while keeping the tower centre [0, 0, 1.35] in view. For the sun to be
 # behind the tower the lighting must put it in the EAST, low: compass
 # azimuth about 90 deg, elevation 5-20 deg (the camera pitch is about -2 deg).
-# Every field is documented in flightplans/README.md.
+# Every field is documented in docs/configuration.md.
 type: handheld
 name: handheld_against_sun
 scene: ../scenes/miniature_t_tower.yaml

@@ -2,7 +2,7 @@
 # (Section 4.6, Table 7: "flight with occasional rapid rotation in steady
 # illumination"): four sharp swings of the camera away from the tower and
 # back, at peak rates of 120-180 deg/s, plus light gimbal jitter.
-# Every field is documented in flightplans/README.md.
+# Every field is documented in docs/configuration.md.
 type: circumvolant
 name: rapid_rotation
 scene: ../scenes/miniature_t_tower.yaml

@@ -1,6 +1,6 @@
 # The double-circuit suspension tower of Figure 2: three crossarm pairs, six
 # insulator strings (glass discs), a ground-wire peak with its shield wire.
-# Every field is documented in scenes/README.md.
+# Every field is documented in docs/configuration.md.
 name: double_circuit
 anchor:
   latitude_deg: 30.6012

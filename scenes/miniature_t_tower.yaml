@@ -2,7 +2,7 @@
 # rooftop, carrying real-size 35 kV suspension strings (3 x XP-70 ceramic
 # discs) with link fittings and clamps, plus two extra strings on stands on
 # each side (Section 4.4) so geo-positioning sees >= 3 objects.
-# Every field is documented in scenes/README.md.
+# Every field is documented in docs/configuration.md.
 name: miniature_t_tower
 anchor:
   latitude_deg: 30.5284

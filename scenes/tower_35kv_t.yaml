@@ -1,6 +1,6 @@
 # A full-size 35 kV T-type lattice suspension tower in a field, with
 # conductors and Stockbridge dampers. Every field is documented in
-# scenes/README.md.
+# docs/configuration.md.
 name: tower_35kv_t
 anchor:
   latitude_deg: 30.4921

@@ -2,7 +2,7 @@
 # afternoon at the scene's anchor (Wuhan for the built-in scenes): the sun is
 # in the south-west at about 38 deg, behind a camera that looks east (the
 # handheld plan, facing the tower from the west). The sun follows the clock,
-# about 0.25 deg a minute. Every field is documented in README.md.
+# about 0.25 deg a minute. Every field is documented in docs/configuration.md.
 profile: normal
 sun:
   date: 2021-10-15

@@ -11,7 +11,7 @@
 
 namespace ptisim::sim {
 
-// An orbit; flightplans/README.md documents the matching YAML fields.
+// An orbit; docs/configuration.md documents the matching YAML fields.
 struct CircumvolantOptions {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // orbit centre, ENU x, y, m
   double radius_m = 3.0;                             // orbit radius, m

@@ -11,7 +11,7 @@
 
 namespace ptisim::sim {
 
-// A hand-held sweep; flightplans/README.md documents the YAML fields.
+// A hand-held sweep; docs/configuration.md documents the YAML fields.
 struct HandheldOptions {
   Eigen::Vector3d target = Eigen::Vector3d(0.0, 0.0, 1.35);  // what is faced, ENU, m
   // Mean viewing direction as a yaw from east, counter-clockwise, degrees:
