@@ -15,6 +15,7 @@
 
 #include "sim/render/embree_scene.h"
 #include "sim/render/ray_packets.h"
+#include "sim/render/scratch_pool.h"
 #include "sim/render/shading.h"
 #include "sim/scene/mesh_builder.h"
 #include "slam/core/check.h"
@@ -143,6 +144,8 @@ struct Renderer::Impl {
   std::mutex ray_grid_mutex;
   std::optional<slam::Camera> ray_grid_camera;
   std::shared_ptr<const std::vector<Vector3f>> ray_grid;
+  // Per-pixel specular radiance of a frame, for its glint mask.
+  ScratchPool<cv::Mat> specular_buffers;
 
   // Resolve and Light are flattened: the shading functions they call are
   // inlined (shading.h), which took about 5 % off the render time.
@@ -490,8 +493,8 @@ void Renderer::Impl::RenderTile(const Scene& scene, const Options& options,
                                 RenderedFrame* out, cv::Mat* specular_image) const {
   const int n = (x1 - x0) * (y1 - y0);
   const int spp = options.samples_per_pixel;
-  // Per-thread scratch, reused across tiles and frames (no allocation in the
-  // steady state).
+  // Per-thread scratch (scratch_pool.h), reused across tiles and frames (no allocation in
+  // the steady state).
   thread_local TileScratch scratch;
   scratch.Reset(n);
   BlockOrder(x0, y0, x1, y1, &scratch.pixel_x, &scratch.pixel_y);
@@ -670,12 +673,11 @@ void Renderer::Render(const RenderRequest& req, RenderedFrame* out_frame) const 
   out.object_class.create(cam.height, cam.width, CV_8UC1);
   out.normal.create(cam.height, cam.width, CV_32FC3);
   out.glint.create(cam.height, cam.width, CV_8UC1);
-  // Per-pixel specular radiance for the glint mask; kept per calling thread
-  // (the tile workers get the pointer: a thread_local named inside them
-  // would be the worker thread's own).
-  thread_local cv::Mat specular_buffer;
-  specular_buffer.create(cam.height, cam.width, CV_32FC1);
-  cv::Mat& specular = specular_buffer;
+  // Per-pixel specular radiance for the glint mask, held for the whole call
+  // (scratch_pool.h); every pixel is written by the tiles.
+  const ScratchPool<cv::Mat>::Lease specular_buffer = impl_->specular_buffers.Acquire();
+  cv::Mat& specular = *specular_buffer;
+  specular.create(cam.height, cam.width, CV_32FC1);
   impl_->RenderTiles(scene_, options_, frame, &out, &specular);
 
   out.metered_gain = sensor_.MeteredGain(out.radiance);

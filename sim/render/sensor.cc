@@ -217,15 +217,15 @@ void ExpBlur(const cv::Mat& src, float a, bool horizontal, cv::Mat* dst,
   }
 }
 
-// Scratch rows of one thread; allocated once per chunk of rows.
+// Scratch rows of one thread, reused for every row it applies
+// (scratch_pool.h: a leaf loop's thread_local).
 struct RowBuffers {
-  explicit RowBuffers(int width)
-      : gain(3 * width),
-        exposed(3 * width),
-        sigma(3 * width),
-        normal(3 * width),
-        index(3 * width),
-        glare(3 * ((width + 1) / 2)) {}
+  void Resize(int width) {
+    for (std::vector<float>* v : {&gain, &exposed, &sigma, &normal})
+      v->resize(static_cast<size_t>(3 * width));
+    index.resize(static_cast<size_t>(3 * width));
+    glare.resize(static_cast<size_t>(3 * ((width + 1) / 2)));
+  }
   std::vector<float> gain;     // exposure gain x vignetting per value
   std::vector<float> exposed;  // RGB exposed values of the row
   std::vector<float> sigma;    // noise SD per value
@@ -337,28 +337,10 @@ struct Sensor::Scratch {
   std::vector<uint8_t> glare_rows;  // 1 where a half-resolution glare row is not all 0
 };
 
-// Each Apply takes a Scratch for its whole duration and gives it back, so
-// concurrent or nested (TBB work-stealing) calls never share buffers.
-struct Sensor::ScratchPool {
-  std::unique_ptr<Scratch> Acquire() {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (free.empty()) return std::make_unique<Scratch>();
-    std::unique_ptr<Scratch> scratch = std::move(free.back());
-    free.pop_back();
-    return scratch;
-  }
-  void Release(std::unique_ptr<Scratch> scratch) {
-    std::lock_guard<std::mutex> lock(mutex);
-    free.push_back(std::move(scratch));
-  }
-  std::mutex mutex;
-  std::vector<std::unique_ptr<Scratch>> free;
-};
-
 bool Sensor::Options::Check() const { return FirstProblem(*this).empty(); }
 
 Sensor::Sensor(const Options& options)
-    : options_(options), scratch_pool_(std::make_shared<ScratchPool>()) {
+    : options_(options), scratch_pool_(std::make_shared<ScratchPool<Scratch>>()) {
   const std::string problem = FirstProblem(options_);
   if (!problem.empty()) {
     slam::InputLocation where;
@@ -563,7 +545,8 @@ void Sensor::Apply(const cv::Mat& radiance, double exposure_gain, uint64_t seed,
   out->saturated.create(h, w, CV_8UC1);
   out->exposure_gain = exposure_gain;
 
-  std::unique_ptr<Scratch> scratch = scratch_pool_->Acquire();
+  // Held for the whole call: concurrent or nested calls never share it.
+  const ScratchPool<Scratch>::Lease scratch = scratch_pool_->Acquire();
   const cv::Mat glare = Glare(radiance, exposure_gain, scratch.get());
   const Vignette vignette(w, h, vignetting_k2_);
 
@@ -590,10 +573,10 @@ void Sensor::Apply(const cv::Mat& radiance, double exposure_gain, uint64_t seed,
           ? (options_.noise ? &ApplyRow<true, true> : &ApplyRow<true, false>)
           : (options_.noise ? &ApplyRow<false, true> : &ApplyRow<false, false>);
   ForRows(h, options_.num_threads, [&](int y0, int y1) {
-    RowBuffers buffers(w);
+    thread_local RowBuffers buffers;
+    buffers.Resize(w);
     for (int y = y0; y < y1; ++y) row_fn(ctx, y, &buffers);
   });
-  scratch_pool_->Release(std::move(scratch));
 }
 
 }  // namespace ptisim::sim

@@ -20,6 +20,7 @@
 #include <opencv2/core.hpp>
 
 #include "sim/render/frame.h"
+#include "sim/render/scratch_pool.h"
 
 namespace ptisim::sim {
 
@@ -97,8 +98,7 @@ class Sensor {
   const Options& options() const { return options_; }
 
  private:
-  struct Scratch;      // glare buffers reused between frames (sensor.cc)
-  struct ScratchPool;  // thread-safe free list of Scratch
+  struct Scratch;  // glare buffers reused between frames (sensor.cc)
 
   // Half-resolution glare (bloom + streaks) in exposed units, already scaled by
   // the strengths, in scratch's buffers; empty when no pixel exceeds the threshold.
@@ -116,7 +116,7 @@ class Sensor {
   std::vector<uint8_t> lut_;  // exposed [0, white_point] -> 8-bit output
   float lut_scale_ = 0.0f;    // LUT entries per exposed unit
   // Shared by copies of this Sensor; Apply may run concurrently.
-  std::shared_ptr<ScratchPool> scratch_pool_;
+  std::shared_ptr<ScratchPool<Scratch>> scratch_pool_;
 };
 
 }  // namespace ptisim::sim
