@@ -68,8 +68,9 @@ semantic:                 # segmentation + semantic positioning threads (Section
   cell_px: 10             # grid RoI cell at 640 px width, scaled with the image
   min_roi_cells: 4        # smaller RoIs are dropped
   gradient_threshold: 50  # reference pixels with a weaker gradient are skipped
-  zncc_threshold: 0.85    # eq. 4
-  block_px: 5             # ZNCC block side
+  zncc_threshold: 0.85    # eq. 4: a match needs a ZNCC above this (at 1 none would, at -1
+                          # all)
+  block_px: 5             # ZNCC block side, odd (a centre pixel)
   initial_sigma_x_depth: 0.3  # the paper's sigma 0.1 /m at d_ini 3 m, scale-free
   final_sigma_x_depth: 0.0105  # the paper's threshold 0.001 as a depth variance (m^2) at
                                # 3 m, scale-free

@@ -62,6 +62,26 @@ std::string UnitOfField(const std::string& path) {
   return "";
 }
 
+std::vector<std::string> EdgeValues(const FieldRecord& f) {
+  if (f.type == "bool") return {"true", "false"};
+  std::vector<std::string> values;
+  if (f.type == "choice") {
+    std::istringstream in(f.range);
+    for (std::string word; in >> word;) {
+      if (word != "|") values.push_back(word);
+    }
+    return values;
+  }
+  if (f.type != "integer" && f.type != "number") return values;
+  const size_t comma = f.range.find(", ");
+  if (f.range.size() < 5 || f.range.front() != '[' || comma == std::string::npos)
+    return values;
+  values.push_back(f.range.substr(1, comma - 1));
+  values.push_back(f.range.substr(comma + 2, f.range.size() - comma - 3));
+  if (f.type == "integer") values.push_back(std::to_string(std::stoi(values[0]) + 1));
+  return values;
+}
+
 std::string FieldTable(const FieldLog& log, const std::string& prefix) {
   std::string table =
       "| field | type | unit | default | range | meaning |\n"

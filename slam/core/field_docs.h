@@ -5,6 +5,7 @@
 // (scenes/slam/pti_slam.yaml). Tests compare the committed pages with these.
 
 #include <string>
+#include <vector>
 
 #include "slam/core/yaml_reader.h"
 
@@ -13,6 +14,12 @@ namespace ptisim::slam {
 // The unit a field's name ends in ("radius_m": "m", "yaw_rate_dps": "deg/s"),
 // or "" for a name without one.
 std::string UnitOfField(const std::string& path);
+
+// The values a field's declared range allows at its edges, as --set would
+// give them: both bounds and, for whole numbers, the one above the lowest
+// (where a parity rule shows); every choice; true and false. Empty for other
+// types and one-sided ranges. Tests read every field at these.
+std::vector<std::string> EdgeValues(const FieldRecord& field);
 
 // A markdown table of the fields: name (with `prefix`, as --set takes it),
 // type, unit, default, range, meaning. Mappings are rows too.

@@ -175,8 +175,12 @@ void ReadSemantic(const YamlMap& m, SemanticOptions* o) {
       m.Number("gradient_threshold", o->depth.gradient_threshold, 0.0, 1000.0,
                "reference pixels with a weaker gradient are skipped");
   o->depth.zncc_threshold =
-      m.Number("zncc_threshold", o->depth.zncc_threshold, -1.0, 1.0, "eq. 4");
-  o->depth.block_px = m.Int("block_px", o->depth.block_px, 3, 31, "ZNCC block side");
+      m.Number("zncc_threshold", o->depth.zncc_threshold, -0.999, 0.999,
+               "eq. 4: a match needs a ZNCC above this (at 1 none would, at -1 all)");
+  o->depth.block_px = m.Int("block_px", o->depth.block_px, 3, 31,
+                            "ZNCC block side, odd (a centre pixel)");
+  if (o->depth.block_px % 2 == 0)
+    m.Fail("block_px", "must be odd (a block has a centre pixel)");
   o->depth.initial_sigma_x_depth =
       m.Number("initial_sigma_x_depth", o->depth.initial_sigma_x_depth, 1e-6, 100.0,
                "the paper's sigma 0.1 /m at d_ini 3 m, scale-free");

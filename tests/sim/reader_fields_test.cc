@@ -5,6 +5,7 @@
 // sets every field) is in the matching record, and every record has a meaning.
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 #include <string>
@@ -17,6 +18,7 @@
 #include "sim/lighting/lighting.h"
 #include "sim/scene/scene_spec.h"
 #include "sim/segmenter/segmenter_io.h"
+#include "slam/core/field_docs.h"
 #include "slam/core/text_file.h"
 
 namespace ptisim::sim {
@@ -152,6 +154,47 @@ TEST(ReaderFields, SegmenterRecordsCoverEveryField) {
   ExpectCovers(PathsOf(log), "tests/fuzz/corpus/segmenter/every_field.yaml");
   EXPECT_LT(IndexOf(log, "false_blobs_per_kpx.fitting"),
             IndexOf(log, "false_blob_radius_px"));
+}
+
+// Every edge of every declared range (slam::EdgeValues) of a top-level or
+// block field (list items need a list) is refused when read or passes the
+// options' Check(): never accepted and then aborted on. `read` reads the
+// options with one --set override and returns whether they pass Check().
+template <typename Read>
+void ExpectEdgesReadOrRefused(const slam::FieldLog& log, const std::string& prefix,
+                              Read read) {
+  int tried = 0, refused = 0;
+  for (const slam::FieldRecord& f : log) {
+    if (f.path.find("[]") != std::string::npos) continue;
+    for (const std::string& value : slam::EdgeValues(f)) {
+      ++tried;
+      try {
+        EXPECT_TRUE(read(slam::YamlOverride{prefix + f.path, value}))
+            << f.path << " = " << value << " read, but fails Check()";
+      } catch (const slam::InputError&) {
+        ++refused;
+      }
+    }
+  }
+  EXPECT_GT(tried, 20) << prefix;
+  std::printf("%s: %d edge values, %d refused when read\n", prefix.c_str(), tried,
+              refused);
+}
+
+TEST(ReaderFields, EveryLightingValueTheReaderAcceptsPassesCheck) {
+  ExpectEdgesReadOrRefused(DescribeLightingOptions(), "lighting.",
+                           [](const slam::YamlOverride& o) {
+                             return ParseLightingOptions("", "edges.yaml", {o}).Check();
+                           });
+}
+
+TEST(ReaderFields, EverySegmenterValueTheReaderAcceptsPassesCheck) {
+  ExpectEdgesReadOrRefused(
+      DescribeSegmenterOptions(), "segmenter.", [](const slam::YamlOverride& o) {
+        return ReadSegmenterOptions(
+                   slam::YamlMap::Parse("", "edges.yaml", {o}, "segmenter."))
+            .Check();
+      });
 }
 
 }  // namespace

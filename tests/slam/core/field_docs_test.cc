@@ -103,6 +103,16 @@ TEST(FieldDocs, TheTableNamesEveryFieldWithItsPrefixAndUnit) {
       << table;
 }
 
+TEST(FieldDocs, EdgeValuesAreTheRangesBoundsChoicesAndBoth) {
+  const FieldLog log = Describe("");
+  using V = std::vector<std::string>;
+  EXPECT_EQ(EdgeValues(Find(log, "radius_m")), (V{"0.1", "100"}));
+  EXPECT_EQ(EdgeValues(Find(log, "count")), (V{"1", "10", "2"}));
+  EXPECT_EQ(EdgeValues(Find(log, "inner.material")), (V{"ceramic", "glass"}));
+  EXPECT_EQ(EdgeValues(Find(log, "inner.enabled")), (V{"true", "false"}));
+  EXPECT_TRUE(EdgeValues(Find(log, "inner")).empty());
+}
+
 TEST(FieldDocs, UnitsComeFromTheNamesEnding) {
   EXPECT_EQ(UnitOfField("plan.radius_m"), "m");
   EXPECT_EQ(UnitOfField("yaw_rate_dps"), "deg/s");

@@ -1,5 +1,7 @@
 #include "slam/pipeline/system_options_io.h"
 
+#include <cstdio>
+
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -8,6 +10,11 @@
 
 namespace ptisim::slam {
 namespace {
+
+// "a.b.c" -> "c".
+std::string SplitLast(const std::string& path) {
+  return path.substr(path.rfind('.') + 1);
+}
 
 // The node at a dotted path of `doc` (undefined when absent).
 YAML::Node At(YAML::Node doc, const std::string& path) {
@@ -54,6 +61,30 @@ TEST(SystemOptionsFile, ReadingTheDefaultsTextGivesTheDefaultOptions) {
   EXPECT_EQ(read.tracker.new_map_after_lost_s, built_in.tracker.new_map_after_lost_s);
   EXPECT_EQ(read.atlas_min_keyframes, built_in.atlas_min_keyframes);
   EXPECT_EQ(read.mode, built_in.mode);
+}
+
+TEST(SystemOptionsFile, EveryValueTheReaderAcceptsPassesTheOptionsCheck) {
+  // The reader's ranges are the user's; SystemOptions::Check() holds what
+  // the algorithms need. Every edge of every declared range is either
+  // refused when read (naming the field) or passes Check(): never accepted
+  // and then aborted on (the fuzz findings fixed in the reader were such).
+  int tried = 0, refused = 0;
+  for (const FieldRecord& f : DescribeSystemOptions()) {
+    for (const std::string& value : EdgeValues(f)) {
+      ++tried;
+      try {
+        const SystemOptions o = LoadSystemOptions("", {{"slam." + f.path, value}});
+        EXPECT_TRUE(o.Check()) << f.path << " = " << value << " read, but fails Check()";
+      } catch (const InputError& e) {
+        ++refused;
+        EXPECT_NE(std::string(e.what()).find(SplitLast(f.path)), std::string::npos)
+            << e.what();
+      }
+    }
+  }
+  EXPECT_GT(tried, 120);
+  std::printf("%d edge values of the declared ranges: %d read and checked, %d refused\n",
+              tried, tried - refused, refused);
 }
 
 }  // namespace
