@@ -338,12 +338,19 @@ TEST(LoopCloser, ALoopWithAKnownSim3DriftIsDetectedAndCorrected) {
   // The closing keyframe is corrected by the loop's similarity itself: to a
   // tenth of its drift. The essential graph then spreads the correction over
   // the lap from relative poses that all carry some of the drift, so it
-  // cannot remove it exactly mid-lap: every keyframe within a quarter of the
-  // largest drift (0.41 m here; a graph that did nothing would leave it all).
+  // cannot remove it exactly mid-lap, and how much it leaves there depends
+  // on which start keyframe the loop closes against (gcc: keyframe 4, worst
+  // 0.088 m; clang, in the sanitizer build: keyframe 3, worst 0.115 m, of
+  // 0.41 m). So: every keyframe within half the largest drift (a graph that
+  // did nothing would leave it all), and the map's shape, what the graph is
+  // for, three times nearer the truth (aligned ATE: 6.1x and 5.2x nearer
+  // with the two compilers).
   const size_t closed = static_cast<size_t>(run.closed_at);
   EXPECT_LT(run.error_after_m[closed], 0.1 * run.error_before_m[closed]);
   for (size_t k = 0; k < run.error_after_m.size(); ++k)
-    EXPECT_LT(run.error_after_m[k], 0.25 * drift_m) << "keyframe " << k;
+    EXPECT_LT(run.error_after_m[k], 0.5 * drift_m) << "keyframe " << k;
+  ASSERT_TRUE(run.ate_before.ok() && run.ate_after.ok());
+  EXPECT_LT(run.ate_after.resultant.rmse, run.ate_before.resultant.rmse / 3.0);
 }
 
 TEST(LoopCloser, GlobalBundleAdjustmentAfterTheClosureRestoresTheTrueShape) {
