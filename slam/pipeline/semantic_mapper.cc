@@ -163,23 +163,9 @@ void SemanticMapper::RunBatch() {
   record.t_ns = ref.t_ns;
   record.keyframes = static_cast<int>(window_.size());
 
-  // Poses as the map has them now (local BA has refined the older ones).
   DepthView reference;
   std::vector<DepthView> later;
-  {
-    auto lock = map_->Lock();
-    for (const WindowKeyframe& k : window_) {
-      const std::optional<Rigid3d> pose = map_->KeyframePose(k.id);
-      if (!pose) continue;  // lost to a reset: the batch goes without it
-      DepthView view{k.gray, *pose};
-      record.keyframe_t_ns.push_back(k.t_ns);
-      if (&k == &ref) {
-        reference = view;
-      } else {
-        later.push_back(view);
-      }
-    }
-  }
+  WindowViews(&record, &reference, &later);
   if (reference.gray.empty() || later.empty()) {
     record.total_ms = total.ElapsedMs();
     map_batches_.insert(batches_.size());
@@ -198,13 +184,8 @@ void SemanticMapper::RunBatch() {
   const cv::Mat depth_mask = DepthMask(ref, rois);
   const Stopwatch depth_clock;
   const std::vector<double> prior = PriorDepths(ref, rois, depth_mask);
-  std::vector<DepthPixel> pixels;
-  if (cv::countNonZero(depth_mask) > 0) {
-    cv::Mat prior_depth(depth_mask.size(), CV_32F, cv::Scalar(ref.scene_depth));
-    for (size_t r = 0; r < rois.size(); ++r) prior_depth.setTo(prior[r], rois[r].mask);
-    pixels = EstimateDepths(pinhole_, reference, later, depth_mask, prior_depth,
-                            options_.depth, &record.depth_stats);
-  }
+  const std::vector<DepthPixel> pixels =
+      RestoreDepths(reference, later, rois, depth_mask, prior, &record);
   record.depth_ms = depth_clock.ElapsedMs();
 
   // Within-batch positioning per RoI (Section 3.2.2).
@@ -233,6 +214,36 @@ void SemanticMapper::RunBatch() {
   record.total_ms = total.ElapsedMs();
   map_batches_.insert(batches_.size());
   batches_.push_back(std::move(record));
+}
+
+void SemanticMapper::WindowViews(BatchRecord* record, DepthView* reference,
+                                 std::vector<DepthView>* later) const {
+  const WindowKeyframe& ref = window_.front();
+  auto lock = map_->Lock();
+  for (const WindowKeyframe& k : window_) {
+    const std::optional<Rigid3d> pose = map_->KeyframePose(k.id);
+    if (!pose) continue;  // lost to a reset: the batch goes without it
+    DepthView view{k.gray, *pose};
+    record->keyframe_t_ns.push_back(k.t_ns);
+    if (&k == &ref) {
+      *reference = view;
+    } else {
+      later->push_back(view);
+    }
+  }
+}
+
+std::vector<DepthPixel> SemanticMapper::RestoreDepths(const DepthView& reference,
+                                                      const std::vector<DepthView>& later,
+                                                      const std::vector<GridRoi>& rois,
+                                                      const cv::Mat& depth_mask,
+                                                      const std::vector<double>& prior,
+                                                      BatchRecord* record) const {
+  if (cv::countNonZero(depth_mask) == 0) return {};
+  cv::Mat prior_depth(depth_mask.size(), CV_32F, cv::Scalar(window_.front().scene_depth));
+  for (size_t r = 0; r < rois.size(); ++r) prior_depth.setTo(prior[r], rois[r].mask);
+  return EstimateDepths(pinhole_, reference, later, depth_mask, prior_depth,
+                        options_.depth, &record->depth_stats);
 }
 
 cv::Mat SemanticMapper::DepthMask(const WindowKeyframe& ref,

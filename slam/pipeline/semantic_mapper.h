@@ -201,6 +201,19 @@ class SemanticMapper {
   std::vector<double> PriorDepths(const WindowKeyframe& reference,
                                   const std::vector<GridRoi>& rois,
                                   const cv::Mat& depth_mask) const;
+  // RunBatch's steps. The window's keyframes as the map has them now (local
+  // BA has refined the older ones): the reference, and the later ones that
+  // still exist; their times into `record`.
+  void WindowViews(BatchRecord* record, DepthView* reference,
+                   std::vector<DepthView>* later) const;
+  // The fusion-based direct depth of `depth_mask`'s pixels (Section 3.2.1),
+  // each RoI starting from its prior depth; none when the mask is empty.
+  std::vector<DepthPixel> RestoreDepths(const DepthView& reference,
+                                        const std::vector<DepthView>& later,
+                                        const std::vector<GridRoi>& rois,
+                                        const cv::Mat& depth_mask,
+                                        const std::vector<double>& prior,
+                                        BatchRecord* record) const;
   // The pixels whose depth a batch restores: the segmented area of the
   // reference's RoIs not touching the border (see RunBatch).
   cv::Mat DepthMask(const WindowKeyframe& reference,

@@ -68,6 +68,25 @@ System::System(const Camera& camera, const SystemOptions& options,
 
 System::~System() { Finish(); }
 
+std::vector<System::SegmentationJob> System::SemanticJobsOf(const TrackResult& result,
+                                                            const cv::Mat& gray) {
+  std::vector<SegmentationJob> jobs;
+  if (semantic_ == nullptr) return jobs;
+  // A keyframe's own image: initialisation makes one of an earlier frame.
+  recent_gray_.push_back({result.frame_index, gray.clone()});
+  while (recent_gray_.size() > kRecentFrames) recent_gray_.pop_front();
+  auto lock = map_.Lock();
+  for (KeyframeId id : result.new_keyframes) {
+    const Keyframe* kf = map_.keyframe(id);
+    if (kf == nullptr) continue;
+    for (const auto& [index, image] : recent_gray_) {
+      if (index == kf->frame_index)
+        jobs.push_back({id, SegmentationInput{kf->frame_index, kf->t_ns, image}});
+    }
+  }
+  return jobs;
+}
+
 void System::MappingLoop() {
   while (std::optional<QueuedKeyframe> keyframe = mapping_queue_.Pop()) {
     mapper_busy_ = true;
@@ -360,22 +379,7 @@ TrackResult System::Track(const cv::Mat& gray, TimestampNs t_ns) {
                       enu_from_slam_->translation);
     }
   }
-  std::vector<SegmentationJob> semantic_jobs;
-  if (semantic_ != nullptr) {
-    // A keyframe's own image: initialisation makes one of an earlier frame.
-    recent_gray_.push_back({result.frame_index, gray.clone()});
-    while (recent_gray_.size() > kRecentFrames) recent_gray_.pop_front();
-    auto lock = map_.Lock();
-    for (KeyframeId id : result.new_keyframes) {
-      const Keyframe* kf = map_.keyframe(id);
-      if (kf == nullptr) continue;
-      for (const auto& [index, image] : recent_gray_) {
-        if (index == kf->frame_index)
-          semantic_jobs.push_back(
-              {id, SegmentationInput{kf->frame_index, kf->t_ns, image}});
-      }
-    }
-  }
+  std::vector<SegmentationJob> semantic_jobs = SemanticJobsOf(result, gray);
   // The semantic stage reads keyframe poses: it starts after mapping and loop
   // closing settled them. Lockstep waits for that here, so every run reads
   // the same poses; realtime sends each job along with its keyframe, and the

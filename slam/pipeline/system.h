@@ -168,6 +168,10 @@ class System {
     KeyframeId id = kNoId;
     std::optional<SegmentationJob> semantic_job;
   };
+  // The segmentation jobs of a frame's new keyframes, each with its own image
+  // (kept for the last kRecentFrames frames); none without the semantic threads.
+  std::vector<SegmentationJob> SemanticJobsOf(const TrackResult& result,
+                                              const cv::Mat& gray);
   void MappingLoop();
   void LoopClosingLoop();
   void SegmentationLoop();

@@ -194,13 +194,28 @@ ObjectMap::BatchResult ObjectMap::AddBatch(uint64_t batch, uint64_t reference_ke
   }
   CountVisibility(fused, ref_from_world, camera);
 
+  const std::vector<int> candidate_of_object =
+      ExtendCandidates(batch, ref_from_world, camera, objects, observations, &assigned);
+  PromoteCandidates(batch, candidate_of_object, &result);
+  MergeCopies(copies);
+  MergeDuplicates();
+  for (int& id : result.object_ids) id = CurrentId(id);
+  ForgetUnreferencedKeyframes();
+  return result;
+}
+
+std::vector<int> ObjectMap::ExtendCandidates(
+    uint64_t batch, const Rigid3d& ref_from_world, const Camera& camera,
+    const std::vector<BatchObject>& objects,
+    const std::vector<ObjectObservation>& observations, std::vector<bool>* assigned) {
   // 2. Candidates seen in the previous batch, by the same rule against their
   // fused position. Sec. 3.2.3 asks for three *consecutive* batches, so a
   // candidate that missed a batch (or whose batch index is not the previous
   // one) cannot be extended; it is dropped below and a re-sighting starts a new
   // candidate.
+  const int n = static_cast<int>(objects.size());
   std::vector<int> candidate_of_object(n, -1);
-  targets.clear();
+  std::vector<Eigen::Vector3d> targets;
   std::vector<int> target_candidate;
   for (size_t c = 0; c < candidates_.size(); ++c) {
     if (candidates_[c].last_batch + 1 != batch) continue;
@@ -208,20 +223,20 @@ ObjectMap::BatchResult ObjectMap::AddBatch(uint64_t batch, uint64_t reference_ke
     target_candidate.push_back(static_cast<int>(c));
   }
   for (const Match& match :
-       Associate(targets, ref_from_world, camera, objects, assigned)) {
+       Associate(targets, ref_from_world, camera, objects, *assigned)) {
     Candidate& candidate = candidates_[target_candidate[match.target]];
     candidate.observations.push_back(observations[match.object]);
     Fuse(candidate.observations, &candidate.centroid_world, &candidate.weight);
     candidate.last_batch = batch;
     ++candidate.batches;
-    assigned[match.object] = true;
+    (*assigned)[match.object] = true;
     candidate_of_object[match.object] = target_candidate[match.target];
   }
 
   // 3. Unmatched objects start candidates ("temporarily recorded as potential
   // new objects").
   for (int i = 0; i < n; ++i) {
-    if (assigned[i]) continue;
+    if ((*assigned)[i]) continue;
     Candidate candidate;
     candidate.observations.push_back(observations[i]);
     Fuse(candidate.observations, &candidate.centroid_world, &candidate.weight);
@@ -231,12 +246,7 @@ ObjectMap::BatchResult ObjectMap::AddBatch(uint64_t batch, uint64_t reference_ke
     candidates_.push_back(std::move(candidate));
   }
 
-  PromoteCandidates(batch, candidate_of_object, &result);
-  MergeCopies(copies);
-  MergeDuplicates();
-  for (int& id : result.object_ids) id = CurrentId(id);
-  ForgetUnreferencedKeyframes();
-  return result;
+  return candidate_of_object;
 }
 
 std::vector<std::pair<int, int>> ObjectMap::CopiesOf(const std::vector<Match>& fused,

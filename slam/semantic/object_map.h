@@ -197,6 +197,14 @@ class ObjectMap {
   // and the culling of those in view long and never found (cull_unfound_batches).
   void CountVisibility(const std::vector<Match>& fused, const Rigid3d& ref_from_world,
                        const Camera& camera);
+  // 2-3. The batch objects no mapped object took extend the candidates seen
+  // in the previous batch, by the same rule, or start new ones; per batch
+  // object, its candidate (-1: it fused into a mapped object).
+  std::vector<int> ExtendCandidates(uint64_t batch, const Rigid3d& ref_from_world,
+                                    const Camera& camera,
+                                    const std::vector<BatchObject>& objects,
+                                    const std::vector<ObjectObservation>& observations,
+                                    std::vector<bool>* assigned);
   // 4. Candidates seen in confirm_batches consecutive batches become objects
   // (ids in batch-object order); those not seen in `batch` are dropped.
   void PromoteCandidates(uint64_t batch, const std::vector<int>& candidate_of_object,
