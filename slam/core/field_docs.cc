@@ -87,8 +87,13 @@ std::string FieldTable(const FieldLog& log, const std::string& prefix) {
       "| field | type | unit | default | range | meaning |\n"
       "|---|---|---|---|---|---|\n";
   for (const FieldRecord& r : log) {
-    const std::string value =
-        r.required ? "*required*" : (r.default_value.empty() ? "" : "`" + r.default_value + "`");
+    // A default in words ("0.2 x span_m") reads as text, a value as code.
+    std::string value = r.default_value;
+    if (r.required) {
+      value = "*required*";
+    } else if (!value.empty()) {
+      value = r.default_in_words ? "*" + value + "*" : "`" + value + "`";
+    }
     table += "| `" + prefix + r.path + "` | " + Cell(r.type) + " | " +
              UnitOfField(r.path) + " | " + value + " | " + Cell(r.range) + " | " +
              Cell(r.meaning) + " |\n";
@@ -107,9 +112,15 @@ std::string CommentedDefaults(const FieldLog& log, const std::string& header,
   for (const FieldRecord& r : log) {
     PTISIM_CHECK(!r.required) << r.path << " has no default to write";
     const std::string indent(2 * static_cast<size_t>(Depth(r.path)), ' ');
-    std::string code = indent + SplitPath(r.path).second + ":";
-    if (r.type != "mapping") code += " " + r.default_value;
-    if (r.meaning.empty()) {
+    // A default in words has no value to write: the field is left out, as a
+    // comment naming it.
+    std::string code =
+        indent + (r.default_in_words ? "# " : "") + SplitPath(r.path).second + ":";
+    if (r.type != "mapping" && !r.default_in_words) code += " " + r.default_value;
+    const std::string meaning = r.default_in_words
+                                    ? r.meaning + " (default: " + r.default_value + ")"
+                                    : r.meaning;
+    if (meaning.empty()) {
       out += code + "\n";
       continue;
     }
@@ -117,7 +128,7 @@ std::string CommentedDefaults(const FieldLog& log, const std::string& header,
     const size_t room = static_cast<size_t>(width) > column + 12
                             ? static_cast<size_t>(width) - column - 2
                             : 40;
-    const std::vector<std::string> lines = Wrap(r.meaning, room);
+    const std::vector<std::string> lines = Wrap(meaning, room);
     for (size_t i = 0; i < lines.size(); ++i) {
       const std::string lead = i == 0 ? code : std::string();
       out += lead + std::string(column - lead.size(), ' ') + "# " + lines[i] + "\n";

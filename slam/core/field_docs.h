@@ -26,7 +26,8 @@ std::vector<std::string> EdgeValues(const FieldRecord& field);
 std::string FieldTable(const FieldLog& log, const std::string& prefix);
 
 // The fields as a YAML document of their defaults, each commented with its
-// meaning (wrapped under `width` columns). Every field must have a default.
+// meaning (wrapped under `width` columns). Every field must have a default;
+// one given in words is written as a comment.
 std::string CommentedDefaults(const FieldLog& log, const std::string& header,
                               int width = 90);
 

@@ -201,7 +201,7 @@ void YamlMap::Record(const std::string& key, const std::string& type,
     if (r.path == path) return;
   }
   log_->push_back({path, type, doc.default_is ? doc.default_is : default_value, required,
-                   range, doc.meaning});
+                   range, doc.meaning, doc.default_is != nullptr});
 }
 
 YamlMap YamlMap::FromRoot(YAML::Node root, const std::string& name,

@@ -57,6 +57,7 @@ struct FieldRecord {
   bool required = false;
   std::string range;    // "[1, 100]", "ceramic | glass", or ""
   std::string meaning;  // FieldDoc::meaning
+  bool default_in_words = false;  // default_value is FieldDoc::default_is
 };
 // The fields a reader read, in the order it read them, each once.
 using FieldLog = std::vector<FieldRecord>;

@@ -10,6 +10,7 @@ namespace {
 struct Settings {
   double radius_m = 2.5;
   int count = 3;
+  double tilt_deg = 0.0;
   bool enabled = true;
   std::string material = "glass";
   std::vector<double> heights_m;
@@ -19,6 +20,7 @@ Settings ReadSettings(const YamlMap& root) {
   Settings s;
   s.radius_m = root.Number("radius_m", s.radius_m, 0.1, 100.0, "orbit radius");
   s.count = root.Int("count", s.count, 1, 10, "how many");
+  s.tilt_deg = root.Number("tilt_deg", s.tilt_deg, -5.0, 5.0, {"lean", "the base's"});
   const YamlMap inner = root.MapOrEmpty("inner", "a nested block");
   s.enabled = inner.Bool("enabled", s.enabled, "switch");
   s.material = inner.Choice("material", s.material, {"ceramic", "glass"}, "disc material");
@@ -49,7 +51,7 @@ const FieldRecord& Find(const FieldLog& log, const std::string& path) {
 TEST(FieldLog, RecordsEachFieldOnceWithItsDefaultRangeAndMeaning) {
   // Two list items, so the item fields are read twice: recorded once.
   const FieldLog log = Describe("items: [{height_m: 1}, {height_m: 2}]\nradius_m: 7\n");
-  ASSERT_EQ(log.size(), 7u);
+  ASSERT_EQ(log.size(), 8u);
   const FieldRecord& radius = Find(log, "radius_m");
   EXPECT_EQ(radius.type, "number");
   EXPECT_EQ(radius.default_value, "2.5");  // the reader's fallback, not the file's 7
@@ -84,6 +86,10 @@ TEST(FieldDocs, CommentedDefaultsReadBackAsTheDefaults) {
   EXPECT_EQ(doc["count"].as<int>(), 3);
   EXPECT_TRUE(doc["inner"]["enabled"].as<bool>());
   EXPECT_EQ(doc["inner"]["material"].as<std::string>(), "glass");
+  // A default in words has no value: the field is named in a comment only.
+  EXPECT_FALSE(doc["tilt_deg"].IsDefined());
+  EXPECT_NE(text.find("# tilt_deg:"), std::string::npos) << text;
+  EXPECT_NE(text.find("(default: the base's)"), std::string::npos) << text;
   // And the reader takes the file as it is.
   const Settings s = ReadSettings(YamlMap::Parse(text, "defaults.yaml"));
   EXPECT_EQ(s.radius_m, 2.5);
@@ -99,6 +105,10 @@ TEST(FieldDocs, TheTableNamesEveryFieldWithItsPrefixAndUnit) {
             std::string::npos)
       << table;
   EXPECT_NE(table.find("| `demo.inner.material` | choice |  | `glass` | ceramic \\| glass |"),
+            std::string::npos)
+      << table;
+  // A default given in words is text, not a value to type.
+  EXPECT_NE(table.find("| `demo.tilt_deg` | number | deg | *the base's* | [-5, 5] |"),
             std::string::npos)
       << table;
 }
