@@ -41,13 +41,6 @@ const std::map<std::string, std::vector<const char*>> kExamplePlans = {
     {"handheld", {"type: handheld\ntremor: {}\n", "type: handheld\ncycles: 2\n"}},
 };
 
-// "[x, y]" as a default is written.
-std::string PairText(const Eigen::Vector2d& v) {
-  std::ostringstream s;
-  s << "[" << v.x() << ", " << v.y() << "]";
-  return s.str();
-}
-
 // The location of `key` in `m` (or of `m` itself for ""), for errors raised
 // after parsing. YamlMap only exposes locations through the errors it throws.
 slam::InputLocation LocationOf(const YamlMap& m, const std::string& key) {
@@ -146,7 +139,7 @@ PerturbationOptions ReadPerturbations(const YamlMap& m) {
 
 void ReadCircumvolant(const YamlMap& m, CircumvolantOptions* o) {
   if (m.Has("centre")) {
-    const std::string fallback = PairText(o->centre);
+    const std::string fallback = slam::NumbersText({o->centre.x(), o->centre.y()});
     const std::vector<double> c =
         m.Numbers("centre", {"orbit centre [x, y]", fallback.c_str()});
     if (c.size() != 2) m.Fail("centre", "expected two numbers [x, y]");

@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
-#include <sstream>
 #include <string>
 
 #include "sim/lighting/lighting.h"
@@ -141,9 +140,7 @@ Lighting::CloudOptions ReadClouds(const YamlMap& m) {
   c.opacity =
       m.Number("opacity", c.opacity, 0.0, 1.0, "fraction of sunlight a cloud blocks");
   if (m.Has("wind_mps")) {
-    std::ostringstream fallback;
-    fallback << "[" << c.wind_mps.x() << ", " << c.wind_mps.y() << "]";
-    const std::string fallback_text = fallback.str();
+    const std::string fallback_text = slam::NumbersText({c.wind_mps.x(), c.wind_mps.y()});
     const std::vector<double> w = m.Numbers(
         "wind_mps", {"drift of the cloud field [east, north]", fallback_text.c_str()});
     if (w.size() != 2) m.Fail("wind_mps", "expected two numbers [east, north], m/s");

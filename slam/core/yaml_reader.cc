@@ -115,6 +115,13 @@ void CheckKeys(const YAML::Node& root, const std::string& name) {
 
 }  // namespace
 
+std::string NumbersText(const std::vector<double>& values) {
+  std::string text = "[";
+  for (size_t i = 0; i < values.size(); ++i)
+    text += (i == 0 ? "" : ", ") + ExactNumber(values[i]);
+  return text + "]";
+}
+
 void CheckOverridePrefixes(const std::vector<YamlOverride>& overrides,
                            const std::vector<std::string>& prefixes) {
   for (const YamlOverride& o : overrides) {
@@ -347,24 +354,23 @@ std::vector<double> YamlMap::Numbers(const std::string& key, const FieldDoc& doc
   return ReadNumbers(key);
 }
 
-Eigen::Vector3d YamlMap::Vector3(const std::string& key, const FieldDoc& doc) const {
-  Record(key, "[x, y, z]", "", true, "", doc);
+Eigen::Vector3d YamlMap::ReadVector3(const std::string& key) const {
   const std::vector<double> v = ReadNumbers(key);
   if (v.size() != 3) Fail(key, "expected three numbers [x, y, z]");
   return {v[0], v[1], v[2]};
 }
 
+Eigen::Vector3d YamlMap::Vector3(const std::string& key, const FieldDoc& doc) const {
+  Record(key, "[x, y, z]", "", true, "", doc);
+  return ReadVector3(key);
+}
+
 Eigen::Vector3d YamlMap::Vector3(const std::string& key, const Eigen::Vector3d& fallback,
                                  const FieldDoc& doc) const {
-  Record(key, "[x, y, z]",
-         "[" + ExactNumber(fallback.x()) + ", " + ExactNumber(fallback.y()) + ", " +
-             ExactNumber(fallback.z()) + "]",
-         false, "", doc);
+  Record(key, "[x, y, z]", NumbersText({fallback.x(), fallback.y(), fallback.z()}), false,
+         "", doc);
   read_keys_->insert(key);
-  if (!Has(key)) return fallback;
-  const std::vector<double> v = ReadNumbers(key);
-  if (v.size() != 3) Fail(key, "expected three numbers [x, y, z]");
-  return {v[0], v[1], v[2]};
+  return Has(key) ? ReadVector3(key) : fallback;
 }
 
 YamlMap YamlMap::ReadMap(const std::string& key) const {

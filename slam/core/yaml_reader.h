@@ -68,6 +68,10 @@ using FieldLog = std::vector<FieldRecord>;
 // precedes it in its own log, so the merged log keeps the reading order.
 FieldLog MergeFieldLogs(const std::vector<FieldLog>& logs);
 
+// A list of numbers as the generated reference writes a default: "[0, 2.5]",
+// each number the shortest text that reads back exactly.
+std::string NumbersText(const std::vector<double>& values);
+
 class YamlMap {
  public:
   // Loads `path`, applies overrides whose key starts with `override_prefix`
@@ -137,6 +141,7 @@ class YamlMap {
   double ReadNumber(const std::string& key, double min, double max) const;
   std::string ReadString(const std::string& key) const;
   std::vector<double> ReadNumbers(const std::string& key) const;
+  Eigen::Vector3d ReadVector3(const std::string& key) const;
   YamlMap ReadMap(const std::string& key) const;
   // Appends `key` to the log, if one is attached and the field is new to it.
   void Record(const std::string& key, const std::string& type,
